@@ -1,0 +1,26 @@
+"""tritex: seamless, non-periodic pattern-based texturing of arbitrary triangle meshes.
+
+The public API (shared/DESIGN.md, section 7)::
+
+    mesh = tritex.load_mesh("bunny.obj")
+    tm = tritex.texture_mesh(mesh, scale=0.03)
+"""
+
+from ._version import __version__
+from .errors import MeshError, ParameterError, TileSetError, TritexError
+from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
+from .surface import TextureMesh, texture_mesh
+
+__all__ = [
+    "__version__",
+    "Mesh",
+    "MeshError",
+    "ParameterError",
+    "SurfacePoint",
+    "TextureMesh",
+    "TileSetError",
+    "TritexError",
+    "load_mesh",
+    "mesh_from_arrays",
+    "texture_mesh",
+]

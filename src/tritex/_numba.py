@@ -1,0 +1,11 @@
+"""Lazy numba access: compiled kernels are cached on disk and built on first use."""
+
+from functools import lru_cache
+
+
+@lru_cache(maxsize=None)
+def njit(fn):
+    """Return ``fn`` compiled with ``numba.njit(cache=True)``, once per function."""
+    import numba
+
+    return numba.njit(cache=True)(fn)

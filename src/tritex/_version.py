@@ -1,0 +1,3 @@
+"""The one version source (read by pyproject.toml and ``tritex --version``)."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,69 @@
+"""The ``tritex`` command line: parse, call the API, print. No logic of its own.
+
+Each subcommand lives in a ``_cmd_*`` function registered in :data:`COMMANDS`; errors for bad
+input (:class:`tritex.TritexError`) become one sentence on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ._version import __version__
+from .errors import TritexError
+
+
+def _add_texture_mesh(sub):
+    p = sub.add_parser(
+        "texture-mesh",
+        help="lay a near-equilateral texture mesh over a surface and write it as a mesh file",
+    )
+    p.add_argument("mesh", help="input mesh (OBJ, PLY, STL, OFF, glTF/GLB)")
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--scale", type=float, help="edge length as a fraction of the bounding-box diagonal (default 0.03)")
+    size.add_argument("--edge-length", type=float, help="edge length in mesh units")
+    size.add_argument("--patches", type=int, help="target number of texture triangles")
+    p.add_argument("-o", "--output", required=True, help="output mesh file (.ply, .obj, ...)")
+    p.add_argument("--report", help="write the input and texture_mesh report blocks to this JSON file")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.set_defaults(run=_cmd_texture_mesh)
+
+
+def _cmd_texture_mesh(args) -> None:
+    from .commands.texture_mesh import run_texture_mesh
+
+    run_texture_mesh(args)
+
+
+# Subcommand registrars, in the order ``tritex --help`` lists them.
+COMMANDS = [_add_texture_mesh]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="tritex",
+        description="Texture any triangle mesh with a seamless, non-periodic pattern.",
+    )
+    parser.add_argument("--version", action="version", version=f"tritex {__version__}")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress display")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for register in COMMANDS:
+        register(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        args.run(args)
+    except TritexError as exc:
+        print(f"tritex: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("tritex: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

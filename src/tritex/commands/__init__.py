@@ -1,0 +1,1 @@
+"""What each CLI subcommand does with its parsed arguments: call the API, write the outputs."""

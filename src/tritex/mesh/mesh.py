@@ -1,0 +1,132 @@
+"""The validated input mesh that every stage reads."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """A validated, manifold, consistently oriented triangle mesh.
+
+    Build one with :func:`tritex.load_mesh` or :func:`tritex.mesh_from_arrays`, which repair
+    what is safe and refuse the rest; the constructor itself trusts its arrays.
+
+    Attributes
+    ----------
+    vertices : (n, 3) float64
+        Vertex positions.
+    faces : (m, 3) int64
+        Vertex indices, counter-clockwise seen from outside (closed components face outwards).
+    name : str
+        Where the mesh came from (a file path, or ``"<arrays>"``), used in messages.
+    repairs : dict of str to int
+        What loading changed, e.g. ``{"merged_vertices": 12, "degenerate_faces": 3}``.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    name: str = "<arrays>"
+    repairs: dict = field(default_factory=dict)
+
+    @cached_property
+    def diagonal(self) -> float:
+        """Length of the bounding-box diagonal (the unit of every ``*_rel`` quantity)."""
+        return float(np.linalg.norm(self.vertices.max(0) - self.vertices.min(0)))
+
+    @cached_property
+    def face_normals(self) -> np.ndarray:
+        """(m, 3) float64 unit normals (zero for zero-area faces)."""
+        n = self._cross
+        length = np.linalg.norm(n, axis=1, keepdims=True)
+        return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+
+    @cached_property
+    def face_areas(self) -> np.ndarray:
+        """(m,) float64 face areas."""
+        return 0.5 * np.linalg.norm(self._cross, axis=1)
+
+    @cached_property
+    def area(self) -> float:
+        """Total surface area."""
+        return float(self.face_areas.sum())
+
+    @cached_property
+    def _cross(self) -> np.ndarray:
+        v = self.vertices[self.faces]
+        return np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+
+    @cached_property
+    def edges(self) -> np.ndarray:
+        """(e, 2) int64 unique undirected edges, each row sorted."""
+        return self._edge_topology[0]
+
+    @cached_property
+    def face_edges(self) -> np.ndarray:
+        """(m, 3) int64 index into :attr:`edges` of face edge ``k`` (corner k to corner k+1)."""
+        return self._edge_topology[1]
+
+    @cached_property
+    def _edge_topology(self):
+        directed = self.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+        edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
+        return edges, inverse.reshape(-1, 3)
+
+    @cached_property
+    def edge_face_count(self) -> np.ndarray:
+        """(e,) int64 number of faces on each edge (1 on the boundary, 2 inside)."""
+        return np.bincount(self.face_edges.ravel(), minlength=len(self.edges))
+
+    @cached_property
+    def face_components(self) -> np.ndarray:
+        """(m,) int64 connected-component label of each face (edge-connected), from 0."""
+        from .topology import face_components
+
+        return face_components(self.faces, self.face_edges, len(self.edges))
+
+    @cached_property
+    def n_components(self) -> int:
+        """Number of edge-connected components."""
+        return int(self.face_components.max()) + 1 if len(self.faces) else 0
+
+    @cached_property
+    def boundary_loops(self) -> list[np.ndarray]:
+        """Boundary loops, each a (k,) int64 array of vertex indices in the faces' direction."""
+        from .topology import boundary_loops
+
+        return boundary_loops(self.faces)
+
+    def component_euler(self) -> np.ndarray:
+        """(c,) int64 Euler characteristic V - E + F of each component."""
+        comp = self.face_components
+        c = self.n_components
+        nf = np.bincount(comp, minlength=c)
+        edge_comp = np.zeros(len(self.edges), np.int64)
+        edge_comp[self.face_edges.ravel()] = np.repeat(comp, 3)
+        ne = np.bincount(edge_comp, minlength=c)
+        vert_comp = np.zeros(len(self.vertices), np.int64)
+        vert_comp[self.faces.ravel()] = np.repeat(comp, 3)
+        nv = np.bincount(vert_comp, minlength=c)
+        return nv - ne + nf
+
+    def component_boundary_loops(self) -> np.ndarray:
+        """(c,) int64 number of boundary loops of each component."""
+        vert_comp = np.zeros(len(self.vertices), np.int64)
+        vert_comp[self.faces.ravel()] = np.repeat(self.face_components, 3)
+        counts = np.zeros(self.n_components, np.int64)
+        for loop in self.boundary_loops:
+            counts[vert_comp[loop[0]]] += 1
+        return counts
+
+    def summary(self) -> dict:
+        """The ``input`` block of the report (shared/DESIGN.md, section 4)."""
+        return {
+            "vertices": int(len(self.vertices)),
+            "faces": int(len(self.faces)),
+            "components": self.n_components,
+            "boundary_loops": len(self.boundary_loops),
+            "repairs": {k: int(v) for k, v in self.repairs.items()},
+        }

@@ -1,0 +1,154 @@
+"""Combinatorial helpers over face arrays: components, boundary loops, orientation, fans."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+
+def _edge_incidence(face_edges: np.ndarray, n_edges: int):
+    """(2, k) int64 pairs of faces sharing an edge, and the (k,) edge of each pair."""
+    flat = face_edges.ravel()
+    order = np.argsort(flat, kind="stable")
+    e_sorted = flat[order]
+    same = e_sorted[1:] == e_sorted[:-1]
+    first, second = order[:-1][same], order[1:][same]
+    return np.stack([first // 3, second // 3]), e_sorted[1:][same], (first, second)
+
+
+def face_components(faces: np.ndarray, face_edges: np.ndarray, n_edges: int) -> np.ndarray:
+    """(m,) int64 label of the edge-connected component of each face, from 0.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+    face_edges : (m, 3) int
+        Edge index of each face side.
+    n_edges : int
+    """
+    m = len(faces)
+    if m == 0:
+        return np.zeros(0, np.int64)
+    pairs, _, _ = _edge_incidence(face_edges, n_edges)
+    graph = sp.coo_matrix((np.ones(pairs.shape[1]), (pairs[0], pairs[1])), shape=(m, m))
+    _, labels = connected_components(graph, directed=False)
+    return labels.astype(np.int64)
+
+
+def boundary_loops(faces: np.ndarray) -> list[np.ndarray]:
+    """Boundary loops of a manifold mesh, each a (k,) int64 array of vertices in face order.
+
+    A boundary edge is a directed face edge whose reverse is not a face edge; on a mesh with
+    manifold vertices each boundary vertex starts exactly one, so loops are followed by it.
+    """
+    directed = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2).astype(np.int64)
+    n = int(faces.max()) + 1 if len(faces) else 0
+    key = directed[:, 0] * n + directed[:, 1]
+    rkey = directed[:, 1] * n + directed[:, 0]
+    boundary = directed[~np.isin(key, rkey)]
+    if len(boundary) == 0:
+        return []
+    nxt = dict(zip(boundary[:, 0].tolist(), boundary[:, 1].tolist(), strict=True))
+    loops, seen = [], set()
+    for start in sorted(nxt):
+        if start in seen:
+            continue
+        loop = [start]
+        seen.add(start)
+        v = nxt[start]
+        while v != start and v not in seen:
+            loop.append(v)
+            seen.add(v)
+            v = nxt[v]
+        loops.append(np.asarray(loop, np.int64))
+    return loops
+
+
+def orientation_flips(faces: np.ndarray, face_edges: np.ndarray, n_edges: int):
+    """Which faces to flip so that every component is consistently oriented.
+
+    Returns
+    -------
+    flip : (m,) bool
+        Faces whose winding must be reversed (each component keeps its first face's winding).
+    orientable : (m,) bool
+        False on every face of a non-orientable component (a Moebius strip, a Klein bottle).
+    """
+    m = len(faces)
+    pairs, _, (c1, c2) = _edge_incidence(face_edges, n_edges)
+    # Two faces agree when they run along their shared edge in opposite directions.
+    start1 = faces.ravel()[c1]
+    start2 = faces.ravel()[c2]
+    disagree = (start1 == start2).astype(np.int8)
+    graph = sp.csr_matrix(
+        (np.r_[disagree, disagree] + 1, (np.r_[pairs[0], pairs[1]], np.r_[pairs[1], pairs[0]])),
+        shape=(m, m),
+    )
+    flip = _propagate_parity(graph.indptr, graph.indices, graph.data.astype(np.int8) - 1, m)
+    bad = (flip[pairs[0]] ^ flip[pairs[1]]) != disagree.astype(bool)
+    labels = face_components(faces, face_edges, n_edges)
+    bad_comp = np.unique(labels[pairs[0][bad]])
+    return flip, ~np.isin(labels, bad_comp)
+
+
+def _propagate_parity(indptr, indices, parity, m):
+    from .._numba import njit
+
+    return njit(_propagate_parity_kernel)(indptr, indices, parity, m)
+
+
+def _propagate_parity_kernel(indptr, indices, parity, m):
+    flip = np.zeros(m, np.bool_)
+    seen = np.zeros(m, np.bool_)
+    stack = np.zeros(m, np.int64)
+    for root in range(m):
+        if seen[root]:
+            continue
+        seen[root] = True
+        stack[0] = root
+        top = 1
+        while top > 0:
+            top -= 1
+            f = stack[top]
+            for k in range(indptr[f], indptr[f + 1]):
+                g = indices[k]
+                if not seen[g]:
+                    seen[g] = True
+                    flip[g] = flip[f] ^ (parity[k] == 1)
+                    stack[top] = g
+                    top += 1
+    return flip
+
+
+def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edges: int):
+    """Give each fan of faces around a vertex its own vertex (a bow-tie becomes two vertices).
+
+    Corners of one vertex are in the same fan when their faces share an edge through it.
+
+    Returns
+    -------
+    new_faces : (m, 3) int64
+        Faces over the new vertex numbering.
+    source : (n', ) int64
+        Original vertex of each new vertex.
+    """
+    m = len(faces)
+    flat = faces.ravel()
+    pairs, _, (c1, c2) = _edge_incidence(face_edges, n_edges)
+    # Face side k runs corner k -> corner k+1: both of its corners touch the shared edge.
+    f1, k1 = c1 // 3, c1 % 3
+    f2, k2 = c2 // 3, c2 % 3
+    a1, b1 = 3 * f1 + k1, 3 * f1 + (k1 + 1) % 3
+    a2, b2 = 3 * f2 + k2, 3 * f2 + (k2 + 1) % 3
+    # Match corners by vertex: corner a1 pairs with whichever of a2, b2 holds the same vertex.
+    same = flat[a1] == flat[a2]
+    ia = np.where(same, a2, b2)
+    ib = np.where(same, b2, a2)
+    rows = np.r_[a1, b1]
+    cols = np.r_[ia, ib]
+    graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * m, 3 * m))
+    _, fan = connected_components(graph, directed=False)
+    key = np.stack([flat, fan], axis=1)
+    uniq, inverse = np.unique(key, axis=0, return_inverse=True)
+    return inverse.reshape(m, 3).astype(np.int64), uniq[:, 0].astype(np.int64)
