@@ -1,9 +1,9 @@
 """Lazy numba access: compiled kernels are cached on disk and built on first use."""
 
-from functools import lru_cache
+from functools import cache
 
 
-@lru_cache(maxsize=None)
+@cache
 def njit(fn):
     """Return ``fn`` compiled with ``numba.njit(cache=True)``, once per function."""
     import numba

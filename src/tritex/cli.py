@@ -20,11 +20,14 @@ def _add_texture_mesh(sub):
     )
     p.add_argument("mesh", help="input mesh (OBJ, PLY, STL, OFF, glTF/GLB)")
     size = p.add_mutually_exclusive_group()
-    size.add_argument("--scale", type=float, help="edge length as a fraction of the bounding-box diagonal (default 0.03)")
+    size.add_argument(
+        "--scale", type=float,
+        help="edge length as a fraction of the bounding-box diagonal (default 0.03)",
+    )
     size.add_argument("--edge-length", type=float, help="edge length in mesh units")
     size.add_argument("--patches", type=int, help="target number of texture triangles")
     p.add_argument("-o", "--output", required=True, help="output mesh file (.ply, .obj, ...)")
-    p.add_argument("--report", help="write the input and texture_mesh report blocks to this JSON file")
+    p.add_argument("--report", help="write the input and texture_mesh report blocks here (JSON)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.set_defaults(run=_cmd_texture_mesh)
 
@@ -57,10 +60,10 @@ def main(argv=None) -> int:
     try:
         args.run(args)
     except TritexError as exc:
-        print(f"tritex: {exc}", file=sys.stderr)
+        print(f"tritex: {exc}", file=sys.stderr)  # noqa: T201 - the CLI's one error line
         return 2
     except KeyboardInterrupt:
-        print("tritex: interrupted", file=sys.stderr)
+        print("tritex: interrupted", file=sys.stderr)  # noqa: T201
         return 130
     return 0
 

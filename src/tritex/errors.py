@@ -42,5 +42,7 @@ def check_range(name: str, value, low=None, high=None, *, integer: bool = False)
     if (low is not None and value < low) or (high is not None and value > high):
         lo = "-inf" if low is None else low
         hi = "inf" if high is None else high
-        raise ParameterError(f"parameter '{name}' - value '{value}' is outside the range of {lo}-{hi}")
+        raise ParameterError(
+            f"parameter '{name}' - value '{value}' is outside the range of {lo}-{hi}"
+        )
     return value

@@ -11,6 +11,48 @@ DEGENERATE_AREA_REL2 = 1e-16
 # Every texture vertex and output vertex lies this close to the input surface.
 ON_SURFACE_REL = 1e-9
 
-# Texture mesh quality targets (issue 2 figures) used by the remesher's own checks.
-TEXTURE_MIN_ANGLE_DEG = 15.0
-TEXTURE_GOOD_ANGLE_DEG = 30.0
+# Texture mesh remeshing (surface/remesh.py): Botsch-Kobbelt iterations of the main pass and of
+# the pass that re-settles the interior after boundary loops are resampled.
+REMESH_ITERATIONS = 5
+REMESH_BOUNDARY_ITERATIONS = 5
+# The count of texture triangles is corrected towards area / (sqrt(3)/4 L^2) when it is off by
+# more than this fraction, by at most this many extra passes on the coarse result.
+REMESH_COUNT_TOLERANCE = 0.04
+REMESH_CALIBRATION_ROUNDS = 3
+# Rounds of local refinement (red-green splits) of triangles folded against the surface.
+LOCAL_REFINE_ROUNDS = 3
+# Each time a component's texture mesh fails its checks at length L, retry at L / this factor.
+REFINE_FACTOR = 1.4
+REFINE_MAX_TRIES = 6
+
+# Surface tiling
+# Texture vertices with a barycentric coordinate below this are snapped onto the face's edge
+# (two below: onto its vertex), so no sliver is cut between a point and a nearby edge.
+SNAP_BARY = 1e-6
+# Triangles whose smallest angle has a sine at most this are degenerate: never emitted.
+SLIVER_SINE = 1e-12
+# A free point this close (barycentric) to a side of the triangle holding it splits the side.
+POINT_ON_SIDE_BARY = 1e-9
+# Geodesic path points are matched to mesh vertices and edges within this (x diagonal).
+PATH_POINT_REL = 1e-9
+# Rounds of local texture-mesh repair (flips, bisections) before tiling gives up.
+REPAIR_MAX_ROUNDS = 4
+
+# Tiles (tiles/): tile-set limits, the bands that must match across edges, and synthesis knobs.
+TILE_SIZE_RANGE = (16, 4096)  # tile edge length in atlas pixels
+TILE_GUTTER_RANGE = (2, 64)  # the outside checker samples 2 px past each edge
+TILE_GUTTER_DEFAULT = 8  # keeps mip levels 1-2 seamless at 256 px tiles
+TILE_MAX_CONDITIONS = 8  # labels; tiles needed grow as n^3 / 3 (176 at n = 8)
+TILE_MAX_MATERIALS = 8
+TILE_MAX_VARIANTS = 16
+# Each edge's band, which must match exactly across the edge, is the gutter plus this many
+# pixels (bilinear reach and the render prefilter).
+TILE_BAND_EXTRA_PX = 2.5
+# Band sample spacing, as a fraction of the feature spacing (keep-out checks on a grid).
+TILE_BAND_SAMPLE_REL = 0.06
+# Worley: Poisson-disk distance r with density points per tile: r = sqrt(PACKING * area / n).
+WORLEY_PACKING = 0.7
+WORLEY_CANDIDATES_PER_AREA = 20  # dart-throwing candidates per r^2 of area
+WORLEY_CORNER_REACH = 2.0  # corner configuration radius, in (band + r)
+WORLEY_STRIP_REACH = 2.5  # strips extend this many r beyond the band
+WORLEY_DENSITY_RANGE = (2, 400)  # cells per tile

@@ -1,7 +1,148 @@
-"""The texture mesh (placeholder while the remesher is written)."""
+"""The texture mesh: a near-equilateral triangulation laid on the input surface at a chosen scale
+(paper sections 2.1 and 3.1 step 1; shared/DESIGN.md section 1, step 2)."""
+
+from __future__ import annotations
+
 from dataclasses import dataclass
-@dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..errors import ParameterError, check_range
+from ..mesh import Mesh
+from ..mesh.surface_point import SurfacePoint, surface_positions
+
+
+@dataclass(frozen=True, eq=False)
 class TextureMesh:
-    pass
-def texture_mesh(*a, **k):
-    raise NotImplementedError
+    """A triangulation whose vertices are points on an input mesh.
+
+    Attributes
+    ----------
+    mesh : Mesh
+        The input surface the texture mesh lies on.
+    faces : (k,) int64
+        Input face holding each texture vertex.
+    bary : (k, 3) float64
+        Barycentric coordinates of each texture vertex in its face.
+    triangles : (t, 3) int64
+        Texture triangles, counter-clockwise seen from outside like the surface under them.
+    edge_length : float
+        Target edge length ``L`` in mesh units.
+    on_boundary : (k,) bool
+        Whether each texture vertex lies on a boundary loop of the input.
+    refinements : tuple of ComponentRefinement
+        Components remeshed at a finer length than asked, because the requested one was too
+        coarse for them (a thin limb or a handle); empty when none was.
+    """
+
+    mesh: Mesh
+    faces: np.ndarray
+    bary: np.ndarray
+    triangles: np.ndarray
+    edge_length: float
+    on_boundary: np.ndarray
+    refinements: tuple = ()
+
+    @cached_property
+    def positions(self) -> np.ndarray:
+        """(k, 3) float64 positions of the texture vertices on the input surface."""
+        return surface_positions(self.mesh, self.faces, self.bary)
+
+    def surface_point(self, i: int) -> SurfacePoint:
+        """Texture vertex ``i`` as a :class:`SurfacePoint` on :attr:`mesh`."""
+        return SurfacePoint(int(self.faces[i]), self.bary[i].copy())
+
+    @cached_property
+    def edges(self) -> np.ndarray:
+        """(e, 2) int64 unique texture edges, each row sorted."""
+        return self._edge_topology[0]
+
+    @cached_property
+    def triangle_edges(self) -> np.ndarray:
+        """(t, 3) int64 index into :attr:`edges` of side ``j`` (corner j to corner j+1)."""
+        return self._edge_topology[1]
+
+    @cached_property
+    def _edge_topology(self):
+        directed = self.triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+        edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
+        return edges, inverse.reshape(-1, 3)
+
+    def as_mesh(self) -> Mesh:
+        """The texture mesh as a plain :class:`Mesh` (positions and triangles)."""
+        return Mesh(self.positions, self.triangles, f"texture mesh of {self.mesh.name}")
+
+    def summary(self) -> dict:
+        """The ``texture_mesh`` block of the report (shared/DESIGN.md, section 4)."""
+        from ..metrics.texture_mesh_quality import texture_mesh_quality
+
+        return texture_mesh_quality(self)
+
+
+def resolve_edge_length(mesh: Mesh, *, edge_length=None, scale=None, patches=None) -> float:
+    """The target edge length ``L`` from exactly one of the three size controls.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    edge_length : float, optional
+        ``L`` in mesh units.
+    scale : float, optional
+        ``L`` as a fraction of the bounding-box diagonal, in (0, 1].
+    patches : int, optional
+        Target number of texture triangles, ``L = sqrt(area / (patches * sqrt(3) / 4))``.
+
+    Returns
+    -------
+    float
+        ``L`` in mesh units.
+    """
+    controls = (("edge_length", edge_length), ("scale", scale), ("patches", patches))
+    given = {k: v for k, v in controls if v is not None}
+    if len(given) != 1:
+        names = ", ".join(given) or "none"
+        raise ParameterError(
+            f"give exactly one of 'edge_length', 'scale', 'patches' (got {names})"
+        )
+    if scale is not None:
+        return check_range("scale", scale, 1e-4, 1.0) * mesh.diagonal
+    if edge_length is not None:
+        check_range("edge_length", edge_length, 1e-4 * mesh.diagonal, mesh.diagonal)
+        return float(edge_length)
+    check_range("patches", patches, 4, 10_000_000, integer=True)
+    return float(np.sqrt(mesh.area / (patches * np.sqrt(3) / 4)))
+
+
+def texture_mesh(
+    mesh: Mesh, *, edge_length=None, scale=None, patches=None, seed: int = 0
+) -> TextureMesh:
+    """Lay a near-equilateral texture mesh over ``mesh``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The input, from :func:`tritex.load_mesh`.
+    edge_length, scale, patches :
+        Exactly one size control; see :func:`resolve_edge_length`.
+    seed : int
+        Random seed (the result is deterministic given it).
+
+    Returns
+    -------
+    TextureMesh
+        With the topology of each component of ``mesh`` (Euler characteristic and boundary
+        loops), boundary vertices on the input's boundary loops, every vertex on the surface.
+
+    Raises
+    ------
+    ParameterError
+        A size control out of range.
+    MeshError
+        The scale is too coarse for a component (the message gives the coarsest that works).
+    """
+    from .remesh import remesh_texture_mesh
+
+    length = resolve_edge_length(mesh, edge_length=edge_length, scale=scale, patches=patches)
+    check_range("seed", seed, 0, 2**32 - 1, integer=True)
+    return remesh_texture_mesh(mesh, length, seed)

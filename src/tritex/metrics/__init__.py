@@ -1,0 +1,1 @@
+"""Quality measures (shared/DESIGN.md, section 5) and the report blocks."""

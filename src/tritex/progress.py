@@ -1,0 +1,50 @@
+"""Per-stage progress on a terminal and per-stage wall times for the report."""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+import time
+
+
+class Stages:
+    """Time named stages; show each on stderr while it runs when stderr is a terminal.
+
+    Attributes
+    ----------
+    timings : dict of str to float
+        Wall seconds per finished stage, in the order they ran.
+    """
+
+    def __init__(self, quiet: bool = False, stream=None):
+        self.stream = stream or sys.stderr
+        self.show = not quiet and self.stream.isatty()
+        self.timings: dict[str, float] = {}
+        self._start = time.perf_counter()
+
+    @contextlib.contextmanager
+    def stage(self, key: str, label: str):
+        """Run one stage: ``key`` names it in :attr:`timings`, ``label`` is what the user sees."""
+        if self.show:
+            self.stream.write(f"  {label} ...")
+            self.stream.flush()
+        t0 = time.perf_counter()
+        try:
+            yield
+        finally:
+            dt = time.perf_counter() - t0
+            self.timings[key] = dt
+            if self.show:
+                self.stream.write(f"\r  {label}: {dt:.2f} s\n")
+                self.stream.flush()
+
+    def total(self) -> float:
+        """Seconds since the stages object was made."""
+        return time.perf_counter() - self._start
+
+
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process so far, in MiB."""
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0

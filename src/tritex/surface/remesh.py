@@ -1,0 +1,403 @@
+"""Build the texture mesh by isotropic remeshing, with boundary loops resampled at the scale.
+
+Method, and why (issue 2 figures: >= 99% of triangles with all angles >= 30 degrees, edge-length
+spread <= 0.15, the topology of each component, boundary loops resampled at the scale, the
+bunny in <= 2 s):
+
+- Turk's re-tiling (the paper) and Poisson samples + geodesic Lloyd + the dual of the geodesic
+  Voronoi diagram both need a robust restricted-Voronoi dual to guarantee the topology; isotropic
+  remeshing (Botsch & Kobbelt 2004) keeps it by construction (collapses obey the link
+  condition), measured min angles 32-39 degrees and spread 0.12 on the closed shared meshes,
+  and gpytoolbox's C++ ``remesh_botsch`` does the bunny in about 1 s.
+- ``remesh_botsch`` keeps boundary vertices and edges exactly as they are (on the bunny:
+  edges down to 0.07 L and angles down to 2 degrees next to the holes; passing the loops as
+  feature edges does not resample them either). So after the main pass each loop is resampled
+  here: long boundary edges are split, the loop's vertices nearest to ``n = round(perimeter/L)``
+  evenly spaced arc-length targets are kept and moved onto those targets (exactly on the input
+  boundary polyline), the others are collapsed into their nearest kept neighbour, and a second,
+  cheap remeshing pass on the now coarse mesh re-settles the interior next to the loops.
+- Every vertex is finally projected exactly onto the input (libigl closest points) and stored
+  as a surface point; triangles facing against the surface under them are relaxed away.
+- A component whose texture mesh is invalid at the requested length (the scale is too coarse
+  for a thin limb or a handle, so its topology breaks or triangles fold against the surface) is
+  remeshed alone at a finer length, and the report says which components were refined and to
+  what length. Poor angles are a quality figure, reported, not a reason to refine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import tolerances as tol
+from ..errors import MeshError
+from ..mesh import Mesh
+from ..mesh.closest import closest_surface_points
+from ..mesh.surface_point import surface_positions
+from ..mesh.topology import boundary_loops, face_components
+from .improve import facing, improve_texture_mesh
+from .refine import refine_triangles
+from .texture_mesh import TextureMesh
+
+
+@dataclass(frozen=True)
+class ComponentRefinement:
+    """A component remeshed finer than asked because the requested length broke it."""
+
+    component: int  # component index in the input mesh
+    edge_length: float  # the length that worked, in mesh units
+    reason: str  # what failed at the requested length
+
+
+def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int) -> TextureMesh:
+    """Texture mesh of every component of ``mesh`` at target edge length ``edge_length``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    edge_length : float
+        Target edge length ``L`` in mesh units.
+    seed : int
+        Seeds the phase of the boundary resampling.
+
+    Returns
+    -------
+    TextureMesh
+        Its ``refinements`` list any component that needed a finer length.
+    """
+    rng = np.random.default_rng(seed)
+    faces, bary, tris, boundary, refinements = [], [], [], [], []
+    offset = 0
+    for comp in range(mesh.n_components):
+        face_ids = np.flatnonzero(mesh.face_components == comp)
+        part = _component(mesh, face_ids)
+        f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp)
+        if refined is not None:
+            refinements.append(refined)
+        faces.append(face_ids[f])
+        bary.append(b)
+        tris.append(t + offset)
+        boundary.append(on_b)
+        offset += len(f)
+    return TextureMesh(
+        mesh=mesh,
+        faces=np.concatenate(faces),
+        bary=np.concatenate(bary),
+        triangles=np.concatenate(tris),
+        edge_length=float(edge_length),
+        on_boundary=np.concatenate(boundary),
+        refinements=tuple(refinements),
+    )
+
+
+def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
+    sub = mesh.faces[face_ids]
+    used, inverse = np.unique(sub, return_inverse=True)
+    return Mesh(mesh.vertices[used], inverse.reshape(-1, 3), mesh.name)
+
+
+def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int):
+    length, first_problem = edge_length, None
+    for _ in range(tol.REFINE_MAX_TRIES):
+        f, b, t, on_b, problem = _try_length(part, length, rng)
+        if problem is None:
+            refined = None
+            if first_problem is not None:
+                refined = ComponentRefinement(comp, float(length), first_problem)
+            return f, b, t, on_b, refined
+        first_problem = first_problem or problem
+        length /= tol.REFINE_FACTOR
+    raise MeshError(
+        f"{part.name}: component {comp} cannot carry a valid texture mesh even at edge length "
+        f"{length * tol.REFINE_FACTOR:.4g} ({first_problem}); the component is degenerate or "
+        "self-intersecting: repair or remove it."
+    )
+
+
+def _try_length(part: Mesh, length: float, rng):
+    u, g = _remesh(part.vertices, part.faces, length, tol.REMESH_ITERATIONS)
+    if part.boundary_loops:
+        u, g = resample_boundary_loops(u, g, length, rng)
+        u, g = _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS)
+    u, g = _calibrate_count(part, u, g, length)
+    faces, bary, _ = closest_surface_points(part, u)
+    on_b = np.zeros(len(u), bool)
+    for loop in boundary_loops(g):
+        on_b[loop] = True
+    faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b)
+    for _ in range(tol.LOCAL_REFINE_ROUNDS):
+        folded = facing(surface_positions(part, faces, bary), g, part.face_normals[faces]) <= 0
+        if not folded.any():
+            break
+        # Too coarse here (a thin limb, a sharp fold): split the folded triangles and their
+        # neighbours, so that smaller triangles can follow the surface.
+        faces, bary, g, on_b = refine_triangles(part, faces, bary, g, on_b, _with_neighbours(g, folded))
+        faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b)
+    return faces, bary, g, on_b, _problem(part, faces, bary, g)
+
+
+def _with_neighbours(g, marked):
+    """(t,) bool: ``marked`` triangles and every triangle sharing a vertex with one."""
+    near = np.zeros(int(g.max()) + 1, bool)
+    near[g[marked].ravel()] = True
+    return near[g].any(axis=1)
+
+
+def _remesh(u, g, length, iterations):
+    import gpytoolbox
+
+    u, g = gpytoolbox.remesh_botsch(u, g.astype(np.int32), i=iterations, h=length)
+    return np.asarray(u, np.float64), np.asarray(g, np.int64)
+
+
+def _calibrate_count(part: Mesh, u, g, length):
+    """Remesh the coarse result at a corrected length until the triangle count is close to
+    ``area / (sqrt(3)/4 L^2)``.
+
+    Chords of a detailed surface (armadillo) or across sharp creases (fandisk, a tetrahedron)
+    cover less area than the surface, so the remesher's count falls short of the target; the
+    coarse mesh is small, so correcting on it costs little.
+    """
+    target = part.area / (np.sqrt(3) / 4 * length * length)
+    h = length
+    for _ in range(tol.REMESH_CALIBRATION_ROUNDS):
+        ratio = len(g) / target
+        if abs(ratio - 1.0) <= tol.REMESH_COUNT_TOLERANCE:
+            break
+        h *= float(np.clip(np.sqrt(ratio), 0.6, 1.5))
+        u, g = _remesh(u, g, h, tol.REMESH_BOUNDARY_ITERATIONS)
+    return u, g
+
+
+def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
+    """Resample every boundary loop of a triangle mesh at spacing close to ``length``.
+
+    Vertices stay on the loops' polylines: long edges are split, vertices nearest to evenly
+    spaced arc-length targets are kept and moved onto them, the rest are collapsed into their
+    nearest kept neighbour along the loop.
+
+    Parameters
+    ----------
+    u : (n, 3) float64
+    g : (m, 3) int64
+    length : float
+    rng : numpy.random.Generator
+        Draws the phase of the targets along each loop.
+
+    Returns
+    -------
+    u : (n', 3) float64
+    g : (m', 3) int64
+        The resampled mesh, without unreferenced vertices.
+    """
+    u, g = _split_long_boundary_edges(u, g, length)
+    u = u.copy()
+    merges = []
+    for loop in boundary_loops(g):
+        p = u[loop]
+        s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
+        targets = equal_chord_parameters(p, s, length, rng.uniform())
+        gap = _circular(s[:-1, None] - targets[None, :], s[-1])
+        kept, first = np.unique(np.argmin(np.abs(gap), axis=0), return_index=True)
+        if len(kept) < 3:
+            continue
+        # Move each kept vertex onto the target that chose it, along the polyline.
+        u[loop[kept]] = _polyline_point(p, s, targets[first])
+        # Each other vertex joins the nearer kept vertex before or after it along the loop,
+        # nearest first, so that every collapse is along an edge.
+        gap = _circular(s[:-1, None] - s[kept][None, :], s[-1])
+        nearest = np.argmin(np.abs(gap), axis=1)
+        dist = np.abs(gap[np.arange(len(loop)), nearest])
+        for i in np.argsort(dist, kind="stable"):
+            if dist[i] > 0:
+                merges.append((int(loop[i]), int(loop[kept[nearest[i]]])))
+    g = _collapse_boundary_vertices(u, g, merges)
+    used, inverse = np.unique(g, return_inverse=True)
+    return u[used], inverse.reshape(-1, 3)
+
+
+def _collapse_boundary_vertices(u, g, merges):
+    """Collapse each boundary vertex ``v`` into ``k`` for ``(v, k)`` in ``merges``, in order,
+    skipping collapses that would break the link condition (pinching the mesh) or fold a face.
+
+    Returns the (m', 3) int64 triangles left.
+    """
+    g = g.copy()
+    alive = np.ones(len(g), bool)
+    star = [set() for _ in range(len(u))]
+    for f, tri in enumerate(g.tolist()):
+        for v in tri:
+            star[v].add(f)
+    for v, k in merges:
+        shared = [f for f in star[v] if k in g[f]]
+        if len(shared) != 1:  # not a boundary edge (yet): the chain before it was refused
+            continue
+        opposite = {int(w) for w in g[shared[0]]} - {v, k}
+        ring_v = {int(w) for f in star[v] for w in g[f]} - {v}
+        ring_k = {int(w) for f in star[k] for w in g[f]} - {k}
+        if (ring_v & ring_k) != opposite:
+            continue
+        moved = [f for f in star[v] if f != shared[0]]
+        new = g[moved].copy()
+        new[new == v] = k
+        g[moved] = new
+        alive[shared[0]] = False
+        for w in g[shared[0]]:
+            star[int(w)].discard(shared[0])
+        star[k].update(moved)
+        star[v] = set()
+    return g[alive]
+
+
+def _tri_normals(x):
+    n = np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0])
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+
+
+def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: float):
+    """Arc-length parameters of points on a closed polyline whose consecutive chords are equal.
+
+    The number of points ``n >= 3`` makes the chord close to ``length``; on a wiggly loop the
+    chord is what the texture edge spans, so spacing by arc length would leave short edges.
+    Each point is the first one along the loop at chord ``D`` from the previous; ``D`` is
+    bisected until the closing chord equals it too.
+
+    Parameters
+    ----------
+    p : (k, 3) float64
+        Loop vertices in order.
+    s : (k + 1,) float64
+        Cumulative arc length, ``s[0] = 0``, ``s[k]`` the perimeter.
+    length : float
+        Target chord.
+    phase : float
+        In [0, 1): where the first point sits, as a fraction of the first step.
+
+    Returns
+    -------
+    (n,) float64 increasing parameters in [0, perimeter).
+    """
+    total = s[-1]
+    n = max(3, int(round(total / length)))
+    for _ in range(3):
+        params, chord = _chord_walk(p, s, n, phase * total / n)
+        n_new = max(3, int(round(n * chord / length)))
+        if n_new == n:
+            break
+        n = n_new
+    return params % total
+
+
+def _chord_walk(p, s, n, start):
+    """Bisect the chord ``D`` of an ``n``-point equal-chord walk from arc length ``start``."""
+    total = s[-1]
+    lo, hi = 0.0, total / n
+    best = None
+    for _ in range(40):
+        d = 0.5 * (lo + hi)
+        params = _walk(p, s, n, start, d)
+        if params is None:
+            hi = d
+            continue
+        closing = np.linalg.norm(
+            _polyline_point(p, s, np.array([params[-1] % total]))[0]
+            - _polyline_point(p, s, np.array([start % total]))[0]
+        )
+        best = (params, d)
+        if closing > d:
+            lo = d
+        else:
+            hi = d
+    if best is None:  # degenerate loop: fall back to even arc length
+        return start + total / n * np.arange(n), total / n
+    return best
+
+
+def _walk(p, s, n, start, d):
+    """Parameters of ``n`` points, each the first at chord ``d`` after the previous, or None
+    when the loop runs out first."""
+    total = s[-1]
+    k = len(p)
+    ext_p = np.vstack([p, p, p[:1]])
+    ext_s = np.r_[s[:-1], s[:-1] + total, 2 * total]
+    params = [start]
+    t = start
+    for _ in range(n - 1):
+        x = _polyline_point(p, s, np.array([t % total]))[0]
+        i0 = np.searchsorted(ext_s, t, side="right")
+        far = np.linalg.norm(ext_p[i0:] - x, axis=1) >= d
+        if not far.any() or i0 >= 2 * k:
+            return None
+        j = i0 + int(np.argmax(far))
+        # Solve |a + w (b - a) - x| = d on segment (j-1, j) for the crossing w in [0, 1].
+        a = ext_p[j - 1] if j - 1 >= i0 else x
+        sa = ext_s[j - 1] if j - 1 >= i0 else t
+        b = ext_p[j]
+        ab, ax = b - a, a - x
+        qa, qb, qc = ab @ ab, 2 * ab @ ax, ax @ ax - d * d
+        w = (-qb + np.sqrt(max(qb * qb - 4 * qa * qc, 0.0))) / (2 * qa) if qa > 0 else 0.0
+        t = sa + np.clip(w, 0.0, 1.0) * (ext_s[j] - sa)
+        if t >= start + total:
+            return None
+        params.append(t)
+    return np.asarray(params)
+
+
+def _circular(d: np.ndarray, total: float) -> np.ndarray:
+    """Signed arc-length differences wrapped into [-total/2, total/2)."""
+    return (d + 0.5 * total) % total - 0.5 * total
+
+
+def _polyline_point(p: np.ndarray, s: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(k, 3) points at arc lengths ``t`` (k,) along the closed polyline ``p`` with cumulative
+    lengths ``s`` (len(p) + 1,)."""
+    i = np.clip(np.searchsorted(s, t, side="right") - 1, 0, len(p) - 1)
+    w = ((t - s[i]) / np.maximum(s[i + 1] - s[i], 1e-300))[:, None]
+    return (1 - w) * p[i] + w * p[(i + 1) % len(p)]
+
+
+def _split_long_boundary_edges(u, g, length):
+    """Split boundary edges longer than ``length`` into equal pieces (a fan in their face)."""
+    directed = g[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    n = len(u)
+    key = directed[:, 0] * n + directed[:, 1]
+    is_b = ~np.isin(key, directed[:, 1] * n + directed[:, 0])
+    d = np.linalg.norm(u[directed[:, 1]] - u[directed[:, 0]], axis=1)
+    long_sides = np.flatnonzero(is_b & (d > length))
+    if len(long_sides) == 0:
+        return u, g
+    new_u, keep, new_g = [u], np.ones(len(g), bool), [g]
+    count = n
+    for side in long_sides:
+        face, k = divmod(int(side), 3)
+        a, b, c = g[face, k], g[face, (k + 1) % 3], g[face, (k + 2) % 3]
+        pieces = int(np.ceil(d[side] / length))
+        w = (np.arange(1, pieces) / pieces)[:, None]
+        new_u.append((1 - w) * u[a] + w * u[b])
+        chain = np.r_[a, count + np.arange(pieces - 1), b]
+        count += pieces - 1
+        new_g.append(np.stack([chain[:-1], chain[1:], np.full(pieces, c)], axis=1))
+        keep[face] = False
+    new_g[0] = g[keep]
+    return np.vstack(new_u), np.vstack(new_g)
+
+
+def _problem(part: Mesh, faces, bary, g) -> str | None:
+    """Why this texture mesh is unusable for ``part``, or None when it is valid."""
+    if len(g) < 4:
+        return "fewer than 4 texture triangles"
+    tm = Mesh(surface_positions(part, faces, bary), g, part.name)
+    if (tm.edge_face_count > 2).any():
+        return "non-manifold texture edges"
+    if len(np.unique(face_components(g, tm.face_edges, len(tm.edges)))) != 1:
+        return "the texture mesh fell apart"
+    euler_in, euler_tm = int(part.component_euler()[0]), int(tm.component_euler()[0])
+    if euler_in != euler_tm or len(part.boundary_loops) != len(tm.boundary_loops):
+        return (
+            f"topology changed (Euler characteristic {euler_in} -> {euler_tm}, boundary loops "
+            f"{len(part.boundary_loops)} -> {len(tm.boundary_loops)})"
+        )
+    if (facing(tm.vertices, g, part.face_normals[faces]) <= 0).any():
+        return "texture triangles inverted against the surface"
+    return None

@@ -1,0 +1,130 @@
+"""The texture mesh (tritex.surface.texture_mesh, tritex.surface.remesh)."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import ALL_MESHES, CLOSED_MESHES, shared_mesh
+from tritex import ParameterError, mesh_from_arrays, texture_mesh
+from tritex.metrics.texture_mesh_quality import triangle_angles_deg
+from tritex.surface.improve import facing
+
+ON_SURFACE_TOL = 1e-9  # x diagonal
+
+
+def unit_square(n=4):
+    """The unit square in z = 0 as an n x n grid of quads, two triangles each."""
+    x, y = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
+    v = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    i = np.arange(n * (n + 1)).reshape(n, n + 1)[:, :n].ravel()
+    f = np.r_[np.stack([i, i + 1, i + n + 2], 1), np.stack([i, i + n + 2, i + n + 1], 1)]
+    return mesh_from_arrays(v, f)
+
+
+def regular_tetrahedron():
+    v = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], float)
+    return mesh_from_arrays(v, [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]])
+
+
+def test_unit_square_hand_computed():
+    mesh = unit_square()
+    tm = texture_mesh(mesh, edge_length=0.25)
+    x = tm.positions
+    # Flat: every vertex in the plane and inside the square; boundary vertices on its sides.
+    assert np.abs(x[:, 2]).max() == 0.0
+    assert x[:, :2].min() >= 0.0 and x[:, :2].max() <= 1.0
+    on_side = np.isclose(x[:, :2], 0.0, atol=1e-12) | np.isclose(x[:, :2], 1.0, atol=1e-12)
+    assert (on_side.any(axis=1) == tm.on_boundary).all()
+    # Perimeter 4 at spacing 0.25: 16 arcs, but chords that cut a corner are shorter, so
+    # equal chords near L take 15 or 16 edges (the corners need not be vertices).
+    loops = tm.as_mesh().boundary_loops
+    assert len(loops) == 1 and len(loops[0]) in (15, 16)
+    chords = np.linalg.norm(x[np.roll(loops[0], -1)] - x[loops[0]], axis=1)
+    assert chords.min() >= 0.9 * 0.25 and chords.max() <= 1.15 * 0.25
+    # Euler characteristic of a disk; area / (sqrt(3)/4 L^2) = 36.95 triangles, within 10%.
+    assert tm.as_mesh().component_euler().tolist() == [1]
+    assert abs(len(tm.triangles) / (1 / (np.sqrt(3) / 4 * 0.25**2)) - 1) <= 0.10
+    # All counter-clockwise seen from +z, like the square.
+    p = x[tm.triangles]
+    cross_z = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])[:, 2]
+    assert (cross_z > 0).all()
+    assert triangle_angles_deg(p).min() >= 30.0
+
+
+def test_tetrahedron_hand_computed():
+    mesh = regular_tetrahedron()  # edge length 2 sqrt 2, area 8 sqrt 3
+    tm = texture_mesh(mesh, edge_length=1.0)
+    assert tm.as_mesh().component_euler().tolist() == [2]
+    # 8 sqrt(3) / (sqrt(3) / 4) = 32 equilateral triangles of edge 1 cover it.
+    assert abs(len(tm.triangles) / 32 - 1) <= 0.25
+    assert (facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces]) > 0).all()
+    # Every vertex lies on one of the four planes |x| + ... : check via barycentrics.
+    assert np.allclose(tm.bary.sum(axis=1), 1.0) and (tm.bary >= 0).all()
+
+
+def test_exactly_one_size_control():
+    mesh = unit_square()
+    with pytest.raises(ParameterError, match="exactly one"):
+        texture_mesh(mesh)
+    with pytest.raises(ParameterError, match="exactly one"):
+        texture_mesh(mesh, scale=0.1, patches=100)
+    with pytest.raises(ParameterError, match="'scale' - value '2.0'"):
+        texture_mesh(mesh, scale=2.0)
+    with pytest.raises(ParameterError, match="'patches' - value '1.5'"):
+        texture_mesh(mesh, patches=1.5)
+    with pytest.raises(ParameterError, match="'seed'"):
+        texture_mesh(mesh, scale=0.1, seed=-1)
+
+
+def test_patches_control_sets_the_count():
+    tm = texture_mesh(unit_square(), patches=60)
+    assert abs(len(tm.triangles) / 60 - 1) <= 0.15
+
+
+def test_deterministic_per_seed():
+    mesh = shared_mesh("woody")
+    a = texture_mesh(mesh, scale=0.05, seed=3)
+    b = texture_mesh(mesh, scale=0.05, seed=3)
+    assert np.array_equal(a.triangles, b.triangles) and np.array_equal(a.bary, b.bary)
+
+
+@pytest.fixture(scope="module", params=[0.02, 0.05], ids=["s0.02", "s0.05"])
+def scale(request):
+    return request.param
+
+
+@pytest.mark.parametrize("name", ALL_MESHES)
+def test_invariants_on_shared_meshes(name, scale):
+    mesh = shared_mesh(name)
+    tm = texture_mesh(mesh, scale=scale)
+    tmesh = tm.as_mesh()
+    # Topology per component: Euler characteristic and boundary loops.
+    assert tmesh.component_euler().sum() == mesh.component_euler().sum()
+    assert len(tmesh.boundary_loops) == len(mesh.boundary_loops)
+    assert (tmesh.edge_face_count <= 2).all()
+    # On the surface: barycentrics valid, boundary vertices exactly on input boundary edges.
+    assert (tm.bary >= 0).all() and np.allclose(tm.bary.sum(axis=1), 1.0, atol=1e-12)
+    import igl
+
+    d, _, _ = igl.point_mesh_squared_distance(tm.positions, mesh.vertices, mesh.faces)
+    assert np.sqrt(d.max()) <= ON_SURFACE_TOL * mesh.diagonal
+    # Every texture triangle faces the way the surface under it does.
+    assert (facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces]) > 0).all()
+    q = tm.summary()
+    if name in CLOSED_MESHES:
+        assert q["frac_angle_below_30"] <= 0.01
+
+
+def test_boundary_vertices_lie_on_input_boundary():
+    mesh = shared_mesh("stanford-bunny")
+    tm = texture_mesh(mesh, scale=0.02)
+    boundary_edges = mesh.edges[mesh.edge_face_count == 1]
+    a, b = mesh.vertices[boundary_edges[:, 0]], mesh.vertices[boundary_edges[:, 1]]
+    x = tm.positions[tm.on_boundary]
+    ab = b - a
+    t = np.clip(np.einsum("pkd,kd->pk", x[:, None] - a[None], ab) / (ab * ab).sum(1), 0, 1)
+    dist = np.linalg.norm(x[:, None] - (a[None] + t[..., None] * ab[None]), axis=2).min(axis=1)
+    assert dist.max() <= ON_SURFACE_TOL * mesh.diagonal
+    q = tm.summary()
+    assert q["boundary_edge_min_over_L"] >= 0.5
+    assert q["frac_angle_below_30"] <= 0.03 and q["min_angle_deg"] >= 15.0
+    assert q["edge_length_cv"] <= 0.15
