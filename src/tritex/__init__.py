@@ -4,12 +4,13 @@ The public API (shared/DESIGN.md, section 7)::
 
     mesh = tritex.load_mesh("bunny.obj")
     tm = tritex.texture_mesh(mesh, scale=0.03)
+    tiling = tritex.tile_surface(mesh, tm)
 """
 
 from ._version import __version__
 from .errors import MeshError, ParameterError, TileSetError, TritexError
 from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
-from .surface import TextureMesh, texture_mesh
+from .surface import TextureMesh, Tiling, texture_mesh, tile_surface
 
 __all__ = [
     "__version__",
@@ -19,8 +20,10 @@ __all__ = [
     "SurfacePoint",
     "TextureMesh",
     "TileSetError",
+    "Tiling",
     "TritexError",
     "load_mesh",
     "mesh_from_arrays",
     "texture_mesh",
+    "tile_surface",
 ]

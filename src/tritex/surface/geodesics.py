@@ -1,0 +1,257 @@
+"""Geodesic edges: each texture edge as a polyline on the input surface (paper section 3.1,
+step 2; shared/DESIGN.md section 1, step 3).
+
+Interior texture edges are potpourri3d edge-flip geodesics on the input refined by
+:func:`~tritex.surface.insert_points.insert_points`. Their points come back as positions only;
+each is matched to the refined vertex or edge it lies on by walking along the path, then
+expressed on the *input* mesh: an input vertex, a texture vertex, or a point on an input edge.
+Points on the refined edges inside an input face are dropped (the path is straight across a
+flat face). Texture edges on the boundary of the texture mesh follow the input's boundary
+loop instead, so no sliver of surface is left outside every patch.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .. import tolerances as tol
+from ..errors import ParameterError
+from ..mesh import Mesh
+from ..mesh.topology import boundary_loops
+from .face_triangulation import EDGE, ExtraNodes
+from .insert_points import Insertion
+
+
+@dataclass(frozen=True, eq=False)
+class GeodesicPaths:
+    """Every texture edge as a path of nodes on the input mesh.
+
+    Node ``i < n`` is input vertex ``i``; node ``n + j`` is ``nodes[j]``: the texture vertices'
+    extra nodes first (as in :class:`Insertion`), then the points where paths cross input edges.
+
+    Attributes
+    ----------
+    ptr : (e+1,) int64
+        Path of texture edge ``i`` is ``node[ptr[i]:ptr[i+1]]``, from ``edges[i, 0]`` to
+        ``edges[i, 1]`` (``TextureMesh.edges``).
+    node : (p,) int64
+        Node of each path point.
+    nodes : ExtraNodes
+        The extra nodes (texture vertices off the input vertices, then crossing points).
+    length : (e,) float64
+        Length of each path on the surface.
+    on_boundary : (e,) bool
+        Texture edges that follow the input's boundary rather than a geodesic.
+    """
+
+    ptr: np.ndarray
+    node: np.ndarray
+    nodes: ExtraNodes
+    length: np.ndarray
+    on_boundary: np.ndarray
+
+    def path(self, i: int) -> np.ndarray:
+        """(q,) int64 nodes of texture edge ``i``'s path, from its first end to its second."""
+        return self.node[self.ptr[i]:self.ptr[i + 1]]
+
+
+def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
+                   boundary_edges: np.ndarray, left_of_edge: np.ndarray) -> GeodesicPaths:
+    """Trace every texture edge on the input.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The input.
+    insertion : Insertion
+        The input refined with the texture vertices.
+    texture_edges : (e, 2) int64
+        Texture edges as texture vertex pairs (``TextureMesh.edges``).
+    boundary_edges : (e,) bool
+        Texture edges on the boundary of the texture mesh (one triangle).
+    left_of_edge : (e,) bool
+        For boundary edges: whether their triangle lies on the left of ``edges[i, 0] -> [i, 1]``.
+
+    Returns
+    -------
+    GeodesicPaths
+    """
+    import potpourri3d as pp3d
+
+    refined = Mesh(insertion.vertices, insertion.faces)
+    ends = insertion.vertex_of_texture[texture_edges]
+    solver = pp3d.EdgeFlipGeodesicSolver(insertion.vertices, insertion.faces)
+    interior = np.flatnonzero(~boundary_edges)
+    traced = [solver.find_geodesic_path(int(a), int(b)) for a, b in ends[interior]]
+    counts = np.zeros(len(texture_edges), np.int64)
+    counts[interior] = [len(p) for p in traced]
+    points = np.concatenate(traced) if traced else np.zeros((0, 3))
+    ptr = np.r_[0, np.cumsum(counts)]
+    kind, elem, s, err = _recover(refined, points, ptr, ends[:, 0], interior)
+    worst = float(err.max()) if len(err) else 0.0
+    if worst > tol.PATH_POINT_REL * mesh.diagonal:
+        raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
+    node_ptr, node, crossings = _to_input_nodes(mesh, insertion, refined, ptr, kind, elem, s)
+    node_ptr, node = _splice_boundary_paths(
+        refined, insertion, node_ptr, node, ends, np.flatnonzero(boundary_edges), left_of_edge
+    )
+    all_nodes = _concat_nodes(insertion.nodes, crossings)
+    pos = np.concatenate([mesh.vertices, all_nodes.positions(mesh)])
+    seg = np.linalg.norm(pos[node[1:]] - pos[node[:-1]], axis=1)
+    cum = np.r_[0.0, np.cumsum(seg)]
+    length = cum[node_ptr[1:] - 1] - cum[node_ptr[:-1]]
+    if not (np.array_equal(node[node_ptr[:-1]], ends[:, 0])
+            and np.array_equal(node[node_ptr[1:] - 1], ends[:, 1])):
+        raise RuntimeError("a geodesic path does not join the two ends of its texture edge")
+    return GeodesicPaths(
+        ptr=node_ptr, node=node, nodes=all_nodes, length=length,
+        on_boundary=boundary_edges.copy(),
+    )
+
+
+def _concat_nodes(a: ExtraNodes, b: ExtraNodes) -> ExtraNodes:
+    return ExtraNodes(
+        kind=np.r_[a.kind, b.kind], element=np.r_[a.element, b.element],
+        t=np.r_[a.t, b.t], bary=np.concatenate([a.bary, b.bary]),
+    )
+
+
+def _recover(refined: Mesh, points, ptr, starts, interior):
+    """Match each path point to a refined vertex (kind 0) or edge (kind 1, parameter s)."""
+    faces = refined.faces
+    order = np.argsort(faces.ravel(), kind="stable")
+    vf_ptr = np.r_[0, np.cumsum(np.bincount(faces.ravel(), minlength=len(refined.vertices)))]
+    vf_face = order // 3
+    edge_faces = np.full((len(refined.edges), 2), -1, np.int64)
+    fe = refined.face_edges.ravel()
+    o = np.argsort(fe, kind="stable")
+    first = np.r_[True, fe[o][1:] != fe[o][:-1]]
+    edge_faces[fe[o][first], 0] = o[first] // 3
+    edge_faces[fe[o][~first], 1] = o[~first] // 3
+    return _recover_kernel(
+        refined.vertices, faces, refined.face_edges, refined.edges, edge_faces, vf_ptr, vf_face,
+        points, ptr, starts, interior, tol.PATH_POINT_REL * refined.diagonal,
+    )
+
+
+@njit(cache=True)
+def _recover_kernel(V, F, FE, E, EF, vf_ptr, vf_face, P, ptr, starts, paths, vtol):
+    n = len(P)
+    kind = np.full(n, -1, np.int64)  # -1: a repeated point, dropped
+    elem = np.zeros(n, np.int64)
+    s = np.zeros(n)
+    err = np.zeros(n)
+    for p in paths:
+        i0, i1 = ptr[p], ptr[p + 1]
+        ck, cid = 0, starts[p]
+        kind[i0], elem[i0] = 0, cid
+        for i in range(i0 + 1, i1):
+            x = P[i]
+            best_vd, best_v = np.inf, -1
+            best_ed, best_e, best_t = np.inf, -1, 0.0
+            nf = vf_ptr[cid + 1] - vf_ptr[cid] if ck == 0 else 2
+            for r in range(nf):
+                f = vf_face[vf_ptr[cid] + r] if ck == 0 else EF[cid, r]
+                if f < 0:
+                    continue
+                for j in range(3):
+                    v = F[f, j]
+                    d = np.sqrt(((x - V[v]) ** 2).sum())
+                    if d < best_vd:
+                        best_vd, best_v = d, v
+                    e = FE[f, j]
+                    if ck == 1 and e == cid:
+                        continue
+                    a, b = V[E[e, 0]], V[E[e, 1]]
+                    ab = b - a
+                    t = min(1.0, max(0.0, ((x - a) * ab).sum() / (ab * ab).sum()))
+                    d = np.sqrt(((x - a - t * ab) ** 2).sum())
+                    if d < best_ed:
+                        best_ed, best_e, best_t = d, e, t
+            if best_vd <= vtol:
+                if ck == 0 and best_v == cid:
+                    continue
+                ck, cid = 0, best_v
+                kind[i], elem[i], err[i] = 0, best_v, best_vd
+            else:
+                ck, cid = 1, best_e
+                kind[i], elem[i], s[i], err[i] = 1, best_e, best_t, best_ed
+    return kind, elem, s, err
+
+
+def _to_input_nodes(mesh: Mesh, insertion: Insertion, refined: Mesh, ptr, kind, elem, s):
+    """Express recovered points as input nodes; new crossing points become EDGE nodes."""
+    n = len(mesh.vertices)
+    n_old = n + len(insertion.nodes.kind)
+    split = insertion.split
+    # Input edge under each refined edge (-1 inside an input face) and its ends' parameters.
+    under = np.full(len(refined.edges), -1, np.int64)
+    on = split.face_side >= 0
+    fi, j = np.nonzero(on)
+    input_edge = mesh.face_edges[split.face_source[fi], split.face_side[fi, j]]
+    under[refined.face_edges[fi, j]] = input_edge
+    keep = (kind == 0) | ((kind == 1) & (under[np.maximum(elem, 0)] >= 0))
+    keep &= kind >= 0
+    is_edge = keep & (kind == 1)
+    e_ref = elem[is_edge]
+    e_in = under[e_ref]
+    ta = _param_on_edge(mesh, insertion, refined.edges[e_ref, 0], e_in)
+    tb = _param_on_edge(mesh, insertion, refined.edges[e_ref, 1], e_in)
+    t = ta + s[is_edge] * (tb - ta)
+    key = np.c_[e_in.astype(np.float64), t]
+    uniq, inverse = np.unique(key, axis=0, return_inverse=True)
+    node = elem.copy()
+    node[is_edge] = n_old + inverse.ravel()
+    path_id = np.repeat(np.arange(len(ptr) - 1), np.diff(ptr))
+    node, path_id = node[keep], path_id[keep]
+    node_ptr = np.r_[0, np.cumsum(np.bincount(path_id, minlength=len(ptr) - 1))]
+    crossings = ExtraNodes(
+        kind=np.full(len(uniq), EDGE, np.int8), element=uniq[:, 0].astype(np.int64),
+        t=uniq[:, 1].copy(), bary=np.zeros((len(uniq), 3)),
+    )
+    return node_ptr, node, crossings
+
+
+def _param_on_edge(mesh: Mesh, insertion: Insertion, vertex, edge):
+    """(k,) parameter along input ``edge`` of refined ``vertex`` lying on it."""
+    n = len(mesh.vertices)
+    extra = vertex >= n
+    t = np.where(vertex == mesh.edges[edge, 0], 0.0, 1.0)
+    t[extra] = insertion.nodes.t[vertex[extra] - n]
+    return t
+
+
+def _splice_boundary_paths(refined, insertion, ptr, node, ends, boundary, left_of_edge):
+    """Insert the boundary-following paths of the boundary texture edges."""
+    if len(boundary) == 0:
+        return ptr, node
+    loops = boundary_loops(refined.faces)
+    where = {}
+    for li, loop in enumerate(loops):
+        for k, v in enumerate(loop.tolist()):
+            where[v] = (li, k)
+    pieces = []
+    for e in boundary.tolist():
+        a, b = int(ends[e, 0]), int(ends[e, 1])
+        if not left_of_edge[e]:
+            a, b = b, a
+        if a not in where or b not in where or where[a][0] != where[b][0]:
+            raise ParameterError(
+                f"parameter 'texture_mesh' - boundary texture edge {e} joins texture vertices "
+                "that are not on one boundary loop of the input; the texture mesh must conform "
+                "to the input's boundary"
+            )
+        loop = loops[where[a][0]]
+        ka, kb = where[a][1], where[b][1]
+        run = np.r_[loop[ka:], loop[:ka]][: (kb - ka) % len(loop) + 1]
+        pieces.append((e, run if left_of_edge[e] else run[::-1]))
+    counts = np.diff(ptr)
+    for e, run in pieces:
+        counts[e] = len(run)
+    chunks = [node[ptr[i]:ptr[i + 1]] for i in range(len(ptr) - 1)]
+    for e, run in pieces:
+        chunks[e] = run
+    return np.r_[0, np.cumsum(counts)], np.concatenate(chunks)

@@ -1,0 +1,174 @@
+"""Local repair of a texture mesh whose geodesic edges do not tile the surface (issue 3).
+
+Two moves, applied to the defective texture edges only:
+
+- an edge whose geodesic runs through the opposite corner of one of its two triangles (that
+  triangle is flat on the surface) is flipped to the other diagonal of its quad;
+- every other defective edge (crossing or touching another geodesic, bounding a patch that is
+  not a disk) is bisected at the midpoint of its geodesic, with the triangles around it split
+  red-green style: shorter edges follow the surface more closely, so crossings go away.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .geodesics import GeodesicPaths
+from .overlay import Overlay
+from .patches import left_triangles
+from .texture_mesh import TextureMesh
+
+
+def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, overlay: Overlay,
+                        bad_edges: np.ndarray) -> TextureMesh:
+    """A texture mesh with the defective edges flipped or bisected.
+
+    Parameters
+    ----------
+    tm : TextureMesh
+    paths : GeodesicPaths
+        Its geodesic edges.
+    overlay : Overlay
+        The cut, with the defects it found.
+    bad_edges : (b,) int64
+        Texture edges to repair.
+
+    Returns
+    -------
+    TextureMesh
+        Same vertices first (new ones appended), new triangles.
+    """
+    triangles, flipped = _flip_through_edges(tm, paths, overlay)
+    rest = np.setdiff1d(bad_edges, flipped)
+    if len(rest) == 0:
+        return _with(tm, tm.faces, tm.bary, triangles, tm.on_boundary)
+    return _bisect(tm, paths, triangles, rest)
+
+
+def _with(tm, faces, bary, triangles, on_boundary):
+    return TextureMesh(
+        mesh=tm.mesh, faces=faces, bary=bary, triangles=triangles,
+        edge_length=tm.edge_length, on_boundary=on_boundary,
+    )
+
+
+def _flip_through_edges(tm: TextureMesh, paths: GeodesicPaths, overlay: Overlay):
+    """Flip each edge whose geodesic passes through an opposite corner; (triangles, flipped)."""
+    triangles = tm.triangles.copy()
+    left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
+    node_texture = {int(v): i for i, v in enumerate(_texture_nodes(tm, paths))}
+    touched = np.zeros(len(triangles), bool)
+    flipped = []
+    for e in overlay.through_vertex_edges.tolist():
+        ta, tb = left[e]
+        if ta < 0 or tb < 0 or touched[ta] or touched[tb]:
+            continue
+        u, w = tm.edges[e]
+        x = _opposite(triangles[ta], u, w)
+        y = _opposite(triangles[tb], u, w)
+        inner = {node_texture.get(int(v), -1) for v in paths.path(e)[1:-1]}
+        if (x not in inner and y not in inner) or x == y:
+            continue
+        # ta = (u, w, x) counter-clockwise, tb = (w, u, y): the quad is u, y, w, x.
+        triangles[ta] = (u, y, x)
+        triangles[tb] = (y, w, x)
+        touched[[ta, tb]] = True
+        flipped.append(e)
+    return triangles, np.asarray(flipped, np.int64)
+
+
+def _texture_nodes(tm, paths):
+    """(k,) node of each texture vertex: the first node of a path that starts there."""
+    nodes = np.full(len(tm.faces), -1, np.int64)
+    nodes[tm.edges[:, 0]] = paths.node[paths.ptr[:-1]]
+    nodes[tm.edges[:, 1]] = paths.node[paths.ptr[1:] - 1]
+    return nodes
+
+
+def _opposite(tri, u, w):
+    return int(next(v for v in tri.tolist() if v != u and v != w))
+
+
+def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split):
+    """Split the given edges at their geodesic midpoints, closing red-green style."""
+    import igl
+
+    # Edges of the (possibly flipped) triangles, and the closure of the marked set.
+    directed = triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
+    tri_edges = inverse.reshape(-1, 3)
+    old_index = _match_rows(edges, tm.edges)
+    marked = np.zeros(len(edges), bool)
+    marked[np.isin(old_index, edges_to_split)] = True
+    while True:
+        count = marked[tri_edges].sum(axis=1)
+        two = count == 2
+        if not two.any():
+            break
+        marked[tri_edges[two]] = True
+    split = np.flatnonzero(marked)
+    # Midpoints: halfway along the old edge's geodesic (new edges from flips: the chord).
+    mesh = tm.mesh
+    positions = tm.positions
+    mid = 0.5 * (positions[edges[split, 0]] + positions[edges[split, 1]])
+    has_path = old_index[split] >= 0
+    pos = _node_positions(mesh, paths)
+    mid[has_path] = [_path_midpoint(pos, paths.path(e)) for e in old_index[split][has_path]]
+    _, face, closest = igl.point_mesh_squared_distance(mid, mesh.vertices, mesh.faces)
+    c = mesh.vertices[mesh.faces[face]]
+    bary = np.asarray(igl.barycentric_coordinates(closest, c[:, 0], c[:, 1], c[:, 2]))
+    bary = np.clip(bary, 0.0, None)
+    bary /= bary.sum(axis=1, keepdims=True)
+    k = len(tm.faces)
+    mid_vertex = np.full(len(edges), -1, np.int64)
+    mid_vertex[split] = k + np.arange(len(split))
+    boundary_edge = np.bincount(tri_edges.ravel(), minlength=len(edges)) == 1
+    new_triangles = _split_triangles(triangles, tri_edges, mid_vertex)
+    return _with(
+        tm, np.r_[tm.faces, face.astype(np.int64)], np.concatenate([tm.bary, bary]),
+        new_triangles, np.r_[tm.on_boundary, boundary_edge[split]],
+    )
+
+
+def _match_rows(a, b):
+    """(len(a),) index of each sorted row of ``a`` in sorted-row array ``b``, or -1."""
+    n = int(max(a.max(initial=0), b.max(initial=0))) + 1
+    ka, kb = a[:, 0] * n + a[:, 1], b[:, 0] * n + b[:, 1]
+    order = np.argsort(kb)
+    pos = np.minimum(np.searchsorted(kb[order], ka), len(kb) - 1)
+    hit = kb[order][pos] == ka
+    return np.where(hit, order[pos], -1)
+
+
+def _node_positions(mesh, paths: GeodesicPaths):
+    return np.concatenate([mesh.vertices, paths.nodes.positions(mesh)])
+
+
+def _path_midpoint(pos, path):
+    p = pos[path]
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    cum = np.r_[0.0, np.cumsum(seg)]
+    half = cum[-1] / 2
+    i = min(int(np.searchsorted(cum, half)) - 1, len(seg) - 1)
+    i = max(i, 0)
+    a = (half - cum[i]) / seg[i] if seg[i] > 0 else 0.0
+    return p[i] + a * (p[i + 1] - p[i])
+
+
+def _split_triangles(triangles, tri_edges, mid_vertex):
+    """Split each triangle by the midpoints of its marked sides (none, one, or all three)."""
+    out = []
+    for tri, te in zip(triangles, tri_edges, strict=True):
+        m = mid_vertex[te]
+        marked = np.flatnonzero(m >= 0)
+        if len(marked) == 0:
+            out.append(tri)
+        elif len(marked) == 1:
+            j = int(marked[0])
+            a, b, c = tri[j], tri[(j + 1) % 3], tri[(j + 2) % 3]
+            out += [(a, m[j], c), (m[j], b, c)]
+        else:
+            a, b, c = tri
+            mab, mbc, mca = m
+            out += [(a, mab, mca), (mab, b, mbc), (mca, mbc, c), (mab, mbc, mca)]
+    return np.asarray(out, np.int64)

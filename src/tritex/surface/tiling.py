@@ -1,0 +1,221 @@
+"""Tile a surface with the patches of its texture mesh: geodesic edges, the cut, patch labels
+and per-patch UV (paper section 3; shared/DESIGN.md section 1, steps 3-5).
+
+The stages live in their own modules (``insert_points``, ``geodesics``, ``overlay``,
+``patches``, ``uv_boundary``, ``uv_harmonic``, ``uv_geodesic``); this one runs them, repairs the
+texture mesh where its geodesic edges cannot tile the surface (``repair``), and returns the
+result the assignment stage reads.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import tolerances as tol
+from ..errors import ParameterError, TritexError
+from .texture_mesh import TextureMesh
+
+UV_METHODS = ("harmonic", "geodesic")
+
+
+@dataclass(frozen=True)
+class TilingFigures:
+    """What tiling measured (the report's ``output``, ``coverage`` and ``distortion`` blocks).
+
+    Attributes
+    ----------
+    face_ratio : float
+        Output faces / input faces.
+    crossing_chords_found : int
+        Pairs of geodesic edges found crossing inside a face, over all repair rounds.
+    crossing_chords : int
+        Crossing pairs left (0: every shared mesh measured here; otherwise tiling fails).
+    defective_edges_found : int
+        Texture edges found in any defect (crossing, shared points, through a texture vertex,
+        a patch that is not a disk bounded by its three sides), over all rounds.
+    repair_rounds : int
+        Rounds of texture-mesh repair needed (0: the texture mesh tiled as given).
+    uv_method : str
+        ``"harmonic"`` or ``"geodesic"``.
+    distortion : dict
+        The report's ``distortion`` block (shared/DESIGN.md sections 4, 5).
+    timings_s : dict
+        Seconds per stage: ``geodesics`` (insertion + paths), ``cut`` (overlay + labels),
+        ``parameterize``, ``repair``.
+    """
+
+    face_ratio: float
+    crossing_chords_found: int
+    crossing_chords: int
+    defective_edges_found: int
+    repair_rounds: int
+    uv_method: str
+    distortion: dict = field(default_factory=dict)
+    timings_s: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True, eq=False)
+class Tiling:
+    """The input cut into one patch per texture triangle, each mapped into tile space.
+
+    Attributes
+    ----------
+    vertices : (n, 3) float64
+        Output vertices, all on the input surface (input vertices first, unchanged).
+    faces : (f, 3) int64
+        Output faces, counter-clockwise like the input.
+    face_patch : (f,) int64
+        Patch of each face: the index of its texture triangle in :attr:`texture_mesh`.
+    uv : (f, 3, 2) float64
+        Per-corner tile-space UV (shared/DESIGN.md section 2): patch corner ``j`` (texture
+        triangle corner ``j``) at tile corner ``j``; the assignment applies rotations later.
+    face_source : (f,) int64
+        Input face each output face lies in.
+    texture_mesh : TextureMesh
+        The texture mesh the patches follow: the one given, or its repair.
+    corner_vertex : (k,) int64
+        Output vertex of each texture vertex (the patch corners).
+    sides : SideParameters
+        Each texture edge's path (output vertices, from ``edges[i, 0]`` to ``edges[i, 1]``) with
+        its normalised arc length ``s``, computed once: the patch that runs side ``i`` forwards
+        puts a path vertex at tile-edge parameter ``s`` and the other at ``1 - s``.
+    figures : TilingFigures
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    face_patch: np.ndarray
+    uv: np.ndarray
+    face_source: np.ndarray
+    texture_mesh: TextureMesh
+    corner_vertex: np.ndarray
+    sides: object
+    figures: TilingFigures
+
+
+def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic") -> Tiling:
+    """Cut ``mesh`` along the geodesic edges of ``texture_mesh`` and map each patch to the tile.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The input (the mesh ``texture_mesh`` lies on).
+    texture_mesh : TextureMesh
+        From :func:`tritex.texture_mesh`.
+    uv_method : {"harmonic", "geodesic"}
+        Interior of each patch: a mean-value map with the arc-length boundary fixed, or the
+        paper's geodesic distances to the three sides as barycentric coordinates.
+
+    Returns
+    -------
+    Tiling
+
+    Raises
+    ------
+    ParameterError
+        A bad ``uv_method``, or a texture mesh that does not lie on ``mesh``.
+    TritexError
+        Geodesic edges still invalid after repair (the message gives a finer scale to use).
+    """
+    if uv_method not in UV_METHODS:
+        raise ParameterError(
+            f"parameter 'uv_method' - value '{uv_method}' is not one of {', '.join(UV_METHODS)}"
+        )
+    if texture_mesh.mesh is not mesh:
+        raise ParameterError(
+            "parameter 'texture_mesh' - it lies on another mesh; build it from this one with "
+            "tritex.texture_mesh(mesh, ...)"
+        )
+    from .repair import repair_texture_mesh
+
+    timings = {"geodesics": 0.0, "cut": 0.0, "repair": 0.0}
+    tm = texture_mesh
+    found_cross, found_edges, rounds = 0, 0, 0
+    while True:
+        cut = _cut(mesh, tm, timings)
+        bad_edges = cut.bad_edges
+        found_cross += len(cut.overlay.crossing_pairs)
+        found_edges += len(bad_edges)
+        if len(bad_edges) == 0:
+            break
+        if rounds == tol.REPAIR_MAX_ROUNDS:
+            raise TritexError(
+                f"{mesh.name}: {len(bad_edges)} geodesic texture edges still cross or touch "
+                f"after {rounds} repair rounds; use a finer texture scale (edge length below "
+                f"{0.7 * texture_mesh.edge_length:.4g})"
+            )
+        t0 = time.perf_counter()
+        tm = repair_texture_mesh(tm, cut.paths, cut.overlay, bad_edges)
+        timings["repair"] += time.perf_counter() - t0
+        rounds += 1
+    return _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds)
+
+
+@dataclass(frozen=True, eq=False)
+class _Cut:
+    insertion: object
+    paths: object
+    overlay: object
+    patches: object
+    bad_edges: np.ndarray
+
+
+def _cut(mesh, tm: TextureMesh, timings) -> _Cut:
+    from .geodesics import geodesic_paths
+    from .insert_points import insert_points
+    from .overlay import cut_along_paths
+    from .patches import label_patches, left_triangles
+
+    t0 = time.perf_counter()
+    insertion = insert_points(mesh, tm.faces, tm.bary)
+    left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
+    boundary = (left < 0).any(axis=1)
+    paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0)
+    t1 = time.perf_counter()
+    overlay = cut_along_paths(mesh, paths, insertion.vertex_of_texture)
+    patches = label_patches(overlay, tm.triangles, tm.triangle_edges, tm.edges)
+    timings["geodesics"] += t1 - t0
+    timings["cut"] += time.perf_counter() - t1
+    bad = np.union1d(overlay.bad_edges, tm.triangle_edges[patches.bad_triangles].ravel())
+    return _Cut(insertion, paths, overlay, patches, bad)
+
+
+def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds):
+    from ..metrics.distortion import distortion_summary, face_distortion
+    from .uv_boundary import boundary_uv, side_parameters
+    from .uv_harmonic import harmonic_uv
+
+    t0 = time.perf_counter()
+    ov = cut.overlay
+    sides = side_parameters(ov.vertices, cut.paths.ptr, cut.paths.node)
+    nv = len(ov.vertices)
+    bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+    is_boundary = np.zeros(nv, bool)
+    is_boundary[sides.node] = True
+    face_patch = cut.patches.face_patch
+    if uv_method == "harmonic":
+        uv = harmonic_uv(ov.vertices, ov.faces, face_patch, is_boundary, bkey, buv)
+    else:
+        from .uv_geodesic import geodesic_uv
+
+        uv = geodesic_uv(ov.vertices, ov.faces, face_patch, is_boundary, bkey, buv, sides, tm)
+    timings["parameterize"] = time.perf_counter() - t0
+    dist = face_distortion(ov.vertices, ov.faces, uv, tm.edge_length)
+    figures = TilingFigures(
+        face_ratio=len(ov.faces) / len(mesh.faces),
+        crossing_chords_found=found_cross,
+        crossing_chords=len(ov.crossing_pairs),
+        defective_edges_found=found_edges,
+        repair_rounds=rounds,
+        uv_method=uv_method,
+        distortion=distortion_summary(dist),
+        timings_s={k: round(v, 4) for k, v in timings.items()},
+    )
+    return Tiling(
+        vertices=ov.vertices, faces=ov.faces, face_patch=face_patch, uv=uv,
+        face_source=ov.face_source, texture_mesh=tm,
+        corner_vertex=cut.insertion.vertex_of_texture, sides=sides, figures=figures,
+    )

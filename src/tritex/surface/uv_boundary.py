@@ -1,0 +1,105 @@
+"""Patch boundaries in tile space: each side mapped onto its tile edge by normalised arc length
+(shared/DESIGN.md section 1, step 5, and section 2 "Tile space").
+
+Each texture edge's arc-length parameterisation is computed once; the patch on one side reads
+it as ``s`` and the patch on the other as ``1 - s``, so the two agree bit for bit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: (3, 2) float64 tile corners c0, c1, c2 (shared/DESIGN.md section 2).
+TILE_CORNERS = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(3.0) / 2.0]])
+
+
+@dataclass(frozen=True, eq=False)
+class SideParameters:
+    """Arc-length parameter of every path node along its texture edge.
+
+    Attributes
+    ----------
+    ptr : (e+1,) int64
+        Side ``i`` is ``node[ptr[i]:ptr[i+1]]``.
+    node : (p,) int64
+        Output vertex of each point, from ``edges[i, 0]`` to ``edges[i, 1]``.
+    s : (p,) float64
+        Normalised arc length from the side's first end: exactly 0 and 1 at its ends.
+    """
+
+    ptr: np.ndarray
+    node: np.ndarray
+    s: np.ndarray
+
+
+def side_parameters(vertices: np.ndarray, ptr: np.ndarray, node: np.ndarray) -> SideParameters:
+    """Normalised arc length of each path.
+
+    Parameters
+    ----------
+    vertices : (v, 3) float64
+        Output vertices.
+    ptr : (e+1,) int64
+        Path offsets.
+    node : (p,) int64
+        Path nodes.
+    """
+    seg = np.linalg.norm(vertices[node[1:]] - vertices[node[:-1]], axis=1)
+    cum = np.r_[0.0, np.cumsum(seg)]
+    path = np.repeat(np.arange(len(ptr) - 1), np.diff(ptr))
+    from_start = cum - cum[ptr[:-1]][path]
+    total = (cum[ptr[1:] - 1] - cum[ptr[:-1]])[path]
+    s = from_start / total
+    s[ptr[:-1]] = 0.0
+    s[ptr[1:] - 1] = 1.0
+    return SideParameters(ptr=ptr, node=node, s=s)
+
+
+def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_vertices: int):
+    """Tile-space position of every boundary vertex of every patch.
+
+    Parameters
+    ----------
+    sides : SideParameters
+    triangles : (t, 3) int64
+        Texture triangles (patch ``p`` is triangle ``p``).
+    triangle_edges : (t, 3) int64
+        Texture edge of each side.
+    edges : (e, 2) int64
+        Texture edges.
+    n_vertices : int
+        Number of output vertices.
+
+    Returns
+    -------
+    key : (b,) int64
+        Sorted ``patch * n_vertices + vertex`` of each patch boundary vertex.
+    uv : (b, 2) float64
+        Its tile-space position.
+    """
+    e = triangle_edges.ravel()
+    forward = triangles.ravel() == edges[e, 0]
+    count = np.diff(sides.ptr)[e]
+    row = np.repeat(np.arange(len(e)), count)
+    start = np.r_[0, np.cumsum(count)][:-1]
+    idx = sides.ptr[e][row] + np.arange(len(row)) - start[row]
+    s = sides.s[idx]
+    p = np.where(forward[row], s, 1.0 - s)
+    j = row % 3
+    c0, c1 = TILE_CORNERS[j], TILE_CORNERS[(j + 1) % 3]
+    uv = c0 + p[:, None] * (c1 - c0)
+    # The corners exactly (the ends of every side).
+    uv[p == 0.0] = c0[p == 0.0]
+    uv[p == 1.0] = c1[p == 1.0]
+    key = (row // 3) * n_vertices + sides.node[idx]
+    key, first = np.unique(key, return_index=True)
+    return key, uv[first]
+
+
+def side_tile_parameter(sides: SideParameters, forward: bool, i: int) -> np.ndarray:
+    """(q,) float64 tile-edge parameters along side ``i`` as seen by the patch that runs it
+    ``forward`` (``s``) or backward (``1 - s``)."""
+    s = sides.s[sides.ptr[i]:sides.ptr[i + 1]]
+    return s if forward else 1.0 - s
