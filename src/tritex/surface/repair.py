@@ -1,12 +1,14 @@
 """Local repair of a texture mesh whose geodesic edges do not tile the surface (issue 3).
 
-Two moves, applied to the defective texture edges only:
+Two moves, applied to the defective texture edges only (those crossing or touching another
+geodesic, running through a texture vertex, or bounding a patch that is not a disk):
 
-- an edge whose geodesic runs through the opposite corner of one of its two triangles (that
-  triangle is flat on the surface) is flipped to the other diagonal of its quad;
-- every other defective edge (crossing or touching another geodesic, bounding a patch that is
-  not a disk) is bisected at the midpoint of its geodesic, with the triangles around it split
-  red-green style: shorter edges follow the surface more closely, so crossings go away.
+- a defective edge that is not intrinsically Delaunay (its two opposite angles, from the
+  geodesic side lengths, sum past 180 degrees; an edge whose geodesic runs through the
+  opposite corner has an angle of 180 there) is flipped to the other diagonal of its quad;
+- when no such flip is left, the defective edges are bisected at their geodesic midpoints,
+  with the triangles around them split red-green style: shorter edges follow the surface more
+  closely.
 """
 
 from __future__ import annotations
@@ -14,12 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 from .geodesics import GeodesicPaths
-from .overlay import Overlay
 from .patches import left_triangles
 from .texture_mesh import TextureMesh
 
 
-def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, overlay: Overlay,
+def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
                         bad_edges: np.ndarray) -> TextureMesh:
     """A texture mesh with the defective edges flipped or bisected.
 
@@ -27,22 +28,19 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, overlay: Overlay,
     ----------
     tm : TextureMesh
     paths : GeodesicPaths
-        Its geodesic edges.
-    overlay : Overlay
-        The cut, with the defects it found.
+        Its geodesic edges (their lengths give the triangles' intrinsic angles).
     bad_edges : (b,) int64
-        Texture edges to repair.
+        Texture edges to repair (the defects the cut and the patch checks found).
 
     Returns
     -------
     TextureMesh
         Same vertices first (new ones appended), new triangles.
     """
-    triangles, flipped = _flip_through_edges(tm, paths, overlay)
-    rest = np.setdiff1d(bad_edges, flipped)
-    if len(rest) == 0:
+    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges)
+    if len(flipped):
         return _with(tm, tm.faces, tm.bary, triangles, tm.on_boundary)
-    return _bisect(tm, paths, triangles, rest)
+    return _bisect(tm, paths, triangles, bad_edges)
 
 
 def _with(tm, faces, bary, triangles, on_boundary):
@@ -52,41 +50,54 @@ def _with(tm, faces, bary, triangles, on_boundary):
     )
 
 
-def _flip_through_edges(tm: TextureMesh, paths: GeodesicPaths, overlay: Overlay):
-    """Flip each edge whose geodesic passes through an opposite corner; (triangles, flipped)."""
+def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray):
+    """Flip candidate edges whose opposite intrinsic angles sum past 180 degrees.
+
+    Angles come from the geodesic lengths of the triangles' sides (law of cosines), so an edge
+    whose geodesic runs through the opposite corner (angle 180) is always flipped. Worst
+    first; a triangle takes part in one flip per round; a flip that would duplicate an edge
+    is skipped. Returns ``(triangles, flipped edges)``.
+    """
     triangles = tm.triangles.copy()
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
-    node_texture = {int(v): i for i, v in enumerate(_texture_nodes(tm, paths))}
+    angle = _corner_angles(length[tm.triangle_edges])  # (t, 3): angle at corner j
+    inner = candidates[(left[candidates] >= 0).all(axis=1)]
+    ta, tb = left[inner, 0], left[inner, 1]
+    # Corner opposite side j is corner j + 2.
+    ja = np.argmax(tm.triangle_edges[ta] == inner[:, None], axis=1)
+    jb = np.argmax(tm.triangle_edges[tb] == inner[:, None], axis=1)
+    opposite = angle[ta, (ja + 2) % 3] + angle[tb, (jb + 2) % 3]
+    order = np.argsort(-opposite, kind="stable")
+    existing = {tuple(e) for e in tm.edges.tolist()}
     touched = np.zeros(len(triangles), bool)
     flipped = []
-    for e in overlay.through_vertex_edges.tolist():
-        ta, tb = left[e]
-        if ta < 0 or tb < 0 or touched[ta] or touched[tb]:
+    for i in order.tolist():
+        if opposite[i] <= np.pi or touched[ta[i]] or touched[tb[i]]:
             continue
-        u, w = tm.edges[e]
-        x = _opposite(triangles[ta], u, w)
-        y = _opposite(triangles[tb], u, w)
-        inner = {node_texture.get(int(v), -1) for v in paths.path(e)[1:-1]}
-        if (x not in inner and y not in inner) or x == y:
+        u, w = tm.edges[inner[i]]
+        x = int(tm.triangles[ta[i], (ja[i] + 2) % 3])
+        y = int(tm.triangles[tb[i], (jb[i] + 2) % 3])
+        if x == y or (min(x, y), max(x, y)) in existing:
             continue
         # ta = (u, w, x) counter-clockwise, tb = (w, u, y): the quad is u, y, w, x.
-        triangles[ta] = (u, y, x)
-        triangles[tb] = (y, w, x)
-        touched[[ta, tb]] = True
-        flipped.append(e)
+        triangles[ta[i]] = (u, y, x)
+        triangles[tb[i]] = (y, w, x)
+        touched[[ta[i], tb[i]]] = True
+        existing.add((min(x, y), max(x, y)))
+        flipped.append(int(inner[i]))
     return triangles, np.asarray(flipped, np.int64)
 
 
-def _texture_nodes(tm, paths):
-    """(k,) node of each texture vertex: the first node of a path that starts there."""
-    nodes = np.full(len(tm.faces), -1, np.int64)
-    nodes[tm.edges[:, 0]] = paths.node[paths.ptr[:-1]]
-    nodes[tm.edges[:, 1]] = paths.node[paths.ptr[1:] - 1]
-    return nodes
-
-
-def _opposite(tri, u, w):
-    return int(next(v for v in tri.tolist() if v != u and v != w))
+def _corner_angles(sides: np.ndarray) -> np.ndarray:
+    """(t, 3) float64 angle at corner j of triangles with side lengths ``sides[:, j]``
+    (side j from corner j to j+1); the corner is between sides j and j-1."""
+    a = sides
+    out = np.zeros_like(a)
+    for j in range(3):
+        adj1, adj2, opp = a[:, j], a[:, (j + 2) % 3], a[:, (j + 1) % 3]
+        cos = (adj1**2 + adj2**2 - opp**2) / (2 * adj1 * adj2)
+        out[:, j] = np.arccos(np.clip(cos, -1.0, 1.0))
+    return out
 
 
 def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split):

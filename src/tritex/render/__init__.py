@@ -1,0 +1,1 @@
+"""Offscreen renders: the patch debugging picture (numpy + numba software rasteriser)."""
