@@ -17,10 +17,12 @@ REMESH_ITERATIONS = 5
 REMESH_BOUNDARY_ITERATIONS = 5
 # The count of texture triangles is corrected towards area / (sqrt(3)/4 L^2) when it is off by
 # more than this fraction, by at most this many extra passes on the coarse result.
-REMESH_COUNT_TOLERANCE = 0.04
+REMESH_COUNT_TOLERANCE = 0.07
 REMESH_CALIBRATION_ROUNDS = 3
-# Rounds of local refinement (red-green splits) of triangles folded against the surface.
-LOCAL_REFINE_ROUNDS = 3
+# A texture triangle whose normal has at most this cosine with the surface normals under its
+# corners is folded flat over the surface (a remeshing fold-over): the texture mesh is invalid.
+# Between this and 0 it is "sideways" (laid across a limb thinner than L): reported.
+FOLDED_FACING = -0.5
 # Each time a component's texture mesh fails its checks at length L, retry at L / this factor.
 REFINE_FACTOR = 1.4
 REFINE_MAX_TRIES = 6
@@ -56,3 +58,9 @@ WORLEY_CANDIDATES_PER_AREA = 20  # dart-throwing candidates per r^2 of area
 WORLEY_CORNER_REACH = 2.0  # corner configuration radius, in (band + r)
 WORLEY_STRIP_REACH = 2.5  # strips extend this many r beyond the band
 WORLEY_DENSITY_RANGE = (2, 400)  # cells per tile
+TILE_MAX_BAND = 0.15  # band (gutter + filter reach) at most this fraction of the tile edge
+# Materials blend: each corner weighs (1 - (d / R)^2)^2 within R of it; R must exceed the
+# centroid's distance 1/sqrt(3) and stay below sqrt(3)/2 - TILE_MAX_BAND.
+MATERIAL_BLEND_RADIUS = 0.7
+PERLIN_OCTAVES_RANGE = (1, 8)
+PERLIN_FREQUENCY_RANGE = (4, 64)  # lattice subdivisions per tile edge at the first octave

@@ -25,10 +25,8 @@ def closest_surface_points(mesh, points: np.ndarray):
     distance : (k,) float64
         Distance from each query point to the surface.
     """
-    import igl
-
-    pts = np.ascontiguousarray(points, dtype=np.float64)
-    sq, faces, closest = igl.point_mesh_squared_distance(pts, mesh.vertices, mesh.faces)
+    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
+    sq, faces, closest = mesh.aabb.squared_distance(mesh.vertices, mesh.faces, pts)
     faces = np.asarray(faces, np.int64).ravel()
     return faces, barycentric(mesh, faces, closest), np.sqrt(np.maximum(sq, 0.0))
 

@@ -60,6 +60,15 @@ class Mesh:
         return np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
 
     @cached_property
+    def aabb(self):
+        """libigl's AABB tree over the faces, built once, for exact closest points."""
+        import igl
+
+        tree = igl.AABB()
+        tree.init(self.vertices, self.faces)
+        return tree
+
+    @cached_property
     def edges(self) -> np.ndarray:
         """(e, 2) int64 unique undirected edges, each row sorted."""
         return self._edge_topology[0]

@@ -18,6 +18,28 @@ def triangle_angles_deg(x: np.ndarray) -> np.ndarray:
     return out
 
 
+def triangle_normals(x: np.ndarray) -> np.ndarray:
+    """(t, 3) float64 unit normals of triangles ``x`` (t, 3, 3) (zero for degenerate ones)."""
+    n = np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0])
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+
+
+def facing(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """(t,) float64 cosine between each triangle's normal and the sum of the surface normals
+    ``up`` (k, 3) at its vertices ``x`` (k, 3): negative for a triangle facing against the
+    surface under it, near -1 for one folded flat over it.
+
+    Parameters
+    ----------
+    x : (k, 3) float64
+    g : (t, 3) int64
+    up : (k, 3) float64
+    """
+    ref = up[g].sum(axis=1)
+    ref /= np.maximum(np.linalg.norm(ref, axis=1, keepdims=True), 1e-300)
+    return np.einsum("ij,ij->i", triangle_normals(x[g]), ref)
+
+
 def texture_mesh_quality(tm) -> dict:
     """Measure a :class:`~tritex.surface.TextureMesh` (shared/DESIGN.md, sections 4 and 5).
 
@@ -29,7 +51,8 @@ def texture_mesh_quality(tm) -> dict:
         under 30 degrees) and the extra fields ``min_angle_deg``, ``edge_mean_over_L``,
         ``count_ratio`` (triangles against ``area / (sqrt(3)/4 L^2)``),
         ``boundary_edge_min_over_L``, ``euler`` and ``boundary_loops`` (input and texture
-        mesh), ``refined_components``.
+        mesh), ``sideways_triangles`` (facing the surface under their corners at a right angle
+        or more: laid across a limb thinner than L), ``refined_components``.
     """
     x = tm.positions[tm.triangles]
     angles = triangle_angles_deg(x)
@@ -42,6 +65,7 @@ def texture_mesh_quality(tm) -> dict:
         np.linalg.norm(tm.positions[np.roll(lp, -1)] - tm.positions[lp], axis=1) for lp in loops
     ]
     L = tm.edge_length
+    up = tm.mesh.face_normals[tm.faces]
     target = tm.mesh.area / (np.sqrt(3) / 4 * L * L)
     return {
         "vertices": int(len(tm.faces)),
@@ -59,6 +83,7 @@ def texture_mesh_quality(tm) -> dict:
         "euler": {"input": int(tm.mesh.component_euler().sum()),
                   "texture_mesh": int(as_mesh.component_euler().sum())},
         "boundary_loops": {"input": len(tm.mesh.boundary_loops), "texture_mesh": len(loops)},
+        "sideways_triangles": int((facing(tm.positions, tm.triangles, up) <= 0).sum()),
         "refined_components": [
             {"component": r.component, "edge_length": r.edge_length, "reason": r.reason}
             for r in tm.refinements

@@ -7,7 +7,7 @@ import numpy as np
 
 from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
-from ..metrics.texture_mesh_quality import triangle_angles_deg
+from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 
 # A triangle is worth improving when an angle is below this or above 180 - 2x this.
 _POOR_ANGLE_DEG = 30.0
@@ -44,15 +44,6 @@ def improve_texture_mesh(part, faces, bary, g, on_b, rounds: int = 4):
             break
         faces, bary = _relax_around(part, faces, bary, g, on_b, poor)
     return faces, bary, g
-
-
-def facing(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
-    """(t,) float64 cosine between each triangle's normal and the sum of the surface normals
-    ``up`` (k, 3) at its vertices: negative for a triangle folded over against the surface."""
-    n = _normals(x[g])
-    ref = up[g].sum(axis=1)
-    ref /= np.maximum(np.linalg.norm(ref, axis=1, keepdims=True), 1e-300)
-    return np.einsum("ij,ij->i", n, ref)
 
 
 def poor_triangles(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
@@ -115,16 +106,12 @@ def flip_poor_edges(x: np.ndarray, g: np.ndarray, up: np.ndarray):
 
 
 def _flip_is_better(x, up, old, new) -> bool:
-    if (facing(x, new, up) <= 0).any():  # the flip would fold the quad over
+    f_old, f_new = facing(x, old, up).min(), facing(x, new, up).min()
+    if f_new <= 0 and f_new <= f_old:  # never turn the quad further against the surface
         return False
-    if (facing(x, old, up) <= 0).any():  # any fold-free flip of a folded triangle is better
-        return True
+    if f_old <= 0:  # turning a triangle back towards the surface comes before its angles
+        return f_new > f_old
     return triangle_angles_deg(x[new]).min() > triangle_angles_deg(x[old]).min() + 1e-9
-
-
-def _normals(tris):
-    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
 
 
 def _relax_around(part, faces, bary, g, on_b, poor):
@@ -153,12 +140,15 @@ def _relax_around(part, faces, bary, g, on_b, poor):
     new_faces[move], new_bary[move] = f2, b2
     # Keep a move only where none of the triangles around it gets worse: folded, or with a
     # smaller minimum angle (on a thin feature the closest point can jump to the far side).
-    worse = _worse_triangles(part, (faces, bary), (new_faces, new_bary), g)
-    undo = np.zeros(k, bool)
-    undo[g[worse].ravel()] = True
-    undo &= move
-    new_faces[undo], new_bary[undo] = faces[undo], bary[undo]
-    return new_faces, new_bary
+    # Undoing one vertex can make a triangle of a neighbour that moved worse: repeat.
+    while True:
+        worse = _worse_triangles(part, (faces, bary), (new_faces, new_bary), g)
+        undo = np.zeros(k, bool)
+        undo[g[worse].ravel()] = True
+        undo &= (new_faces != faces) | (new_bary != bary).any(axis=1)
+        if not undo.any():
+            return new_faces, new_bary
+        new_faces[undo], new_bary[undo] = faces[undo], bary[undo]
 
 
 def _worse_triangles(part, old, new, g) -> np.ndarray:

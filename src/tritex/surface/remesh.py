@@ -19,9 +19,14 @@ bunny in <= 2 s):
 - Every vertex is finally projected exactly onto the input (libigl closest points) and stored
   as a surface point; triangles facing against the surface under them are relaxed away.
 - A component whose texture mesh is invalid at the requested length (the scale is too coarse
-  for a thin limb or a handle, so its topology breaks or triangles fold against the surface) is
-  remeshed alone at a finer length, and the report says which components were refined and to
-  what length. Poor angles are a quality figure, reported, not a reason to refine.
+  for a thin limb or a handle, so its topology breaks or triangles fold flat against the
+  surface) is remeshed alone at a finer length, and the report says which components were
+  refined and to what length. Poor angles are a quality figure, reported, not a reason to
+  refine; so are "sideways" triangles (laid across a limb thinner than L, their normal at right
+  angles to the surface under their corners), counted as ``sideways_triangles``.
+- Local refinement of sideways triangles (red-green splits at geodesic midpoints) was tried
+  and dropped: on the armadillo at scale 0.05 it turned 2 sideways triangles into 24 after
+  three rounds, since halved triangles still straddle a finger thinner than L/2.
 """
 
 from __future__ import annotations
@@ -36,8 +41,8 @@ from ..mesh import Mesh
 from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
 from ..mesh.topology import boundary_loops, face_components
-from .improve import facing, improve_texture_mesh
-from .refine import refine_triangles
+from ..metrics.texture_mesh_quality import facing
+from .improve import improve_texture_mesh
 from .texture_mesh import TextureMesh
 
 
@@ -126,22 +131,7 @@ def _try_length(part: Mesh, length: float, rng):
     for loop in boundary_loops(g):
         on_b[loop] = True
     faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b)
-    for _ in range(tol.LOCAL_REFINE_ROUNDS):
-        folded = facing(surface_positions(part, faces, bary), g, part.face_normals[faces]) <= 0
-        if not folded.any():
-            break
-        # Too coarse here (a thin limb, a sharp fold): split the folded triangles and their
-        # neighbours, so that smaller triangles can follow the surface.
-        faces, bary, g, on_b = refine_triangles(part, faces, bary, g, on_b, _with_neighbours(g, folded))
-        faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b)
     return faces, bary, g, on_b, _problem(part, faces, bary, g)
-
-
-def _with_neighbours(g, marked):
-    """(t,) bool: ``marked`` triangles and every triangle sharing a vertex with one."""
-    near = np.zeros(int(g.max()) + 1, bool)
-    near[g[marked].ravel()] = True
-    return near[g].any(axis=1)
 
 
 def _remesh(u, g, length, iterations):
@@ -204,22 +194,30 @@ def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
             continue
         # Move each kept vertex onto the target that chose it, along the polyline.
         u[loop[kept]] = _polyline_point(p, s, targets[first])
-        # Each other vertex joins the nearer kept vertex before or after it along the loop,
-        # nearest first, so that every collapse is along an edge.
-        gap = _circular(s[:-1, None] - s[kept][None, :], s[-1])
-        nearest = np.argmin(np.abs(gap), axis=1)
-        dist = np.abs(gap[np.arange(len(loop)), nearest])
-        for i in np.argsort(dist, kind="stable"):
-            if dist[i] > 0:
-                merges.append((int(loop[i]), int(loop[kept[nearest[i]]])))
+        # Each other vertex joins the kept vertex before or after it along the loop, the
+        # nearer one first, the other if that collapse is refused.
+        after = np.searchsorted(kept, np.arange(len(loop))) % len(kept)
+        before = (np.searchsorted(kept, np.arange(len(loop)), side="right") - 1) % len(kept)
+        d_after = (s[kept[after]] - s[:-1]) % s[-1]
+        d_before = (s[:-1] - s[kept[before]]) % s[-1]
+        free = d_after * d_before > 0
+        near_first = d_before <= d_after
+        for i in np.flatnonzero(free):
+            ks = (kept[before[i]], kept[after[i]])
+            ds = (d_before[i], d_after[i])
+            order = (0, 1) if near_first[i] else (1, 0)
+            merges.append((int(loop[i]), [(float(ds[o]), int(loop[ks[o]])) for o in order]))
     g = _collapse_boundary_vertices(u, g, merges)
     used, inverse = np.unique(g, return_inverse=True)
     return u[used], inverse.reshape(-1, 3)
 
 
 def _collapse_boundary_vertices(u, g, merges):
-    """Collapse each boundary vertex ``v`` into ``k`` for ``(v, k)`` in ``merges``, in order,
-    skipping collapses that would break the link condition (pinching the mesh) or fold a face.
+    """Collapse boundary vertices into kept neighbours along their loop.
+
+    ``merges`` holds ``(v, [(distance, k), (distance, k2)])``: ``v`` goes into ``k`` if that
+    collapse is allowed, else into ``k2``. Collapses run nearest first so that each is along an
+    edge, and are refused where they would break the link condition (pinch the mesh).
 
     Returns the (m', 3) int64 triangles left.
     """
@@ -229,30 +227,35 @@ def _collapse_boundary_vertices(u, g, merges):
     for f, tri in enumerate(g.tolist()):
         for v in tri:
             star[v].add(f)
-    for v, k in merges:
-        shared = [f for f in star[v] if k in g[f]]
-        if len(shared) != 1:  # not a boundary edge (yet): the chain before it was refused
-            continue
-        opposite = {int(w) for w in g[shared[0]]} - {v, k}
-        ring_v = {int(w) for f in star[v] for w in g[f]} - {v}
-        ring_k = {int(w) for f in star[k] for w in g[f]} - {k}
-        if (ring_v & ring_k) != opposite:
-            continue
-        moved = [f for f in star[v] if f != shared[0]]
-        new = g[moved].copy()
-        new[new == v] = k
-        g[moved] = new
-        alive[shared[0]] = False
-        for w in g[shared[0]]:
-            star[int(w)].discard(shared[0])
-        star[k].update(moved)
-        star[v] = set()
+    refused = [(v, choices) for v, choices in merges]
+    for attempt in range(2):
+        tries = sorted(
+            ((c[attempt][0], v, c[attempt][1]) for v, c in refused), key=lambda t: t[0]
+        )
+        refused_now = {v for _, v, k in tries if not _collapse(g, alive, star, v, k)}
+        refused = [(v, c) for v, c in refused if v in refused_now]
     return g[alive]
 
 
-def _tri_normals(x):
-    n = np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0])
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+def _collapse(g, alive, star, v, k) -> bool:
+    """Collapse boundary vertex ``v`` into its neighbour ``k`` in place; False if refused."""
+    shared = [f for f in star[v] if k in g[f]]
+    if len(shared) != 1:  # not a boundary edge (yet): the chain before it was refused
+        return False
+    opposite = {int(w) for w in g[shared[0]]} - {v, k}
+    ring_v = {int(w) for f in star[v] for w in g[f]} - {v}
+    ring_k = {int(w) for f in star[k] for w in g[f]} - {k}
+    if (ring_v & ring_k) != opposite:
+        return False
+    moved = [f for f in star[v] if f != shared[0]]
+    for f in moved:
+        g[f][g[f] == v] = k
+    alive[shared[0]] = False
+    for w in g[shared[0]]:
+        star[int(w)].discard(shared[0])
+    star[k].update(moved)
+    star[v] = set()
+    return True
 
 
 def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: float):
@@ -279,14 +282,21 @@ def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: f
     (n,) float64 increasing parameters in [0, perimeter).
     """
     total = s[-1]
+    start = phase * total / max(3, int(round(total / length)))
     n = max(3, int(round(total / length)))
-    for _ in range(3):
-        params, chord = _chord_walk(p, s, n, phase * total / n)
-        n_new = max(3, int(round(n * chord / length)))
-        if n_new == n:
-            break
-        n = n_new
-    return params % total
+    _, chord = _chord_walk(p, s, n, start)
+    n = max(3, int(round(n * chord / length)))
+    # The walk is not continuous in D where the loop has spikes, so the closing chord can come
+    # out short: keep the count among n - 1, n, n + 1 whose chords stay closest to L.
+    best, best_score = None, -1.0
+    for m in sorted({max(3, n - 1), n, n + 1}):
+        params, _ = _chord_walk(p, s, m, start)
+        q = _polyline_point(p, s, params % total)
+        c = np.linalg.norm(np.roll(q, -1, axis=0) - q, axis=1)
+        score = min(c.min() / length, length / c.max())
+        if score > best_score:
+            best, best_score = params, score
+    return best % total
 
 
 def _chord_walk(p, s, n, start):
@@ -294,7 +304,7 @@ def _chord_walk(p, s, n, start):
     total = s[-1]
     lo, hi = 0.0, total / n
     best = None
-    for _ in range(40):
+    for _ in range(30):
         d = 0.5 * (lo + hi)
         params = _walk(p, s, n, start, d)
         if params is None:
@@ -317,31 +327,41 @@ def _chord_walk(p, s, n, start):
 def _walk(p, s, n, start, d):
     """Parameters of ``n`` points, each the first at chord ``d`` after the previous, or None
     when the loop runs out first."""
+    from .._numba import njit
+
     total = s[-1]
-    k = len(p)
     ext_p = np.vstack([p, p, p[:1]])
     ext_s = np.r_[s[:-1], s[:-1] + total, 2 * total]
-    params = [start]
+    params, ok = njit(_walk_kernel)(ext_p, ext_s, n, start, d, total)
+    return params if ok else None
+
+
+def _walk_kernel(ext_p, ext_s, n, start, d, total):
+    m = len(ext_s)
+    params = np.zeros(n)
+    params[0] = start
     t = start
-    for _ in range(n - 1):
-        x = _polyline_point(p, s, np.array([t % total]))[0]
-        i0 = np.searchsorted(ext_s, t, side="right")
-        far = np.linalg.norm(ext_p[i0:] - x, axis=1) >= d
-        if not far.any() or i0 >= 2 * k:
-            return None
-        j = i0 + int(np.argmax(far))
-        # Solve |a + w (b - a) - x| = d on segment (j-1, j) for the crossing w in [0, 1].
-        a = ext_p[j - 1] if j - 1 >= i0 else x
-        sa = ext_s[j - 1] if j - 1 >= i0 else t
-        b = ext_p[j]
-        ab, ax = b - a, a - x
-        qa, qb, qc = ab @ ab, 2 * ab @ ax, ax @ ax - d * d
+    i = np.searchsorted(ext_s, t, side="right") - 1  # segment holding t
+    for step in range(1, n):
+        w = (t - ext_s[i]) / max(ext_s[i + 1] - ext_s[i], 1e-300)
+        x = ext_p[i] + w * (ext_p[i + 1] - ext_p[i])
+        j = i + 1
+        while j < m and np.sqrt(((ext_p[j] - x) ** 2).sum()) < d:
+            j += 1
+        if j >= m:
+            return params, False
+        # Solve |a + w (b - a) - x| = d on the segment ending at vertex j, from t if it is
+        # the segment holding t.
+        a, sa = (ext_p[j - 1], ext_s[j - 1]) if j - 1 > i else (x, t)
+        ab, ax = ext_p[j] - a, a - x
+        qa, qb, qc = (ab * ab).sum(), 2 * (ab * ax).sum(), (ax * ax).sum() - d * d
         w = (-qb + np.sqrt(max(qb * qb - 4 * qa * qc, 0.0))) / (2 * qa) if qa > 0 else 0.0
-        t = sa + np.clip(w, 0.0, 1.0) * (ext_s[j] - sa)
+        t = sa + min(max(w, 0.0), 1.0) * (ext_s[j] - sa)
         if t >= start + total:
-            return None
-        params.append(t)
-    return np.asarray(params)
+            return params, False
+        params[step] = t
+        i = j - 1
+    return params, True
 
 
 def _circular(d: np.ndarray, total: float) -> np.ndarray:
@@ -359,15 +379,26 @@ def _polyline_point(p: np.ndarray, s: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 def _split_long_boundary_edges(u, g, length):
     """Split boundary edges longer than ``length`` into equal pieces (a fan in their face)."""
+    while True:
+        u, g, done = _split_long_boundary_pass(u, g, length)
+        if done:
+            return u, g
+
+
+def _split_long_boundary_pass(u, g, length):
+    """One pass of :func:`_split_long_boundary_edges`: a face with two long boundary sides
+    (a corner) has one split now, the other in the next pass."""
     directed = g[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     n = len(u)
     key = directed[:, 0] * n + directed[:, 1]
     is_b = ~np.isin(key, directed[:, 1] * n + directed[:, 0])
     d = np.linalg.norm(u[directed[:, 1]] - u[directed[:, 0]], axis=1)
     long_sides = np.flatnonzero(is_b & (d > length))
+    _, first = np.unique(long_sides // 3, return_index=True)
+    long_sides = long_sides[first]
     if len(long_sides) == 0:
-        return u, g
-    new_u, keep, new_g = [u], np.ones(len(g), bool), [g]
+        return u, g, True
+    new_u, keep, new_g = [u], np.ones(len(g), bool), []
     count = n
     for side in long_sides:
         face, k = divmod(int(side), 3)
@@ -379,8 +410,7 @@ def _split_long_boundary_edges(u, g, length):
         count += pieces - 1
         new_g.append(np.stack([chain[:-1], chain[1:], np.full(pieces, c)], axis=1))
         keep[face] = False
-    new_g[0] = g[keep]
-    return np.vstack(new_u), np.vstack(new_g)
+    return np.vstack(new_u), np.vstack([g[keep], *new_g]), False
 
 
 def _problem(part: Mesh, faces, bary, g) -> str | None:
@@ -398,6 +428,6 @@ def _problem(part: Mesh, faces, bary, g) -> str | None:
             f"topology changed (Euler characteristic {euler_in} -> {euler_tm}, boundary loops "
             f"{len(part.boundary_loops)} -> {len(tm.boundary_loops)})"
         )
-    if (facing(tm.vertices, g, part.face_normals[faces]) <= 0).any():
-        return "texture triangles inverted against the surface"
+    if (facing(tm.vertices, g, part.face_normals[faces]) <= tol.FOLDED_FACING).any():
+        return "texture triangles folded over against the surface"
     return None
