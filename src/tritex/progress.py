@@ -18,6 +18,7 @@ class Stages:
 
     def __init__(self, quiet: bool = False, stream=None):
         self.stream = stream or sys.stderr
+        self.quiet = quiet
         self.show = not quiet and self.stream.isatty()
         self.timings: dict[str, float] = {}
         self._start = time.perf_counter()
@@ -37,6 +38,11 @@ class Stages:
             if self.show:
                 self.stream.write(f"\r  {label}: {dt:.2f} s\n")
                 self.stream.flush()
+
+    def note(self, message: str) -> None:
+        """Tell the user something worth knowing about the result (unless quiet)."""
+        if not self.quiet:
+            self.stream.write(f"tritex: note: {message}\n")
 
     def total(self) -> float:
         """Seconds since the stages object was made."""

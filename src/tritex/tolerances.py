@@ -23,6 +23,8 @@ REMESH_CALIBRATION_ROUNDS = 3
 # corners is folded flat over the surface (a remeshing fold-over): the texture mesh is invalid.
 # Between this and 0 it is "sideways" (laid across a limb thinner than L): reported.
 FOLDED_FACING = -0.5
+# More than this fraction of sideways triangles: the scale is too coarse for the component.
+SIDEWAYS_MAX_FRACTION = 0.01
 # Each time a component's texture mesh fails its checks at length L, retry at L / this factor.
 REFINE_FACTOR = 1.4
 REFINE_MAX_TRIES = 6
@@ -50,12 +52,16 @@ TILE_MAX_VARIANTS = 16
 # Each edge's band, which must match exactly across the edge, is the gutter plus this many
 # pixels (bilinear reach and the render prefilter).
 TILE_BAND_EXTRA_PX = 2.5
+# Near corners (point textures), the band narrows to this many pixels: what bilinear lookups
+# 2 px either side of an edge read. Beyond it, corner gutters hold the tile's own continuation.
+TILE_BAND_CORNER_PX = 3.5
 # Band sample spacing, as a fraction of the feature spacing (keep-out checks on a grid).
 TILE_BAND_SAMPLE_REL = 0.06
 # Worley: Poisson-disk distance r with density points per tile: r = sqrt(PACKING * area / n).
 WORLEY_PACKING = 0.7
 WORLEY_CANDIDATES_PER_AREA = 20  # dart-throwing candidates per r^2 of area
-WORLEY_CORNER_REACH = 2.0  # corner configuration radius, in (band + r)
+WORLEY_CORNER_REACH = 1.2  # corner configuration radius, in (corner band + r)
+WORLEY_TAPER = 2.0  # the band is narrow within this many (band + r) of a corner
 WORLEY_STRIP_REACH = 2.5  # strips extend this many r beyond the band
 WORLEY_DENSITY_RANGE = (2, 400)  # cells per tile
 TILE_MAX_BAND = 0.15  # band (gutter + filter reach) at most this fraction of the tile edge

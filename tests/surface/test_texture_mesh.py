@@ -144,3 +144,33 @@ def test_boundary_vertices_lie_on_input_boundary():
     assert q["boundary_edge_min_over_L"] >= 0.5
     assert q["frac_angle_below_30"] <= 0.03 and q["min_angle_deg"] >= 15.0
     assert q["edge_length_cv"] <= 0.15
+
+
+def torus(R, r, n=64, m=16):
+    """A torus of radii R and r as an n x m grid (closed, genus 1)."""
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, n, endpoint=False),
+                       np.linspace(0, 2 * np.pi, m, endpoint=False), indexing="ij")
+    ring = R + r * np.cos(v)
+    x = np.stack([ring * np.cos(u), ring * np.sin(u), r * np.sin(v)], -1).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+    a, b = i * m + j, (i + 1) % n * m + j
+    c, d = (i + 1) % n * m + (j + 1) % m, i * m + (j + 1) % m
+    f = np.r_[np.stack([a.ravel(), b.ravel(), c.ravel()], 1),
+              np.stack([a.ravel(), c.ravel(), d.ravel()], 1)]
+    return mesh_from_arrays(x, f)
+
+
+def test_too_coarse_for_a_thin_handle_refines_the_component():
+    mesh = torus(1.0, 0.05)  # the tube is 0.31 round: an edge length of 0.3 cannot wrap it
+    tm = texture_mesh(mesh, edge_length=0.3)
+    assert len(tm.refinements) == 1
+    r = tm.refinements[0]
+    assert r.component == 0 and r.edge_length < 0.3 and "thinner than L" in r.reason
+    assert tm.as_mesh().component_euler().tolist() == [0]
+    assert tm.summary()["sideways_triangles"] == 0
+    assert tm.summary()["refined_components"][0]["edge_length"] == r.edge_length
+
+
+def test_fine_enough_torus_is_not_refined():
+    tm = texture_mesh(torus(1.0, 0.3), edge_length=0.15)
+    assert tm.refinements == () and tm.as_mesh().component_euler().tolist() == [0]

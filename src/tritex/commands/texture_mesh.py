@@ -31,6 +31,11 @@ def run_texture_mesh(args) -> None:
         mesh = load_mesh(args.mesh)
     with stages.stage("texture_mesh", "texture mesh"):
         tm = texture_mesh(mesh, seed=args.seed, **size)
+    for r in tm.refinements:
+        stages.note(
+            f"component {r.component} was remeshed at edge length {r.edge_length:.4g} "
+            f"instead of {tm.edge_length:.4g}: {r.reason}"
+        )
     with stages.stage("export", f"writing {out}"):
         write_texture_mesh(tm, out)
     if args.report:

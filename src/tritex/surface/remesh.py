@@ -21,9 +21,10 @@ bunny in <= 2 s):
 - A component whose texture mesh is invalid at the requested length (the scale is too coarse
   for a thin limb or a handle, so its topology breaks or triangles fold flat against the
   surface) is remeshed alone at a finer length, and the report says which components were
-  refined and to what length. Poor angles are a quality figure, reported, not a reason to
-  refine; so are "sideways" triangles (laid across a limb thinner than L, their normal at right
-  angles to the surface under their corners), counted as ``sideways_triangles``.
+  refined and to what length; so is one where more than 1% of the triangles are "sideways"
+  (laid across a limb or handle thinner than L, their normal at right angles to the surface
+  under their corners: a torus whose tube is about L round). Poor angles, and a few sideways
+  triangles at the tips of thin limbs, are quality figures, reported, not reasons to refine.
 - Local refinement of sideways triangles (red-green splits at geodesic midpoints) was tried
   and dropped: on the armadillo at scale 0.05 it turned 2 sideways triangles into 24 after
   three rounds, since halved triangles still straddle a finger thinner than L/2.
@@ -428,6 +429,9 @@ def _problem(part: Mesh, faces, bary, g) -> str | None:
             f"topology changed (Euler characteristic {euler_in} -> {euler_tm}, boundary loops "
             f"{len(part.boundary_loops)} -> {len(tm.boundary_loops)})"
         )
-    if (facing(tm.vertices, g, part.face_normals[faces]) <= tol.FOLDED_FACING).any():
+    cos = facing(tm.vertices, g, part.face_normals[faces])
+    if (cos <= tol.FOLDED_FACING).any():
         return "texture triangles folded over against the surface"
+    if (cos <= 0).mean() > tol.SIDEWAYS_MAX_FRACTION:
+        return f"{(cos <= 0).mean():.0%} of the texture triangles lie across limbs thinner than L"
     return None
