@@ -50,3 +50,34 @@ def make_texture_mesh(name: str, scale: float) -> TextureMesh:
 def texture_mesh_factory():
     """``factory(name, scale) -> TextureMesh`` on the shared meshes."""
     return make_texture_mesh
+
+
+def grid_square(n: int = 8):
+    """The unit square in z = 0 as an n x n grid of quads, two triangles each (a Mesh)."""
+    from tritex import mesh_from_arrays
+
+    x, y = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
+    v = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    i = np.arange(n * (n + 1)).reshape(n, n + 1)[:, :n].ravel()
+    f = np.r_[np.stack([i, i + 1, i + n + 2], 1), np.stack([i, i + n + 2, i + n + 1], 1)]
+    return mesh_from_arrays(v, f)
+
+
+def texture_mesh_on_plane(mesh, points_xy, triangles, edge_length=0.3) -> TextureMesh:
+    """A TextureMesh on planar ``mesh`` (z = 0) with vertices at ``points_xy`` (k, 2)."""
+    p = np.asarray(points_xy, np.float64)
+    c = mesh.vertices[mesh.faces][:, :, :2]  # (m, 3, 2)
+    faces, bary = [], []
+    for q in p:
+        d = c - q
+        area = lambda a, b: a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]  # noqa: E731
+        w = np.stack([area(d[:, 1], d[:, 2]), area(d[:, 2], d[:, 0]), area(d[:, 0], d[:, 1])], 1)
+        w /= w.sum(axis=1, keepdims=True)
+        f = int(np.argmax(w.min(axis=1)))
+        faces.append(f)
+        bary.append(np.clip(w[f], 0, None) / np.clip(w[f], 0, None).sum())
+    return TextureMesh(
+        mesh=mesh, faces=np.asarray(faces, np.int64), bary=np.asarray(bary),
+        triangles=np.asarray(triangles, np.int64), edge_length=edge_length,
+        on_boundary=np.zeros(len(p), bool),
+    )

@@ -86,6 +86,17 @@ class FaceTriangulation:
     failed_faces: np.ndarray
 
 
+def edge_faces(mesh) -> np.ndarray:
+    """(e, 2) int64 the faces on each edge of ``mesh`` (-1 in column 1 on the boundary)."""
+    out = np.full((len(mesh.edges), 2), -1, np.int64)
+    fe = mesh.face_edges.ravel()
+    o = np.argsort(fe, kind="stable")
+    first = np.r_[True, fe[o][1:] != fe[o][:-1]]
+    out[fe[o][first], 0] = o[first] // 3
+    out[fe[o][~first], 1] = o[~first] // 3
+    return out
+
+
 def face_frames(mesh, faces: np.ndarray) -> np.ndarray:
     """(q, 3, 2) float64 corners of each face laid flat isometrically (corner 0 at the origin).
 

@@ -21,7 +21,7 @@ from .. import tolerances as tol
 from ..errors import ParameterError
 from ..mesh import Mesh
 from ..mesh.topology import boundary_loops
-from .face_triangulation import EDGE, ExtraNodes
+from .face_triangulation import EDGE, ExtraNodes, edge_faces
 from .insert_points import Insertion
 
 
@@ -154,7 +154,8 @@ def _waypoints(refined: Mesh, ends: np.ndarray, edges: np.ndarray, texture_verti
             cost = np.linalg.norm(x[nbr] - x[end], axis=1)
             cost += np.linalg.norm(x[nbr] - x[other], axis=1)
             w = int(nbr[np.argmin(cost)])
-            route.insert(at if at > 0 else len(route) - 1, w)
+            if w not in route:
+                route.insert(at if at > 0 else len(route) - 1, w)
         stops[e] = route
     return stops
 
@@ -172,14 +173,9 @@ def _recover(refined: Mesh, points, ptr, starts, interior):
     order = np.argsort(faces.ravel(), kind="stable")
     vf_ptr = np.r_[0, np.cumsum(np.bincount(faces.ravel(), minlength=len(refined.vertices)))]
     vf_face = order // 3
-    edge_faces = np.full((len(refined.edges), 2), -1, np.int64)
-    fe = refined.face_edges.ravel()
-    o = np.argsort(fe, kind="stable")
-    first = np.r_[True, fe[o][1:] != fe[o][:-1]]
-    edge_faces[fe[o][first], 0] = o[first] // 3
-    edge_faces[fe[o][~first], 1] = o[~first] // 3
     return _recover_kernel(
-        refined.vertices, faces, refined.face_edges, refined.edges, edge_faces, vf_ptr, vf_face,
+        refined.vertices, faces, refined.face_edges, refined.edges, edge_faces(refined),
+        vf_ptr, vf_face,
         points, ptr, starts, interior, tol.PATH_POINT_REL * refined.diagonal,
     )
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .face_triangulation import EDGE, FACE, triangulate_faces
+from .face_triangulation import EDGE, FACE, edge_faces, triangulate_faces
 from .geodesics import GeodesicPaths
 
 
@@ -121,13 +121,7 @@ def _node_conflicts(paths: GeodesicPaths, path_id, texture_nodes, n_nodes):
 
 def _segment_faces(mesh, kind, elem, a, b):
     """(s,) int64 input face holding each segment a-b; -1 along an input edge; -2 neither."""
-    edge_faces = np.full((len(mesh.edges), 2), -1, np.int64)
-    fe = mesh.face_edges.ravel()
-    o = np.argsort(fe, kind="stable")
-    first = np.r_[True, fe[o][1:] != fe[o][:-1]]
-    edge_faces[fe[o][first], 0] = o[first] // 3
-    edge_faces[fe[o][~first], 1] = o[~first] // 3
-    out = _segment_faces_kernel(mesh.faces, mesh.edges, edge_faces, kind, elem, a, b)
+    out = _segment_faces_kernel(mesh.faces, mesh.edges, edge_faces(mesh), kind, elem, a, b)
     both = out == -3
     n = len(mesh.vertices)
     key = np.minimum(a[both], b[both]) * n + np.maximum(a[both], b[both])

@@ -1,0 +1,30 @@
+"""Distortion measures (shared/DESIGN.md section 5): hand-computed maps."""
+
+import numpy as np
+
+from tritex.metrics.distortion import distortion_summary, face_distortion, weighted_percentile
+from tritex.surface.uv_boundary import TILE_CORNERS
+
+
+def test_equilateral_to_tile_is_undistorted():
+    L = 2.0
+    v = np.c_[TILE_CORNERS * L, np.zeros(3)]
+    d = face_distortion(v, np.array([[0, 1, 2]]), TILE_CORNERS[None].copy(), L)
+    assert np.allclose(d.conformal, 1) and np.allclose(d.area_ratio, 1) and not d.flipped.any()
+
+
+def test_stretch_and_flip():
+    v = np.array([[0, 0, 0], [2, 0, 0], [0, 1, 0.0]])
+    uv = np.array([[[0, 0], [1, 0], [0, 1.0]]])
+    d = face_distortion(v, np.array([[0, 1, 2]]), uv, 1.0)
+    # x halved, y kept: s1 = 1, s2 = 1/2.
+    assert np.isclose(d.conformal[0], 2) and np.isclose(d.area_ratio[0], 0.5)
+    flipped = face_distortion(v, np.array([[0, 1, 2]]), uv[:, ::-1].copy(), 1.0)
+    assert flipped.flipped[0] and flipped.area_ratio[0] < 0
+    assert distortion_summary(flipped)["flipped_faces"] == 1
+
+
+def test_weighted_percentile():
+    values = np.array([1.0, 2.0, 3.0])
+    assert weighted_percentile(values, np.array([1.0, 1.0, 8.0]), 50) == 3.0
+    assert weighted_percentile(values, np.array([8.0, 1.0, 1.0]), 50) == 1.0

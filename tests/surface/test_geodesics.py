@@ -1,0 +1,55 @@
+"""Geodesic edges: paths recovered as input vertices, texture vertices and edge points."""
+
+import numpy as np
+from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
+
+from tritex.surface.face_triangulation import EDGE
+from tritex.surface.geodesics import geodesic_paths
+from tritex.surface.insert_points import insert_points
+
+
+def trace(tm):
+    ins = insert_points(tm.mesh, tm.faces, tm.bary)
+    none = np.zeros(len(tm.edges), bool)
+    return ins, geodesic_paths(tm.mesh, ins, tm.edges, none, none)
+
+
+def node_positions(mesh, paths):
+    return np.concatenate([mesh.vertices, paths.nodes.positions(mesh)])
+
+
+def test_straight_on_a_plane_through_vertices_and_along_edges():
+    mesh = grid_square(8)
+    # Corner-to-corner diagonals pass through grid vertices; the bottom edge runs along
+    # mesh edges; the third joins two face interiors.
+    pts = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.31, 0.77]]
+    tm = texture_mesh_on_plane(mesh, pts, [[0, 1, 2], [0, 2, 3]])
+    ins, paths = trace(tm)
+    pos = node_positions(mesh, paths)
+    for i, (a, b) in enumerate(tm.edges):
+        p = pos[paths.path(i)]
+        d = tm.positions[b] - tm.positions[a]
+        # Every point on the straight segment, in order.
+        off = np.cross(p - tm.positions[a], d)
+        assert np.abs(off).max() < 1e-12
+        s = (p - tm.positions[a]) @ d / (d @ d)
+        assert (np.diff(s) > 0).all() and s[0] == 0 and abs(s[-1] - 1) < 1e-12
+        assert np.isclose(paths.length[i], np.linalg.norm(d))
+    diagonal = int(np.flatnonzero((tm.edges == [0, 2]).all(axis=1))[0])
+    assert (paths.path(diagonal) < len(mesh.vertices)).all()  # only grid vertices
+    n = len(mesh.vertices)
+    extra = paths.node[paths.node >= n] - n
+    on_edge = paths.nodes.kind[extra] == EDGE
+    assert ((paths.nodes.t[extra][on_edge] > 0) & (paths.nodes.t[extra][on_edge] < 1)).all()
+
+
+def test_paths_on_a_curved_mesh_lie_on_the_surface():
+    import igl
+
+    tm = make_texture_mesh("spot", 0.05)
+    ins, paths = trace(tm)
+    pos = node_positions(tm.mesh, paths)
+    d2, _, _ = igl.point_mesh_squared_distance(pos[paths.node], tm.mesh.vertices, tm.mesh.faces)
+    assert np.sqrt(d2.max()) < 1e-9 * tm.mesh.diagonal
+    chord = np.linalg.norm(tm.positions[tm.edges[:, 0]] - tm.positions[tm.edges[:, 1]], axis=1)
+    assert (paths.length >= chord - 1e-12).all()

@@ -1,0 +1,55 @@
+"""Repair of defective texture edges: intrinsic-Delaunay flips, then bisection; end to end."""
+
+import numpy as np
+import pytest
+from tests.surface.conftest import make_texture_mesh
+
+import tritex
+from tritex.surface.repair import _corner_angles, _flip_non_delaunay
+from tritex.surface.texture_mesh import TextureMesh
+
+
+def test_corner_angles_of_an_equilateral_and_a_flat_triangle():
+    a = _corner_angles(np.array([[1.0, 1.0, 1.0], [1.0, 1.0, 2.0]]))
+    assert np.allclose(a[0], np.pi / 3)
+    # Sides 0-1 and 1-2 of length 1, 2-0 of length 2: flat, 180 degrees at corner 1.
+    assert np.isclose(a[1, 1], np.pi)
+
+
+def test_edge_through_the_opposite_corner_is_flipped():
+    tm = make_texture_mesh("spot", 0.05)
+    e = 10
+    left = np.flatnonzero((tm.triangle_edges == e).any(axis=1))
+    length = np.ones(len(tm.edges))
+    # The triangle on one side is flat: its two other sides add up to edge e.
+    length[e] = 2.0
+    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]))
+    assert flipped.tolist() == [e]
+    assert np.array_equal(np.delete(triangles, left, 0), np.delete(tm.triangles, left, 0))
+    tris = triangles[left].tolist()
+    edges = {tuple(sorted(x)) for t in tris for x in zip(t, t[1:] + t[:1], strict=True)}
+    assert tuple(tm.edges[e]) not in edges
+
+
+def test_folded_texture_mesh_is_repaired_or_refused():
+    """Moving a texture vertex over its neighbours makes geodesics cross: found, counted, and
+    the tiling either comes back valid or fails with a clear error."""
+    tm = make_texture_mesh("spot", 0.03)
+    nbr = tm.edges[tm.edges[:, 0] == 50, 1][0]
+    faces, bary = tm.faces.copy(), tm.bary.copy()
+    faces[50], bary[50] = tm.faces[nbr], 0.5 * tm.bary[nbr] + 0.5 / 3
+    bad = TextureMesh(tm.mesh, faces, bary, tm.triangles, tm.edge_length, tm.on_boundary)
+    try:
+        t = tritex.tile_surface(tm.mesh, bad)
+    except tritex.TritexError as err:
+        assert "finer texture scale" in str(err)
+        return
+    assert t.figures.defective_edges_found > 0 and t.figures.repair_rounds > 0
+    assert t.figures.crossing_chords == 0 and (t.face_patch >= 0).all()
+
+
+@pytest.mark.parametrize("method", ["harmonic", "geodesic"])
+def test_repaired_tiling_is_complete(method):
+    tm = make_texture_mesh("spot", 0.03)
+    t = tritex.tile_surface(tm.mesh, tm, uv_method=method)
+    assert np.array_equal(np.unique(t.face_patch), np.arange(len(t.texture_mesh.triangles)))
