@@ -1,8 +1,8 @@
 """Texture meshes for the surface-tiling tests.
 
-``make_texture_mesh(name, scale)`` returns a :class:`TextureMesh` on a shared mesh. Until the
-project's own ``texture_mesh`` lands it is a stand-in: gpytoolbox's isotropic remesh of the closed
-input, each vertex located on the input by its exact closest point.
+``make_texture_mesh(name, scale)`` returns the project's :func:`tritex.texture_mesh` on a shared
+mesh; ``standin_texture_mesh`` (gpytoolbox's isotropic remesh, vertices located by exact closest
+points) is kept as an independent texture mesh for comparisons.
 """
 
 from __future__ import annotations
@@ -43,7 +43,9 @@ def standin_texture_mesh(mesh, scale: float) -> TextureMesh:
 @cache
 def make_texture_mesh(name: str, scale: float) -> TextureMesh:
     """A texture mesh on shared mesh ``name`` at ``scale`` (cached per session)."""
-    return standin_texture_mesh(shared_mesh(name), scale)
+    from tritex import texture_mesh
+
+    return texture_mesh(shared_mesh(name), scale=scale)
 
 
 @pytest.fixture(scope="session")

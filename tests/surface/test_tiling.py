@@ -9,7 +9,7 @@ import tritex
 from tritex.surface.patches import left_triangles
 from tritex.surface.uv_boundary import TILE_CORNERS
 
-CASES = [("spot", 0.05), ("spot", 0.03), ("fandisk", 0.05), ("rocker-arm", 0.04)]
+CASES = [("spot", 0.05), ("spot", 0.03), ("fandisk", 0.03), ("rocker-arm", 0.04)]
 
 
 @pytest.fixture(scope="module", params=CASES, ids=[f"{n}-{s}" for n, s in CASES])
@@ -109,3 +109,12 @@ def test_rejects_texture_mesh_of_another_mesh():
     other = tritex.Mesh(shared_mesh("spot").vertices.copy(), shared_mesh("spot").faces.copy())
     with pytest.raises(tritex.ParameterError, match="texture_mesh"):
         tritex.tile_surface(other, tm)
+
+
+def test_tiles_an_independent_texture_mesh():
+    """A plain isotropic remesh (not the project's texture mesh) tiles as well."""
+    from tests.surface.conftest import standin_texture_mesh
+
+    tm = standin_texture_mesh(shared_mesh("spot"), 0.04)
+    t = tritex.tile_surface(tm.mesh, tm, uv_method="geodesic")
+    assert (t.face_patch >= 0).all() and t.figures.crossing_chords == 0
