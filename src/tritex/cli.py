@@ -19,6 +19,43 @@ def _add_texture_mesh(sub):
         help="lay a near-equilateral texture mesh over a surface and write it as a mesh file",
     )
     p.add_argument("mesh", help="input mesh (OBJ, PLY, STL, OFF, glTF/GLB)")
+    _add_size_options(p)
+    p.add_argument("-o", "--output", required=True, help="output mesh file (.ply, .obj, ...)")
+    p.add_argument("--report", help="write the input and texture_mesh report blocks here (JSON)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.set_defaults(run=_cmd_texture_mesh)
+
+
+def _add_texture(sub):
+    from .pipeline import DEFAULT_CONDITIONS, DEFAULT_TILE_SIZE, DEFAULT_TILES
+
+    p = sub.add_parser("texture", help="texture a mesh and write a .glb (or OBJ)")
+    p.add_argument("mesh", help="input mesh (OBJ, PLY, STL, OFF, glTF/GLB)")
+    _add_size_options(p)
+    p.add_argument("-o", "--output", required=True, help="output .glb (or .obj)")
+    p.add_argument("--tiles", default=DEFAULT_TILES,
+                   help="worley, perlin, a preset (cells, scales, stone, cracks, fbm, turbulence, "
+                        "marble, lava) or a tile-set folder (default cells)")
+    p.add_argument("--conditions", type=int, default=DEFAULT_CONDITIONS,
+                   help="boundary-condition labels of generated tiles (default 2)")
+    p.add_argument("--uv", choices=("harmonic", "geodesic"), default="harmonic",
+                   help="interior parameterisation of each patch (default harmonic)")
+    p.add_argument("--tile-size", type=int, default=DEFAULT_TILE_SIZE,
+                   help="generated tile edge in pixels (default 256)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--render", help="also write a PNG contact sheet of four views")
+    p.add_argument("--report", help="also write the measured report (JSON)")
+    p.add_argument("--obj", action="store_true", help="also write OBJ + MTL + PNG beside the .glb")
+    p.set_defaults(run=_cmd_texture)
+
+
+def _cmd_texture(args) -> None:
+    from .commands.texture import run_texture
+
+    run_texture(args)
+
+
+def _add_size_options(p):
     size = p.add_mutually_exclusive_group()
     size.add_argument(
         "--scale", type=float,
@@ -26,10 +63,6 @@ def _add_texture_mesh(sub):
     )
     size.add_argument("--edge-length", type=float, help="edge length in mesh units")
     size.add_argument("--patches", type=int, help="target number of texture triangles")
-    p.add_argument("-o", "--output", required=True, help="output mesh file (.ply, .obj, ...)")
-    p.add_argument("--report", help="write the input and texture_mesh report blocks here (JSON)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.set_defaults(run=_cmd_texture_mesh)
 
 
 def _cmd_texture_mesh(args) -> None:
@@ -39,7 +72,7 @@ def _cmd_texture_mesh(args) -> None:
 
 
 # Subcommand registrars, in the order ``tritex --help`` lists them.
-COMMANDS = [_add_texture_mesh]
+COMMANDS = [_add_texture, _add_texture_mesh]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,206 @@
+"""The whole job: mesh in, textured mesh out (shared/DESIGN.md section 1, end to end).
+
+    result = tritex.texture("bunny.obj", "cells", scale=0.03, seed=0)
+    result.save("bunny.glb")
+    result.render("bunny.png")
+    result.report["seams"]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ParameterError, check_range
+from .progress import Stages, peak_rss_mb
+
+DEFAULT_SCALE = 0.03
+DEFAULT_TILES = "cells"
+DEFAULT_CONDITIONS = 2
+DEFAULT_TILE_SIZE = 256
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """What :func:`texture` made.
+
+    Attributes
+    ----------
+    mesh : Mesh
+        The validated input.
+    texture_mesh : TextureMesh
+        The texture mesh the patches follow (after any repair by the tiling).
+    tiling : Tiling
+        The cut surface with per-patch tile-space UVs.
+    tileset : TileSet
+    assignment : Assignment
+        Tile and rotation per patch.
+    textured : TexturedMesh
+        Renderable arrays: positions, normals, atlas UVs, patch ids, triangles, atlas.
+    report : dict
+        Every field of shared/DESIGN.md section 4, measured.
+    """
+
+    mesh: object
+    texture_mesh: object
+    tiling: object
+    tileset: object
+    assignment: object
+    textured: object
+    report: dict
+
+    def save(self, path) -> list[Path]:
+        """Write the textured mesh: ``.glb`` (atlas embedded) or ``.obj`` (+ ``.mtl``, ``.png``).
+
+        Returns the files written (each atomically).
+        """
+        from .export.gltf import write_glb
+        from .export.obj import write_obj
+
+        suffix = Path(path).suffix.lower()
+        if suffix == ".glb":
+            return [write_glb(self.textured, path, name=Path(self.mesh.name).stem or "tritex")]
+        if suffix == ".obj":
+            return write_obj(self.textured, path)
+        raise ParameterError(
+            f"parameter 'path' - value '{path}' has extension '{suffix}'; use .glb or .obj"
+        )
+
+    def render(self, path, *, size: int = 512) -> Path:
+        """Write a PNG contact sheet of four views (front, back, left, top)."""
+        from .render.contact_sheet import render_contact_sheet
+
+        return render_contact_sheet(self.textured, path, size=size)
+
+
+def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int):
+    """A :class:`~tritex.tiles.TileSet` from what the user named.
+
+    Parameters
+    ----------
+    tiles : TileSet, str or os.PathLike
+        A tile set, a tile-set folder, ``"worley"``, ``"perlin"`` or a preset name.
+    conditions, tile_size, seed :
+        For generated sets.
+    """
+    from .tiles import PRESETS, TileSet, generate_tileset, load_tileset
+
+    if isinstance(tiles, TileSet):
+        return tiles
+    if Path(str(tiles)).is_dir():
+        return load_tileset(tiles)
+    name = str(tiles)
+    if name in ("worley", "perlin"):
+        return generate_tileset(name, conditions=conditions, tile_size=tile_size, seed=seed)
+    if name in PRESETS:
+        return generate_tileset(preset=name, conditions=conditions, tile_size=tile_size,
+                                seed=seed)
+    raise ParameterError(
+        f"parameter 'tiles' - value '{name}' is not a tile-set folder, 'worley', 'perlin' or a "
+        f"preset ({', '.join(sorted(PRESETS))})"
+    )
+
+
+def texture(
+    mesh,
+    tiles=DEFAULT_TILES,
+    *,
+    scale=None,
+    edge_length=None,
+    patches=None,
+    conditions: int = DEFAULT_CONDITIONS,
+    uv: str = "harmonic",
+    tile_size: int = DEFAULT_TILE_SIZE,
+    seed: int = 0,
+    stages: Stages | None = None,
+) -> Result:
+    """Texture ``mesh`` with tiles laid on a texture mesh at the chosen scale.
+
+    Parameters
+    ----------
+    mesh : Mesh, str or os.PathLike
+        The input, or a mesh file to load.
+    tiles : TileSet, str or os.PathLike
+        A tile set, a tile-set folder, ``"worley"``, ``"perlin"`` or a preset (default
+        ``"cells"``).
+    scale, edge_length, patches :
+        At most one size control (default ``scale=0.03``); see :func:`tritex.texture_mesh`.
+    conditions : int
+        Boundary-condition labels of generated tile sets (default 2: E and its complement).
+    uv : {"harmonic", "geodesic"}
+        Interior parameterisation of each patch.
+    tile_size : int
+        Edge length of generated tiles in atlas pixels.
+    seed : int
+        Seeds the texture mesh, the tiles and the assignment: the same inputs and seed give
+        the same result.
+    stages : Stages, optional
+        Progress display and timings (a silent one by default).
+
+    Returns
+    -------
+    Result
+    """
+    from .export.textured_mesh import textured_mesh
+    from .mesh import Mesh, load_mesh
+    from .metrics.seams import seam_figures
+    from .surface import texture_mesh, tile_surface
+    from .tiles import assign
+
+    stages = stages or Stages(quiet=True)
+    check_range("seed", seed, 0, 2**32 - 1, integer=True)
+    check_range("conditions", conditions, 1, 12, integer=True)
+    check_range("tile_size", tile_size, 16, 4096, integer=True)
+    if scale is None and edge_length is None and patches is None:
+        scale = DEFAULT_SCALE
+    with stages.stage("load", "loading"):
+        mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
+    with stages.stage("tiles", "tile set"):
+        tileset = resolve_tileset(tiles, conditions=conditions, tile_size=tile_size, seed=seed)
+    with stages.stage("texture_mesh", "texture mesh"):
+        tm = texture_mesh(mesh, scale=scale, edge_length=edge_length, patches=patches,
+                          seed=seed)
+    with stages.stage("tiling", "geodesics, cut, UV"):
+        tiling = tile_surface(mesh, tm, uv_method=uv)
+    with stages.stage("assign", "assigning tiles"):
+        assignment = assign(tiling.texture_mesh, tileset, seed=seed)
+    with stages.stage("export", "atlas coordinates"):
+        fp = tiling.face_patch
+        corner_uv = tileset.atlas_uv(
+            np.repeat(assignment.tile[fp], 3), np.repeat(assignment.rotation[fp], 3),
+            tiling.uv.reshape(-1, 2),
+        ).reshape(-1, 3, 2)
+        textured = textured_mesh(tiling.vertices, tiling.faces, fp, corner_uv, tileset.atlas)
+        seams = seam_figures(tiling.faces, fp, corner_uv, tiling.uv, tileset.atlas,
+                             tileset.tile_size_px)
+    report = _report(mesh, tiling, assignment, seams, stages)
+    return Result(mesh, tiling.texture_mesh, tiling, tileset, assignment, textured, report)
+
+
+def _report(mesh, tiling, assignment, seams, stages) -> dict:
+    fig = tiling.figures
+    timings = dict(stages.timings)
+    timings.pop("tiling", None)
+    timings.update({k: v for k, v in fig.timings_s.items()})
+    timings["total"] = stages.total()
+    n_patches = len(tiling.texture_mesh.triangles)
+    with_faces = np.bincount(tiling.face_patch[tiling.face_patch >= 0], minlength=n_patches)
+    return {
+        "input": mesh.summary(),
+        "texture_mesh": tiling.texture_mesh.summary(),
+        "output": {"vertices": int(len(tiling.vertices)), "faces": int(len(tiling.faces)),
+                   "face_ratio": float(fig.face_ratio)},
+        "coverage": {
+            "faces_without_patch": int((tiling.face_patch < 0).sum()),
+            "patches_without_tile": int(((assignment.tile < 0) | (with_faces == 0)).sum()),
+            "crossing_chords": int(fig.crossing_chords),
+            "crossing_chords_found": int(fig.crossing_chords_found),
+            "repair_rounds": int(fig.repair_rounds),
+        },
+        "seams": seams,
+        "distortion": dict(fig.distortion),
+        "timings_s": {k: round(float(v), 4) for k, v in timings.items()},
+        "peak_rss_mb": round(peak_rss_mb(), 1),
+    }

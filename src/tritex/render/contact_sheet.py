@@ -1,0 +1,157 @@
+"""Headless renders of a textured mesh: a contact sheet of four views (front, back, left, top)
+with simple lighting and mipmapped trilinear filtering, through moderngl on Mesa's EGL (no
+display, no GPU needed)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import TritexError, check_range
+
+# Camera directions (from the object's centre towards the camera) and up vectors per view.
+VIEWS = {
+    "front": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
+    "back": ((0.0, 0.0, -1.0), (0.0, 1.0, 0.0)),
+    "left": ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0)),
+    "top": ((0.0, 1.0, 0.0), (0.0, 0.0, -1.0)),
+}
+
+_VERTEX = """
+#version 330
+uniform mat4 mvp;
+in vec3 in_pos;
+in vec3 in_nrm;
+in vec2 in_uv;
+out vec3 v_nrm;
+out vec2 v_uv;
+void main() {
+    gl_Position = mvp * vec4(in_pos, 1.0);
+    v_nrm = in_nrm;
+    v_uv = in_uv;
+}
+"""
+_FRAGMENT = """
+#version 330
+uniform sampler2D atlas;
+uniform vec3 light;
+in vec3 v_nrm;
+in vec2 v_uv;
+out vec4 color;
+void main() {
+    float diffuse = abs(dot(normalize(v_nrm), light));
+    vec3 albedo = texture(atlas, v_uv).rgb;
+    color = vec4(albedo * (0.3 + 0.7 * diffuse), 1.0);
+}
+"""
+
+
+class RenderUnavailable(TritexError):
+    """No OpenGL context could be made (no Mesa EGL on this machine)."""
+
+
+def render_contact_sheet(tm, path, *, size: int = 512, views=tuple(VIEWS)) -> Path:
+    """Render ``tm`` from several sides into one PNG (a 2 x 2 grid for four views).
+
+    Parameters
+    ----------
+    tm : TexturedMesh
+        Positions, normals, atlas UVs, triangles and the atlas.
+    path : str or os.PathLike
+        The PNG to write (atomically).
+    size : int
+        Pixel size of each square view, 64-4096.
+    views : sequence of str
+        Names from :data:`VIEWS`.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    RenderUnavailable
+        No OpenGL context (one sentence saying so; other outputs are unaffected).
+    """
+    from PIL import Image
+
+    from ..io_atomic import atomic_path
+
+    check_range("size", size, 64, 4096, integer=True)
+    images = render_views(tm, size=size, views=views)
+    cols = 2 if len(images) > 1 else 1
+    rows = -(-len(images) // cols)
+    sheet = np.full((rows * size, cols * size, 3), 255, np.uint8)
+    for i, im in enumerate(images):
+        r, c = divmod(i, cols)
+        sheet[r * size:(r + 1) * size, c * size:(c + 1) * size] = im
+    with atomic_path(path) as tmp:
+        Image.fromarray(sheet).save(tmp, format="PNG")
+    return Path(path)
+
+
+def render_views(tm, *, size: int = 512, views=tuple(VIEWS)) -> list[np.ndarray]:
+    """Render ``tm`` from each named view; a list of (size, size, 3) uint8 images."""
+    ctx = _context()
+    try:
+        prog = ctx.program(vertex_shader=_VERTEX, fragment_shader=_FRAGMENT)
+        data = np.hstack([tm.positions, tm.normals, tm.uv]).astype("f4")
+        vbo = ctx.buffer(data.tobytes())
+        ibo = ctx.buffer(tm.triangles.astype("i4").tobytes())
+        vao = ctx.vertex_array(prog, [(vbo, "3f 3f 2f", "in_pos", "in_nrm", "in_uv")], ibo)
+        atlas = np.ascontiguousarray(tm.atlas[..., :3])
+        tex = ctx.texture((atlas.shape[1], atlas.shape[0]), 3, atlas.tobytes())
+        tex.build_mipmaps()
+        tex.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+        tex.repeat_x = tex.repeat_y = False
+        tex.use(0)
+        prog["atlas"].value = 0
+        fbo = ctx.simple_framebuffer((size, size), components=3, samples=4)
+        out = ctx.simple_framebuffer((size, size), components=3)
+        images = []
+        for name in views:
+            eye, up = VIEWS[name]
+            mvp, light = _camera(tm.positions, np.array(eye), np.array(up))
+            prog["mvp"].write(mvp.T.astype("f4").tobytes())
+            prog["light"].value = tuple(light)
+            fbo.use()
+            ctx.enable(ctx.DEPTH_TEST)
+            ctx.clear(1.0, 1.0, 1.0, depth=1.0)
+            vao.render()
+            ctx.copy_framebuffer(out, fbo)
+            raw = np.frombuffer(out.read(components=3), np.uint8).reshape(size, size, 3)
+            images.append(raw[::-1].copy())  # OpenGL rows run bottom to top
+        return images
+    finally:
+        ctx.release()
+
+
+def _context():
+    try:
+        import moderngl
+
+        return moderngl.create_context(standalone=True, backend="egl")
+    except Exception as exc:  # no libEGL, no Mesa driver, no moderngl
+        raise RenderUnavailable(
+            f"no OpenGL context could be made for the render ({type(exc).__name__}: {exc}); "
+            "install Mesa's EGL (Debian: libegl1 libgl1-mesa-dri) to get renders"
+        ) from None
+
+
+def _camera(points, eye_dir, up):
+    """(4, 4) orthographic view-projection framing ``points`` from ``eye_dir``, and the light
+    direction (from the upper left of the camera)."""
+    centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
+    radius = float(np.linalg.norm(points - centre, axis=1).max()) or 1.0
+    f = -eye_dir / np.linalg.norm(eye_dir)
+    r = np.cross(f, up)
+    r /= np.linalg.norm(r)
+    u = np.cross(r, f)
+    view = np.eye(4)
+    view[0, :3], view[1, :3], view[2, :3] = r, u, -f
+    view[:3, 3] = -view[:3, :3] @ centre
+    s = 1.0 / (1.05 * radius)
+    proj = np.diag([s, s, -1.0 / radius, 1.0])  # depth in [-radius, radius] -> [-1, 1]
+    light = 0.8 * -f + 0.4 * u - 0.4 * r
+    return proj @ view, light / np.linalg.norm(light)
