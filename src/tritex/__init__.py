@@ -11,9 +11,25 @@ from ._version import __version__
 from .errors import MeshError, ParameterError, TileSetError, TritexError
 from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
 from .surface import TextureMesh, Tiling, texture_mesh, tile_surface
+from .tiles import (
+    Assignment,
+    ConditionSet,
+    TileSet,
+    assign,
+    generate_tileset,
+    load_tileset,
+    save_tileset,
+)
 
 __all__ = [
     "__version__",
+    "Assignment",
+    "ConditionSet",
+    "TileSet",
+    "assign",
+    "generate_tileset",
+    "load_tileset",
+    "save_tileset",
     "Mesh",
     "MeshError",
     "ParameterError",

@@ -71,8 +71,37 @@ def _cmd_texture_mesh(args) -> None:
     run_texture_mesh(args)
 
 
+def _add_tiles(sub):
+    p = sub.add_parser(
+        "tiles",
+        help="generate a procedural tile set (Worley or Perlin) with its atlas and pictures",
+    )
+    p.add_argument("--kind", choices=["worley", "perlin"], help="field (default: the preset's)")
+    p.add_argument("--preset", help="cells, scales, stone, cracks (worley); fbm, turbulence, "
+                   "marble, lava (perlin)")
+    p.add_argument("--conditions", type=int, default=2,
+                   help="boundary-condition labels n: n//2 oriented edges, +1 symmetric if odd")
+    p.add_argument("--materials", help="node materials: a count, names, or name=PRESET,...")
+    p.add_argument("--variants", type=int, default=1, help="tiles per signature (default 1)")
+    p.add_argument("--tile-size", type=int, default=256, help="tile edge in pixels (default 256)")
+    p.add_argument("--gutter", type=int, default=8, help="gutter width in pixels (default 8)")
+    p.add_argument("--density", type=float, help="worley: cells per tile")
+    p.add_argument("--octaves", type=int, help="perlin: octaves")
+    p.add_argument("--frequency", type=int, help="perlin: lattice subdivisions per tile edge")
+    p.add_argument("--ramp", help="colour ramp, '#rrggbb,#rrggbb,...'")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("-o", "--output", required=True, help="output folder")
+    p.set_defaults(run=_cmd_tiles)
+
+
+def _cmd_tiles(args) -> None:
+    from .commands.tiles import run_tiles
+
+    run_tiles(args)
+
+
 # Subcommand registrars, in the order ``tritex --help`` lists them.
-COMMANDS = [_add_texture, _add_texture_mesh]
+COMMANDS = [_add_texture, _add_texture_mesh, _add_tiles]
 
 
 def build_parser() -> argparse.ArgumentParser:

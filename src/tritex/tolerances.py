@@ -55,18 +55,35 @@ TILE_BAND_EXTRA_PX = 2.5
 # Near corners (point textures), the band narrows to this many pixels: what bilinear lookups
 # 2 px either side of an edge read. Beyond it, corner gutters hold the tile's own continuation.
 TILE_BAND_CORNER_PX = 3.5
+# ... within this distance of a corner along each edge (tile units). Corner configurations,
+# which must repeat every 60 degrees, then only cover the narrow band and stay small.
+TILE_BAND_TAPER = 0.3
+# Point textures are prefiltered by 7 taps (centre and a hexagon of this radius, in pixels).
+TILE_PREFILTER_RADIUS_PX = 1.0
+TILE_PREFILTER_CENTRE = 0.25
 # Band sample spacing, as a fraction of the feature spacing (keep-out checks on a grid).
 TILE_BAND_SAMPLE_REL = 0.06
 # Worley: Poisson-disk distance r with density points per tile: r = sqrt(PACKING * area / n).
 WORLEY_PACKING = 0.7
 WORLEY_CANDIDATES_PER_AREA = 20  # dart-throwing candidates per r^2 of area
-WORLEY_CORNER_REACH = 1.2  # corner configuration radius, in (corner band + r)
-WORLEY_TAPER = 2.0  # the band is narrow within this many (band + r) of a corner
-WORLEY_STRIP_REACH = 2.5  # strips extend this many r beyond the band
+WORLEY_ANCHOR_DISTANCE = (1.0, 1.1)  # corner anchors' distance range, in r
+WORLEY_BISECTOR = 1.85  # corner fill points on the bisectors, in anchor distances
+WORLEY_STRIP_REACH = 1.5  # strips extend this many r beyond the band
+# Strips keep this many r from the strips they may meet at a corner (any one of which may be
+# absent): looser than r, so that strips stay dense near corners.
+WORLEY_NEIGHBOUR_SPACING = 0.7
 WORLEY_DENSITY_RANGE = (2, 400)  # cells per tile
 TILE_MAX_BAND = 0.15  # band (gutter + filter reach) at most this fraction of the tile edge
 # Materials blend: each corner weighs (1 - (d / R)^2)^2 within R of it; R must exceed the
 # centroid's distance 1/sqrt(3) and stay below sqrt(3)/2 - TILE_MAX_BAND.
 MATERIAL_BLEND_RADIUS = 0.7
 PERLIN_OCTAVES_RANGE = (1, 8)
-PERLIN_FREQUENCY_RANGE = (4, 64)  # lattice subdivisions per tile edge at the first octave
+PERLIN_FREQUENCY_RANGE = (4, 64)
+# Perlin kernel radius, as a fraction of the lattice triangle's height: above 2/3 every point
+# feels a node; below 1, coarse octaves' nodes next to a corner stay free (no star there).
+PERLIN_KERNEL = 0.8
+PERLIN_MIN_SPACING_PX = 6.0  # octaves with a finer lattice than this are dropped
+PERLIN_SCALE = 21.5  # brings one octave's standard deviation to about 1
+PERLIN_CORNER_DAMPING = 0.35  # gradients of corner-configuration nodes, scaled
+PERLIN_ABS_SOFTNESS = 0.03  # ridge modes: |x| is sqrt(x^2 + s^2) - s
+PERLIN_RIDGE_LEVEL = 0.3  # ridge modes follow this level of the sum (corners sit at 0)

@@ -1,0 +1,62 @@
+"""``tritex tiles``: generate a procedural tile set and the pictures that let a person judge it."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..errors import ParameterError
+
+
+def run_tiles(args) -> None:
+    """Generate the set, write ``tileset.json``, ``atlas.png``, ``contact.png`` and
+    ``assembled.png`` into ``args.output``, and print one line per file."""
+    from ..tiles import generate_tileset
+    from ..tiles.sheets import assembled, contact_sheet
+    from ..tiles.tileset_io import write_png
+
+    tileset = generate_tileset(
+        args.kind,
+        args.preset,
+        conditions=args.conditions,
+        materials=parse_materials(args.materials),
+        variants=args.variants,
+        tile_size=args.tile_size,
+        gutter=args.gutter,
+        seed=args.seed,
+        density=args.density,
+        octaves=args.octaves,
+        frequency=args.frequency,
+        ramp=args.ramp,
+    )
+    out = Path(args.output)
+    written = [tileset.save(out)]
+    write_png(out / "contact.png", contact_sheet(tileset))
+    write_png(out / "assembled.png", assembled(tileset, seed=args.seed))
+    written += [out / "atlas.png", out / "contact.png", out / "assembled.png"]
+    if not args.quiet:
+        sys.stderr.write(f"{len(tileset)} tiles ({tileset.conditions.count} conditions, "
+                         f"{len(tileset.conditions.materials)} materials), atlas "
+                         f"{tileset.atlas.shape[1]}x{tileset.atlas.shape[0]} px\n")
+    for path in written:
+        sys.stdout.write(f"{path}\n")
+
+
+def parse_materials(text):
+    """``None``, a count (``"2"``), names (``"a,b"``) or ``"name=preset,..."`` for
+    :func:`tritex.tiles.generate_tileset`'s ``materials``."""
+    if text is None:
+        return None
+    text = text.strip()
+    if text.isdigit():
+        return int(text)
+    parts = [p.strip() for p in text.split(",") if p.strip()]
+    if not parts:
+        raise ParameterError(f"parameter '--materials' - value '{text}' names no material")
+    if all("=" in p for p in parts):
+        return {name.strip(): preset.strip() for name, preset in (p.split("=", 1) for p in parts)}
+    if any("=" in p for p in parts):
+        raise ParameterError(
+            f"parameter '--materials' - value '{text}' mixes name=preset and bare names"
+        )
+    return parts

@@ -1,0 +1,257 @@
+"""Procedural tile sets: every signature a condition set needs, several variants each, shaded
+into one atlas with gutters (paper sections 4.2 and 4.3)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ..errors import ParameterError, check_range
+from ..tolerances import (
+    MATERIAL_BLEND_RADIUS,
+    TILE_BAND_CORNER_PX,
+    TILE_BAND_EXTRA_PX,
+    TILE_GUTTER_DEFAULT,
+    TILE_GUTTER_RANGE,
+    TILE_MAX_BAND,
+    TILE_MAX_VARIANTS,
+    TILE_PREFILTER_CENTRE,
+    TILE_PREFILTER_RADIUS_PX,
+    TILE_SIZE_RANGE,
+    WORLEY_DENSITY_RANGE,
+)
+from .atlas import hexagonal_taps, layout_atlas, render_atlas
+from .conditions import ConditionSet
+from .frames import CORNERS
+from .presets import DEFAULT_PRESET, get_preset, preset_kind
+from .ramps import Ramp
+from .tileset import TileSet
+from .worley import WorleyStyle, WorleyTexture
+
+
+def generate_tileset(
+    kind: str | None = None,
+    preset: str | None = None,
+    *,
+    conditions=2,
+    materials=None,
+    variants: int = 1,
+    tile_size: int = 256,
+    gutter: int = TILE_GUTTER_DEFAULT,
+    seed: int = 0,
+    density: float | None = None,
+    octaves: int | None = None,
+    frequency: int | None = None,
+    ramp=None,
+) -> TileSet:
+    """Generate a complete procedural tile set.
+
+    Parameters
+    ----------
+    kind : {"worley", "perlin"}, optional
+        The field; taken from ``preset`` when omitted (default ``"worley"``).
+    preset : str, optional
+        A name from :data:`tritex.tiles.presets.PRESETS` (default ``cells`` for Worley, ``fbm``
+        for Perlin).
+    conditions : int or ConditionSet
+        Number of labels ``n`` (``n // 2`` oriented edge types, one symmetric if odd), per
+        material when there are several; or a ready condition set.
+    materials : None, int, sequence of str, or mapping of str to str
+        Node materials: a count (the preset with its ramp's hue turned per material), names
+        (likewise), or ``{name: preset}``. Tiles whose corners differ blend between the
+        materials' fields inside the tile while every edge band and corner stays exact.
+    variants : int
+        Tiles per signature, 1 to ``TILE_MAX_VARIANTS`` (the assignment picks among them).
+    tile_size : int
+        Tile edge length in pixels.
+    gutter : int
+        Pixels around each tile holding the continuation of its content.
+    seed : int
+    density : float, optional
+        Worley cells per tile (overrides the preset).
+    octaves : int, optional
+        Perlin octaves (overrides the preset).
+    frequency : int, optional
+        Perlin lattice subdivisions per tile edge at the first octave (overrides the preset).
+    ramp : Ramp or str, optional
+        Colour ramp (overrides the preset's); a string as for :meth:`Ramp.parse`.
+
+    Returns
+    -------
+    TileSet
+
+    Raises
+    ------
+    ParameterError
+        A parameter out of range; the message names it, its value and the range.
+    """
+    check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
+    check_range("gutter", gutter, *TILE_GUTTER_RANGE, integer=True)
+    check_range("variants", variants, 1, TILE_MAX_VARIANTS, integer=True)
+    check_range("seed", seed, 0, 2**63 - 1, integer=True)
+    if kind is not None and kind not in DEFAULT_PRESET:
+        raise ParameterError(f"parameter 'kind' - value '{kind}' is not one of worley, perlin")
+    base = preset or DEFAULT_PRESET[kind or "worley"]
+    overrides = _overrides(density, octaves, frequency, ramp)
+    cs, styles = _materials(conditions, materials, base, kind, overrides)
+    band = (gutter + TILE_BAND_EXTRA_PX) / tile_size
+    if band > TILE_MAX_BAND:
+        top = max(int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX), 0)
+        raise ParameterError(
+            f"parameter 'gutter' - value '{gutter}' is outside the range of "
+            f"{TILE_GUTTER_RANGE[0]}-{top} for {tile_size}-pixel tiles; use a larger tile size"
+        )
+    bands = (band, TILE_BAND_CORNER_PX / tile_size)
+    textures = [_texture(cs, st, bands, seed + 1000003 * (m + 1), tile_size)
+                for m, st in enumerate(styles)]
+
+    sigs = np.repeat(cs.signatures(), variants, axis=0)
+    mats = np.stack([cs.corner_materials(s) for s in sigs])
+    shaders = []
+    for k, sig in enumerate(sigs):
+        rng = np.random.default_rng([seed, k])
+        shaders.append(_tile_shader(textures, sig, mats[k], rng))
+    layout = layout_atlas(len(sigs), tile_size, gutter)
+    # Sharp features (cell borders, veins) alias differently in differently turned tiles:
+    # prefilter every field alike.
+    taps = hexagonal_taps(TILE_PREFILTER_RADIUS_PX, TILE_PREFILTER_CENTRE)
+    atlas = render_atlas(layout, tile_size, gutter, lambda k, pts: shaders[k](pts), taps)
+    generator = {
+        "kind": kind or preset_kind(styles[0]),
+        "preset": base if materials is None else
+        {name: _style_name(st) for name, st in zip(cs.materials, styles, strict=True)},
+        "variants": variants,
+        "seed": seed,
+        "styles": [_describe(st) for st in styles],
+    }
+    return TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter, generator)
+
+
+def _overrides(density, octaves, frequency, ramp) -> dict:
+    out = {}
+    if density is not None:
+        out["density"] = float(check_range("density", density, *WORLEY_DENSITY_RANGE))
+    if octaves is not None:
+        from ..tolerances import PERLIN_OCTAVES_RANGE
+
+        out["octaves"] = check_range("octaves", octaves, *PERLIN_OCTAVES_RANGE, integer=True)
+    if frequency is not None:
+        from ..tolerances import PERLIN_FREQUENCY_RANGE
+
+        out["frequency"] = check_range("frequency", frequency, *PERLIN_FREQUENCY_RANGE,
+                                       integer=True)
+    if ramp is not None:
+        out["ramp"] = ramp if isinstance(ramp, Ramp) else Ramp.parse(ramp)
+    return out
+
+
+def _apply(style, overrides: dict):
+    fields = {f.name for f in dataclasses.fields(style)}
+    bad = sorted(set(overrides) - fields - {"ramp"})
+    if bad:
+        raise ParameterError(
+            f"parameter '{bad[0]}' does not apply to {preset_kind(style)} tiles"
+        )
+    return dataclasses.replace(style, **overrides)
+
+
+def _materials(conditions, materials, base, kind, overrides):
+    """The condition set and one style per material."""
+    if isinstance(conditions, ConditionSet):
+        if materials is not None:
+            raise ParameterError(
+                "parameter 'materials' - give materials through the ConditionSet, not both"
+            )
+        cs = conditions
+        names = [base] * len(cs.materials)
+    elif materials is None:
+        cs = ConditionSet.from_count(conditions)
+        names = [base]
+    else:
+        if isinstance(materials, dict):
+            mat_names, names = list(materials), [materials[m] or base for m in materials]
+        elif isinstance(materials, int) and not isinstance(materials, bool):
+            mat_names, names = [f"m{i}" for i in range(materials)], [base] * materials
+        else:
+            mat_names = [str(m) for m in materials]
+            names = [base] * len(mat_names)
+        cs = ConditionSet.with_materials(mat_names, check_range(
+            "conditions", conditions, 1, None, integer=True))
+    styles = [_apply(get_preset(n, kind if not isinstance(materials, dict) else None),
+                     overrides) for n in names]
+    # Materials drawn with the same preset differ by the hue of their ramps.
+    for m in range(len(styles)):
+        if names.count(names[m]) > 1 and "ramp" not in overrides:
+            turn = names[:m].count(names[m]) / names.count(names[m])
+            styles[m] = dataclasses.replace(styles[m], ramp=styles[m].ramp.hue_shifted(turn))
+    return cs, styles
+
+
+def _texture(cs, style, band, seed, tile_size):
+    if isinstance(style, WorleyStyle):
+        return WorleyTexture(cs, style, band, seed)
+    from .perlin import PerlinTexture
+
+    return PerlinTexture(cs, style, band, seed, tile_size)
+
+
+def _tile_shader(textures, signature, corner_materials, rng):
+    """One tile's shader: its material's, or a blend where its corners' materials differ."""
+    present = sorted(set(corner_materials.tolist()))
+    shaders = {m: textures[m].shader(signature, rng) for m in present}
+    if len(present) == 1:
+        return shaders[present[0]]
+
+    def shade(points):
+        w = material_weights(points, corner_materials, len(textures))
+        out = np.zeros((len(points), 3))
+        for m in present:
+            out += w[:, m:m + 1] * shaders[m](points)
+        return out
+
+    return shade
+
+
+def material_weights(points, corner_materials, n_materials: int) -> np.ndarray:
+    """Blend weights of each material at tile-space points.
+
+    Each corner weighs ``(1 - (d / R)^2)^2`` at distance ``d < R`` from it, with ``R`` below
+    the distance from any band point to the opposite corner: in an edge's band only the two
+    corners of that edge count, so both tiles on the edge blend alike, and at a corner only its
+    own material shows.
+
+    Parameters
+    ----------
+    points : (k, 2) float
+    corner_materials : (3,) int
+    n_materials : int
+
+    Returns
+    -------
+    (k, n_materials) float64
+        Rows sum to 1.
+    """
+    d = np.linalg.norm(np.asarray(points)[:, None, :] - CORNERS[None], axis=2)
+    w = np.clip(1.0 - (d / MATERIAL_BLEND_RADIUS) ** 2, 0.0, None) ** 2
+    out = np.zeros((len(d), n_materials))
+    for c in range(3):
+        out[:, corner_materials[c]] += w[:, c]
+    return out / np.maximum(out.sum(axis=1, keepdims=True), 1e-300)
+
+
+def _style_name(style) -> str:
+    from .presets import PRESETS
+
+    for name, st in PRESETS.items():
+        if type(st) is type(style) and dataclasses.replace(st, ramp=style.ramp) == style:
+            return name
+    return preset_kind(style)
+
+
+def _describe(style) -> dict:
+    out = {"kind": preset_kind(style)}
+    for f in dataclasses.fields(style):
+        v = getattr(style, f.name)
+        out[f.name] = [[p, list(c)] for p, c in v.stops] if isinstance(v, Ramp) else v
+    return out
