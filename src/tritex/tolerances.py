@@ -46,15 +46,15 @@ REPAIR_MAX_ROUNDS = 4
 TILE_SIZE_RANGE = (16, 4096)  # tile edge length in atlas pixels
 TILE_GUTTER_RANGE = (2, 64)  # the outside checker samples 2 px past each edge
 TILE_GUTTER_DEFAULT = 8  # keeps mip levels 1-2 seamless at 256 px tiles
-TILE_MAX_CONDITIONS = 8  # labels; tiles needed grow as n^3 / 3 (176 at n = 8)
+TILE_MAX_CONDITIONS = 16  # labels in all; tiles needed grow as n^3 / 3 (176 at n = 8)
 TILE_MAX_MATERIALS = 8
 TILE_MAX_VARIANTS = 16
 # Each edge's band, which must match exactly across the edge, is the gutter plus this many
 # pixels (bilinear reach and the render prefilter).
-TILE_BAND_EXTRA_PX = 2.5
-# Near corners (point textures), the band narrows to this many pixels: what bilinear lookups
+TILE_BAND_EXTRA_PX = 3.0
+# Near corners, the band narrows to this many pixels: what the prefilter and bilinear lookups
 # 2 px either side of an edge read. Beyond it, corner gutters hold the tile's own continuation.
-TILE_BAND_CORNER_PX = 3.5
+TILE_BAND_CORNER_PX = 5.0
 # ... within this distance of a corner along each edge (tile units). Corner configurations,
 # which must repeat every 60 degrees, then only cover the narrow band and stay small.
 TILE_BAND_TAPER = 0.3
@@ -68,7 +68,7 @@ WORLEY_PACKING = 0.7
 WORLEY_CANDIDATES_PER_AREA = 20  # dart-throwing candidates per r^2 of area
 WORLEY_ANCHOR_DISTANCE = (1.0, 1.1)  # corner anchors' distance range, in r
 WORLEY_BISECTOR = 1.85  # corner fill points on the bisectors, in anchor distances
-WORLEY_STRIP_REACH = 1.5  # strips extend this many r beyond the band
+WORLEY_STRIP_REACH = 1.0  # strips extend this many r beyond the band
 # Strips keep this many r from the strips they may meet at a corner (any one of which may be
 # absent): looser than r, so that strips stay dense near corners.
 WORLEY_NEIGHBOUR_SPACING = 0.7

@@ -190,7 +190,7 @@ def _materials(conditions, materials, base, kind, overrides):
 
 def _texture(cs, style, band, seed, tile_size):
     if isinstance(style, WorleyStyle):
-        return WorleyTexture(cs, style, band, seed)
+        return WorleyTexture(cs, style, band, seed, tile_size)
     from .perlin import PerlinTexture
 
     return PerlinTexture(cs, style, band, seed, tile_size)

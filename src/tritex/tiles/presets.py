@@ -16,11 +16,11 @@ PRESETS = {
     "scales": WorleyStyle(density=44, ramp=hex_ramp("#4f7a3a", "#7da24a", "#a9c46a"),
                           edge_width=0.0, dome=0.75),
     # Flagstones: large stones of varied greys and browns, soft mortar joints.
-    "stone": WorleyStyle(density=14, ramp=hex_ramp("#6f6a62", "#8f877a", "#a39a8a", "#7d7468"),
+    "stone": WorleyStyle(density=20, ramp=hex_ramp("#6f6a62", "#8f877a", "#a39a8a", "#7d7468"),
                          edge_colour=(0.30, 0.28, 0.26), edge_width=0.07, edge_soft=0.12,
                          dome=0.25),
     # Dry mud: a light, slightly varied ground split by thin dark cracks.
-    "cracks": WorleyStyle(density=20, ramp=hex_ramp("#b39b78", "#c4ab86", "#cdb792"),
+    "cracks": WorleyStyle(density=26, ramp=hex_ramp("#b39b78", "#c4ab86", "#cdb792"),
                           edge_colour=(0.23, 0.17, 0.12), edge_width=0.025, edge_soft=0.1,
                           dome=0.12),
     # Perlin-type noise on the triangular lattice.

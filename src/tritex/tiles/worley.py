@@ -36,6 +36,7 @@ from ..tolerances import (
     WORLEY_ANCHOR_DISTANCE,
     WORLEY_BISECTOR,
     WORLEY_CANDIDATES_PER_AREA,
+    WORLEY_MIN_SOFT_PX,
     WORLEY_NEIGHBOUR_SPACING,
     WORLEY_PACKING,
     WORLEY_STRIP_REACH,
@@ -461,11 +462,15 @@ class WorleyTexture:
     band : (float, float)
         Band half-width in tile units (gutter plus filter reach), and near the corners.
     seed : int
+    tile_size : int
+        Tile edge in pixels: borders never fade over less than ``WORLEY_MIN_SOFT_PX`` (they
+        would alias, differently in differently turned tiles).
     """
 
-    def __init__(self, conditions, style: WorleyStyle, band, seed: int):
+    def __init__(self, conditions, style: WorleyStyle, band, seed: int, tile_size: int):
         self.conditions = conditions
         self.style = style
+        self.min_soft = WORLEY_MIN_SOFT_PX / tile_size
         self.layout = worley_layout(conditions, density=style.density, order=style.order,
                                     band=band[0], corner_band=band[1], seed=seed)
 
@@ -479,7 +484,9 @@ class WorleyTexture:
             colour = st.ramp(value) * (1.0 - st.dome * np.minimum(f1 / s, 1.0) ** 2)[:, None]
             if st.order == 1:
                 return colour
-            t = _smoothstep(st.edge_width * s, (st.edge_width + st.edge_soft) * s, f2 - f1)
+            # F2 - F1 grows about twice as fast as the distance across a border.
+            soft = max(st.edge_soft * s, 2.0 * self.min_soft)
+            t = _smoothstep(st.edge_width * s, st.edge_width * s + soft, f2 - f1)
             return np.asarray(st.edge_colour) + (colour - np.asarray(st.edge_colour)) * t[:, None]
 
         return shade
