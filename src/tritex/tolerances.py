@@ -73,6 +73,7 @@ WORLEY_STRIP_REACH = 1.0  # strips extend this many r beyond the band
 # absent): looser than r, so that strips stay dense near corners.
 WORLEY_NEIGHBOUR_SPACING = 0.7
 WORLEY_DENSITY_RANGE = (2, 400)  # cells per tile
+WORLEY_MIN_SOFT_PX = 4.5  # cell borders fade over at least this many pixels
 TILE_MAX_BAND = 0.15  # band (gutter + filter reach) at most this fraction of the tile edge
 # Materials blend: each corner weighs (1 - (d / R)^2)^2 within R of it; R must exceed the
 # centroid's distance 1/sqrt(3) and stay below sqrt(3)/2 - TILE_MAX_BAND.
