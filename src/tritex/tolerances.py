@@ -23,6 +23,10 @@ REMESH_CALIBRATION_ROUNDS = 3
 # corners is folded flat over the surface (a remeshing fold-over): the texture mesh is invalid.
 # Between this and 0 it is "sideways" (laid across a limb thinner than L): reported.
 FOLDED_FACING = -0.5
+# No boundary texture edge spans an arc of its hole bulging into the surface by more than this
+# fraction of its chord (a circular arc of 2 x 33 degrees): beyond, interior neighbours are
+# hidden behind the arc and their geodesics hug the hole.
+BOUNDARY_BULGE_MAX = 0.15
 # More than this fraction of sideways triangles: the scale is too coarse for the component.
 SIDEWAYS_MAX_FRACTION = 0.01
 # Each time a component's texture mesh fails its checks at length L, retry at L / this factor.

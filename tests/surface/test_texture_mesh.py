@@ -117,9 +117,12 @@ def test_invariants_on_shared_meshes(name, scale):
     q = tm.summary()
     assert q["sideways_triangles"] == int((cos <= 0).sum())
     assert q["sideways_triangles"] <= SIDEWAYS_KNOWN.get((name, scale), 0)
-    assert q["min_angle_deg"] >= 15.0
+    # The bunny's smallest holes are 2.4-5 L round: they take more, shorter boundary edges so
+    # that no arc bulges into the surface (tolerances.BOUNDARY_BULGE_MAX), which costs angles.
+    small_holes = name == "stanford-bunny"
+    assert q["min_angle_deg"] >= (10.0 if small_holes else 15.0)
     assert q["boundary_edge_min_over_L"] is None or q["boundary_edge_min_over_L"] >= (
-        0.45 if name == "stanford-bunny" else 0.5
+        0.35 if small_holes else 0.5
     )
     assert abs(q["count_ratio"] - 1) <= 0.10
     if name in CLOSED_MESHES:
@@ -141,8 +144,8 @@ def test_boundary_vertices_lie_on_input_boundary():
     dist = np.linalg.norm(x[:, None] - (a[None] + t[..., None] * ab[None]), axis=2).min(axis=1)
     assert dist.max() <= ON_SURFACE_TOL * mesh.diagonal
     q = tm.summary()
-    assert q["boundary_edge_min_over_L"] >= 0.5
-    assert q["frac_angle_below_30"] <= 0.03 and q["min_angle_deg"] >= 15.0
+    assert q["boundary_edge_min_over_L"] >= 0.35  # small holes: see the invariants test
+    assert q["frac_angle_below_30"] <= 0.03 and q["min_angle_deg"] >= 10.0
     assert q["edge_length_cv"] <= 0.15
 
 

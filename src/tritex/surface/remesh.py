@@ -184,11 +184,14 @@ def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
     """
     u, g = _split_long_boundary_edges(u, g, length)
     u = u.copy()
+    normals = _vertex_normals(u, g)
     merges = []
     for loop in boundary_loops(g):
         p = u[loop]
         s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
-        targets = equal_chord_parameters(p, s, length, rng.uniform())
+        hole = _turning(p, normals[loop]) < 0  # the surface lies outside the loop
+        targets = equal_chord_parameters(p, s, length, rng.uniform(),
+                                         normals[loop] if hole else None)
         gap = _circular(s[:-1, None] - targets[None, :], s[-1])
         kept, first = np.unique(np.argmin(np.abs(gap), axis=0), return_index=True)
         if len(kept) < 3:
@@ -211,6 +214,25 @@ def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
     g = _collapse_boundary_vertices(u, g, merges)
     used, inverse = np.unique(g, return_inverse=True)
     return u[used], inverse.reshape(-1, 3)
+
+
+def _turning(p: np.ndarray, normals: np.ndarray) -> float:
+    """Total signed turning of a closed polyline (k, 3) about the surface normals (k, 3):
+    about +2 pi around a disk the surface fills, -2 pi around a hole in it."""
+    d_in = p - np.roll(p, 1, axis=0)
+    d_out = np.roll(p, -1, axis=0) - p
+    sin = np.einsum("ij,ij->i", normals, np.cross(d_in, d_out))
+    return float(np.arctan2(sin, np.einsum("ij,ij->i", d_in, d_out)).sum())
+
+
+def _vertex_normals(u, g):
+    """(n, 3) float64 area-weighted unit vertex normals."""
+    x = u[g]
+    fn = np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0])
+    n = np.zeros_like(u)
+    for k in range(3):
+        np.add.at(n, g[:, k], fn)
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
 
 
 def _collapse_boundary_vertices(u, g, merges):
@@ -259,7 +281,8 @@ def _collapse(g, alive, star, v, k) -> bool:
     return True
 
 
-def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: float):
+def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: float,
+                           normals: np.ndarray | None = None):
     """Arc-length parameters of points on a closed polyline whose consecutive chords are equal.
 
     The number of points ``n >= 3`` makes the chord close to ``length``; on a wiggly loop the
@@ -277,6 +300,9 @@ def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: f
         Target chord.
     phase : float
         In [0, 1): where the first point sits, as a fraction of the first step.
+    normals : (k, 3) float64, optional
+        Surface normal at each loop vertex; given, no arc may bulge into the surface by more
+        than ``BOUNDARY_BULGE_MAX`` of its chord (more points are taken where it would).
 
     Returns
     -------
@@ -297,7 +323,37 @@ def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: f
         score = min(c.min() / length, length / c.max())
         if score > best_score:
             best, best_score = params, score
+    # Where a hole's loop bulges into the surface (a hole only a few L round), an interior texture
+    # vertex next to an edge is hidden behind the arc, and its geodesic to the edge's end would
+    # hug the hole: add points until no arc bulges more than BOUNDARY_BULGE_MAX x its chord.
+    # Jagged loops (a scan's torn edge) bulge at every scale: stop at twice the count.
+    m, most = len(best), min(2 * len(best) + 6, len(p))
+    while (normals is not None and m < most
+           and _max_bulge(p, s, normals, best % total) > tol.BOUNDARY_BULGE_MAX):
+        m += 1
+        best, _ = _chord_walk(p, s, m, start)
     return best % total
+
+
+def _max_bulge(p, s, normals, params) -> float:
+    """Largest sagitta / chord of the loop's arcs between consecutive ``params``, counted where
+    the arc bulges to the left of its chord (into the surface: the loop runs with the surface
+    on its left)."""
+    total = s[-1]
+    q = _polyline_point(p, s, params)
+    worst = 0.0
+    for i in range(len(params)):
+        a, b = q[i], q[(i + 1) % len(q)]
+        t0, t1 = params[i], params[(i + 1) % len(params)]
+        inside = (s[:-1] - t0) % total < (t1 - t0) % total
+        chord = np.linalg.norm(b - a)
+        if not inside.any() or chord == 0:
+            continue
+        d = (b - a) / chord
+        left = np.cross(normals[inside].mean(axis=0), d)
+        left /= max(np.linalg.norm(left), 1e-300)
+        worst = max(worst, float(((p[inside] - a) @ left).max()) / chord)
+    return worst
 
 
 def _chord_walk(p, s, n, start):
