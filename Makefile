@@ -4,6 +4,8 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 
+NODE_STAMP := viewer/node_modules/.installed-stamp
+
 .PHONY: demo test lint bench clean
 
 $(STAMP): pyproject.toml requirements.lock
@@ -12,11 +14,16 @@ $(STAMP): pyproject.toml requirements.lock
 	$(BIN)/python -m pip install --quiet -c requirements.lock -e '.[dev]'
 	touch $(STAMP)
 
+# The web viewer's npm packages (three.js, the Khronos glTF validator), from the lock file.
+$(NODE_STAMP): viewer/package.json viewer/package-lock.json
+	cd viewer && npm ci --no-audit --no-fund --loglevel=error
+	touch $(NODE_STAMP)
+
 demo: $(STAMP)
 	mkdir -p demo
-	$(BIN)/tritex texture-mesh data/spot.obj --scale 0.05 -o demo/spot-texture-mesh.ply --report demo/spot-report.json
+	$(BIN)/tritex texture data/spot.obj -o demo/spot.glb --render demo/spot.png --report demo/spot.report.json
 
-test: $(STAMP)
+test: $(STAMP) $(NODE_STAMP)
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)
@@ -26,4 +33,4 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_texture_mesh.py
 
 clean:
-	rm -rf $(VENV) demo build src/*.egg-info
+	rm -rf $(VENV) demo build src/*.egg-info viewer/node_modules

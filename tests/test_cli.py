@@ -5,8 +5,8 @@ import subprocess
 import sys
 
 import pytest
-from tests.conftest import REPO
 
+from tests.conftest import REPO
 from tritex.cli import main
 
 SPOT = REPO / "data" / "spot.obj"

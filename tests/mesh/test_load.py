@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from tests.conftest import ALL_MESHES, shared_mesh
 
+from tests.conftest import ALL_MESHES, shared_mesh
 from tritex import MeshError, load_mesh, mesh_from_arrays
 
 TETRA_OBJ = """v 0 0 0

@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from tests.conftest import ALL_MESHES, CLOSED_MESHES, shared_mesh
 
+from tests.conftest import ALL_MESHES, CLOSED_MESHES, shared_mesh
 from tritex import ParameterError, mesh_from_arrays, texture_mesh
 from tritex.metrics.texture_mesh_quality import facing, triangle_angles_deg
 from tritex.tolerances import FOLDED_FACING

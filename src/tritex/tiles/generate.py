@@ -38,7 +38,7 @@ def generate_tileset(
     materials=None,
     variants: int = 1,
     tile_size: int = 256,
-    gutter: int = TILE_GUTTER_DEFAULT,
+    gutter: int | None = None,
     seed: int = 0,
     density: float | None = None,
     octaves: int | None = None,
@@ -65,8 +65,9 @@ def generate_tileset(
         Tiles per signature, 1 to ``TILE_MAX_VARIANTS`` (the assignment picks among them).
     tile_size : int
         Tile edge length in pixels.
-    gutter : int
-        Pixels around each tile holding the continuation of its content.
+    gutter : int, optional
+        Pixels around each tile holding the continuation of its content (default 8, fewer
+        for tiles too small to leave room for 8).
     seed : int
     density : float, optional
         Worley cells per tile (overrides the preset).
@@ -87,6 +88,9 @@ def generate_tileset(
         A parameter out of range; the message names it, its value and the range.
     """
     check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
+    if gutter is None:  # the default, narrowed to what small tiles leave room for
+        room = int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX)
+        gutter = max(TILE_GUTTER_RANGE[0], min(TILE_GUTTER_DEFAULT, room))
     check_range("gutter", gutter, *TILE_GUTTER_RANGE, integer=True)
     check_range("variants", variants, 1, TILE_MAX_VARIANTS, integer=True)
     check_range("seed", seed, 0, 2**63 - 1, integer=True)

@@ -1,0 +1,121 @@
+"""End to end: tritex.texture, its outputs and report (tritex.pipeline, tritex.export, render)."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tests.conftest import REPO, SHARED_TOOLS
+from tests.gltf_check import validate_gltf
+from tritex import ParameterError
+from tritex.pipeline import texture
+
+SPOT = REPO / "data" / "spot.obj"
+SEAM_MEAN_MAX, SEAM_MAX_MAX = 1.0, 8.0  # of 255, issue 5 figures
+REPORT_BLOCKS = {
+    "input": {"vertices", "faces", "components", "boundary_loops"},
+    "texture_mesh": {"vertices", "triangles", "target_edge_length", "edge_length_cv",
+                     "min_angle_deg_p1", "frac_angle_below_30"},
+    "output": {"vertices", "faces", "face_ratio"},
+    "coverage": {"faces_without_patch", "patches_without_tile", "crossing_chords"},
+    "seams": {"uv_mismatch_px_max", "color_error_mean", "color_error_max"},
+    "distortion": {"conformal_p50", "conformal_p95", "area_ratio_p95", "flipped_faces"},
+    "timings_s": {"load", "texture_mesh", "geodesics", "cut", "parameterize", "assign",
+                  "tiles", "export", "total"},
+}
+
+
+@pytest.fixture(scope="module")
+def spot_result():
+    return texture(SPOT, "cells", scale=0.05, tile_size=128, seed=0)
+
+
+def test_report_has_every_field_and_meets_the_figures(spot_result):
+    r = spot_result.report
+    for block, keys in REPORT_BLOCKS.items():
+        assert keys <= set(r[block]), block
+    assert r["peak_rss_mb"] > 0
+    assert r["coverage"]["faces_without_patch"] == 0
+    assert r["coverage"]["patches_without_tile"] == 0
+    assert r["coverage"]["crossing_chords"] == 0
+    assert r["seams"]["color_error_mean"] <= SEAM_MEAN_MAX
+    assert r["seams"]["color_error_max"] <= SEAM_MAX_MAX
+    assert r["seams"]["uv_mismatch_px_max"] <= 0.5
+    assert r["distortion"]["flipped_faces"] == 0
+
+
+def test_glb_passes_validator_checker_and_reloads(spot_result, tmp_path):
+    import trimesh
+
+    path = tmp_path / "spot.glb"
+    spot_result.save(path)
+    v = validate_gltf(path)
+    assert v["errors"] == 0 and v["warnings"] == 0, v["messages"]
+    proc = subprocess.run([sys.executable, str(SHARED_TOOLS / "check_glb.py"), str(path)],
+                          capture_output=True, text=True)
+    check = json.loads(proc.stdout)
+    assert check["seam_error_mean"] <= SEAM_MEAN_MAX and check["seam_error_max"] <= SEAM_MAX_MAX
+    assert check["flipped_faces"] == 0 and check["degenerate_faces"] == 0
+    loaded = trimesh.load(path, force="mesh", process=False)
+    t = spot_result.textured
+    assert len(loaded.faces) == len(t.triangles)
+    assert np.allclose(loaded.vertices, t.positions, atol=1e-6 * spot_result.mesh.diagonal)
+
+
+def test_obj_writes_three_files_that_reload(spot_result, tmp_path):
+    import trimesh
+
+    files = spot_result.save(tmp_path / "spot.obj")
+    assert sorted(p.name for p in files) == ["spot.mtl", "spot.obj", "spot.png"]
+    loaded = trimesh.load(tmp_path / "spot.obj", force="mesh", process=False)
+    assert len(loaded.faces) == len(spot_result.textured.triangles)
+    assert loaded.visual.uv is not None and loaded.visual.material.image is not None
+
+
+def test_same_seed_same_bytes(spot_result, tmp_path):
+    again = texture(SPOT, "cells", scale=0.05, tile_size=128, seed=0)
+    spot_result.save(tmp_path / "a.glb")
+    again.save(tmp_path / "b.glb")
+    assert (tmp_path / "a.glb").read_bytes() == (tmp_path / "b.glb").read_bytes()
+    other = texture(SPOT, "cells", scale=0.05, tile_size=128, seed=1)
+    other.save(tmp_path / "c.glb")
+    assert (tmp_path / "c.glb").read_bytes() != (tmp_path / "a.glb").read_bytes()
+
+
+def test_render_contact_sheet_shows_a_textured_model(spot_result, tmp_path):
+    from PIL import Image
+
+    path = spot_result.render(tmp_path / "sheet.png", size=256)
+    img = np.asarray(Image.open(path).convert("RGB"), dtype=np.float64)
+    assert img.shape == (512, 512, 3)
+    for quad in (img[:256, :256], img[:256, 256:], img[256:, :256], img[256:, 256:]):
+        model = (quad < 250).any(axis=2)
+        assert 0.1 < model.mean() < 0.9  # the model fills a sensible part of each view
+        assert quad[model].std(axis=0).mean() > 10  # texture visible, not a flat colour
+
+
+def test_bad_tiles_parameter_names_it():
+    with pytest.raises(ParameterError, match="parameter 'tiles' - value 'plaid'"):
+        texture(SPOT, "plaid", scale=0.05)
+    with pytest.raises(ParameterError, match="'conditions'"):
+        texture(SPOT, "cells", scale=0.05, conditions=0)
+
+
+def test_cli_texture_writes_outputs_and_refuses_bad_input(tmp_path):
+    out = tmp_path / "spot.glb"
+    cmd = [sys.executable, "-m", "tritex.cli", "texture", str(SPOT), "--scale", "0.05",
+           "--tile-size", "64", "-o", str(out), "--report", str(tmp_path / "r.json"),
+           "--render", str(tmp_path / "r.png")]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json", "r.png", "spot.glb"]
+    assert json.loads((tmp_path / "r.json").read_text())["timings_s"]["export"] > 0
+    bad = tmp_path / "bad.obj"
+    bad.write_text("v 0 0 0\n")
+    proc = subprocess.run([sys.executable, "-m", "tritex.cli", "texture", str(bad), "-o",
+                           str(tmp_path / "bad.glb")], capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "bad.glb").exists()
