@@ -5,11 +5,14 @@ The public API (shared/DESIGN.md, section 7)::
     mesh = tritex.load_mesh("bunny.obj")
     tm = tritex.texture_mesh(mesh, scale=0.03)
     tiling = tritex.tile_surface(mesh, tm)
+    result = tritex.texture("bunny.obj", "cells", scale=0.03)   # the whole job
+    result.save("bunny.glb"); result.render("bunny.png"); result.report
 """
 
 from ._version import __version__
 from .errors import MeshError, ParameterError, TileSetError, TritexError
 from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
+from .pipeline import Result, texture
 from .surface import TextureMesh, Tiling, texture_mesh, tile_surface
 from .tiles import (
     Assignment,
@@ -32,6 +35,7 @@ __all__ = [
     "save_tileset",
     "Mesh",
     "MeshError",
+    "Result",
     "ParameterError",
     "SurfacePoint",
     "TextureMesh",
@@ -40,6 +44,7 @@ __all__ = [
     "TritexError",
     "load_mesh",
     "mesh_from_arrays",
+    "texture",
     "texture_mesh",
     "tile_surface",
 ]

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..mesh.topology import unique_rows
+
 
 @dataclass(frozen=True, eq=False)
 class TexturedMesh:
@@ -53,7 +55,7 @@ def textured_mesh(vertices, faces, face_patch, corner_uv, atlas) -> TexturedMesh
     TexturedMesh
     """
     key = np.stack([faces.ravel(), np.repeat(face_patch, 3)], axis=1)
-    uniq, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    uniq, first, inverse = unique_rows(key)
     tris = inverse.reshape(-1, 3).astype(np.int64)
     p = vertices[faces]
     n_face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 x area

@@ -81,7 +81,9 @@ class Mesh:
     @cached_property
     def _edge_topology(self):
         directed = self.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-        edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
+        from .topology import unique_rows
+
+        edges, _, inverse = unique_rows(np.sort(directed, axis=1))
         return edges, inverse.reshape(-1, 3)
 
     @cached_property

@@ -7,7 +7,7 @@ import numpy as np
 from .. import tolerances as tol
 from ..errors import MeshError
 from .mesh import Mesh
-from .topology import orientation_flips, split_nonmanifold_vertices
+from .topology import orientation_flips, split_nonmanifold_vertices, unique_rows
 
 
 def mesh_from_arrays(vertices, faces, name: str = "<arrays>") -> Mesh:
@@ -74,7 +74,7 @@ def mesh_from_arrays(vertices, faces, name: str = "<arrays>") -> Mesh:
 def _weld(v, f, repairs):
     diag = float(np.linalg.norm(v.max(0) - v.min(0))) or 1.0
     q = np.round(v / (tol.MERGE_REL * diag)).astype(np.int64)
-    _, first, inverse = np.unique(q, axis=0, return_index=True, return_inverse=True)
+    _, first, inverse = unique_rows(q)
     merged = len(v) - len(first)
     if merged:
         repairs["merged_vertices"] = merged
@@ -96,7 +96,7 @@ def _drop_bad_faces(v, f, repairs):
     if degenerate.any():
         repairs["degenerate_faces"] = int(degenerate.sum())
     f = f[~degenerate]
-    _, first = np.unique(np.sort(f, axis=1), axis=0, return_index=True)
+    _, first, _ = unique_rows(np.sort(f, axis=1))
     if len(first) < len(f):
         repairs["duplicate_faces"] = len(f) - len(first)
         f = f[np.sort(first)]

@@ -150,5 +150,37 @@ def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edge
     graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * m, 3 * m))
     _, fan = connected_components(graph, directed=False)
     key = np.stack([flat, fan], axis=1)
-    uniq, inverse = np.unique(key, axis=0, return_inverse=True)
+    uniq, _, inverse = unique_rows(key)
     return inverse.reshape(m, 3).astype(np.int64), uniq[:, 0].astype(np.int64)
+
+
+def unique_rows(a: np.ndarray):
+    """Unique rows of an integer array, like ``np.unique(a, axis=0, return_index=True,
+    return_inverse=True)`` but through one lexsort (numpy's axis=0 path sorts a void view and
+    was 60% of loading the bunny).
+
+    Parameters
+    ----------
+    a : (n, c) int
+
+    Returns
+    -------
+    uniq : (u, c)
+        Sorted unique rows.
+    first : (u,) int64
+        Index in ``a`` of the first occurrence of each.
+    inverse : (n,) int64
+        Row of ``uniq`` for each row of ``a``.
+    """
+    a = np.asarray(a)
+    if len(a) == 0:
+        return a.copy(), np.zeros(0, np.int64), np.zeros(0, np.int64)
+    order = np.lexsort(a.T[::-1])
+    s = a[order]
+    new = np.r_[True, (s[1:] != s[:-1]).any(axis=1)]
+    group = np.cumsum(new) - 1
+    inverse = np.zeros(len(a), np.int64)
+    inverse[order] = group
+    first = np.full(int(group[-1]) + 1, len(a), np.int64)
+    np.minimum.at(first, group, order)
+    return s[new], first, inverse
