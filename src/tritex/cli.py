@@ -100,8 +100,30 @@ def _cmd_tiles(args) -> None:
     run_tiles(args)
 
 
+def _add_view(sub):
+    p = sub.add_parser("view", help="show .glb files in the web viewer (or screenshot them)")
+    p.add_argument("files", nargs="+", metavar="FILE", help="one .glb, or two side by side")
+    p.add_argument("--port", type=int, help="port on 127.0.0.1 (default 8000; 0: any free one)")
+    p.add_argument("--no-browser", action="store_true", help="serve without opening a browser")
+    p.add_argument("--screenshot", metavar="OUT.png",
+                   help="render the page in headless Chromium, write the PNG and exit")
+    p.add_argument("--report", action="append", metavar="R.json",
+                   help="report to show beside the k-th file (default FILE's .report.json)")
+    p.add_argument("--show", help="toggles on: comma-separated texture, boundaries, wireframe, "
+                                  "patches, mip (default texture)")
+    p.add_argument("--view", metavar="X,Y,Z", help="camera direction (default 0.55,0.3,1)")
+    p.add_argument("--size", default="1280x800", help="screenshot size (default 1280x800)")
+    p.set_defaults(run=_cmd_view)
+
+
+def _cmd_view(args) -> None:
+    from .commands.view import run_view
+
+    run_view(args)
+
+
 # Subcommand registrars, in the order ``tritex --help`` lists them.
-COMMANDS = [_add_texture, _add_texture_mesh, _add_tiles]
+COMMANDS = [_add_texture, _add_texture_mesh, _add_tiles, _add_view]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -114,6 +136,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for register in COMMANDS:
         register(sub)
+    for p in sub.choices.values():  # `tritex texture ... -q` works as well as `tritex -q texture`
+        p.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
+                       help="no progress display")
     return parser
 
 
