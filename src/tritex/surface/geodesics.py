@@ -59,8 +59,7 @@ class GeodesicPaths:
 
 
 def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
-                   boundary_edges: np.ndarray, left_of_edge: np.ndarray,
-                   reroute: np.ndarray | None = None) -> GeodesicPaths:
+                   boundary_edges: np.ndarray, left_of_edge: np.ndarray) -> GeodesicPaths:
     """Trace every texture edge on the input.
 
     Parameters
@@ -75,11 +74,6 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
         Texture edges on the boundary of the texture mesh (one triangle).
     left_of_edge : (e,) bool
         For boundary edges: whether their triangle lies on the left of ``edges[i, 0] -> [i, 1]``.
-    reroute : (r,) int64, optional
-        Interior texture edges to trace through a waypoint next to each end that lies on the
-        input boundary (a geodesic from a boundary vertex can hug the boundary and share it
-        with the boundary edges' paths): the waypoint is the refined vertex off the boundary,
-        adjacent to that end, that shortens ``|end - w| + |w - other end|`` most.
 
     Returns
     -------
@@ -91,13 +85,7 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
     ends = insertion.vertex_of_texture[texture_edges]
     solver = pp3d.EdgeFlipGeodesicSolver(insertion.vertices, insertion.faces)
     interior = np.flatnonzero(~boundary_edges)
-    stops = _waypoints(refined, ends, np.zeros(0, np.int64) if reroute is None else reroute,
-                       insertion.vertex_of_texture)
-    traced = [
-        _trace_through(solver, stops[e]) if e in stops
-        else solver.find_geodesic_path(int(a), int(b))
-        for e, (a, b) in zip(interior.tolist(), ends[interior].tolist(), strict=True)
-    ]
+    traced = [solver.find_geodesic_path(int(a), int(b)) for a, b in ends[interior].tolist()]
     counts = np.zeros(len(texture_edges), np.int64)
     counts[interior] = [len(p) for p in traced]
     points = np.concatenate(traced) if traced else np.zeros((0, 3))
@@ -122,42 +110,6 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
         ptr=node_ptr, node=node, nodes=all_nodes, length=length,
         on_boundary=boundary_edges.copy(),
     )
-
-
-def _trace_through(solver, stops) -> np.ndarray:
-    """(q, 3) float64 geodesics joining consecutive ``stops``, end to end (kinked at each)."""
-    legs = [solver.find_geodesic_path(a, b) for a, b in zip(stops[:-1], stops[1:], strict=True)]
-    return np.concatenate([legs[0]] + [leg[1:] for leg in legs[1:]])
-
-
-def _waypoints(refined: Mesh, ends: np.ndarray, edges: np.ndarray, texture_vertices) -> dict:
-    """Texture edge -> refined vertex list ``[a, (w_a), (w_b), b]`` for the rerouted edges."""
-    if len(edges) == 0:
-        return {}
-    on_boundary = np.zeros(len(refined.vertices), bool)
-    for loop in refined.boundary_loops:
-        on_boundary[loop] = True
-    on_boundary[texture_vertices] = True  # never a waypoint
-    ring = refined.edges
-    stops = {}
-    for e in edges.tolist():
-        a, b = (int(v) for v in ends[e])
-        route = [a, b]
-        for end, other, at in ((a, b, 1), (b, a, -1)):
-            if not on_boundary[end]:
-                continue
-            nbr = np.r_[ring[ring[:, 0] == end, 1], ring[ring[:, 1] == end, 0]]
-            nbr = nbr[~on_boundary[nbr]]
-            if len(nbr) == 0:
-                continue
-            x = refined.vertices
-            cost = np.linalg.norm(x[nbr] - x[end], axis=1)
-            cost += np.linalg.norm(x[nbr] - x[other], axis=1)
-            w = int(nbr[np.argmin(cost)])
-            if w not in route:
-                route.insert(at if at > 0 else len(route) - 1, w)
-        stops[e] = route
-    return stops
 
 
 def _concat_nodes(a: ExtraNodes, b: ExtraNodes) -> ExtraNodes:

@@ -1,8 +1,13 @@
 """Local repair of a texture mesh whose geodesic edges do not tile the surface (issue 3).
 
-Two moves, applied to the defective texture edges only (those crossing or touching another
+Three moves, applied to the defective texture edges only (those crossing or touching another
 geodesic, running through a texture vertex, or bounding a patch that is not a disk):
 
+- a boundary texture vertex whose interior edge's geodesic runs along the input boundary
+  before leaving it (the vertex sits behind a reflex boundary vertex: a scan's torn, sawtooth
+  edge) slides along its boundary loop to the point where that geodesic leaves the boundary;
+  the geodesic from there is the rest of the old one, and no longer shares the loop with the
+  boundary edges' paths;
 - a defective edge that is not intrinsically Delaunay (its two opposite angles, from the
   geodesic side lengths, sum past 180 degrees; an edge whose geodesic runs through the
   opposite corner has an angle of 180 there) is flipped to the other diagonal of its quad;
@@ -15,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .face_triangulation import EDGE, edge_faces
 from .geodesics import GeodesicPaths
 from .patches import left_triangles
 from .texture_mesh import TextureMesh
@@ -37,10 +43,90 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
     TextureMesh
         Same vertices first (new ones appended), new triangles.
     """
-    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges)
-    if len(flipped):
-        return _with(tm, tm.faces, tm.bary, triangles, tm.on_boundary)
+    vertex, node = _boundary_slides(tm, paths, bad_edges)
+    moved = np.isin(tm.edges[bad_edges], vertex).any(axis=1)
+    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved])
+    if len(vertex) or len(flipped):
+        faces, bary = tm.faces.copy(), tm.bary.copy()
+        faces[vertex], bary[vertex] = _node_surface_points(tm.mesh, paths.nodes, node)
+        return _with(tm, faces, bary, triangles, tm.on_boundary)
     return _bisect(tm, paths, triangles, bad_edges)
+
+
+def _boundary_slides(tm: TextureMesh, paths: GeodesicPaths, candidates: np.ndarray):
+    """Boundary texture vertices to slide, and the path node each slides to.
+
+    For each candidate interior edge with an end ``a`` on the input boundary, the run of path
+    nodes after ``a`` that lie on the boundary too; when the run's last node lies strictly
+    inside one of ``a``'s two boundary edges' paths (between ``a`` and its neighbours on the
+    loop), ``a`` slides there. The longest run wins where one vertex has several.
+
+    Returns
+    -------
+    vertex : (m,) int64
+        Texture vertices to move (sorted).
+    node : (m,) int64
+        Path node each moves to (an input vertex or a point on a boundary edge).
+    """
+    on_loop = _boundary_nodes(tm.mesh, paths.nodes)
+    loop_nodes = {}  # texture vertex -> inner nodes of its boundary edges' paths
+    for e in np.flatnonzero(paths.on_boundary).tolist():
+        inner = paths.path(e)[1:-1].tolist()
+        for v in tm.edges[e].tolist():
+            loop_nodes.setdefault(v, set()).update(inner)
+    best = {}
+    for e in candidates[~paths.on_boundary[candidates]].tolist():
+        p = paths.path(e)
+        for end, seq in ((tm.edges[e, 0], p), (tm.edges[e, 1], p[::-1])):
+            run = _leading_run(on_loop[seq[1:-1]])
+            if run == 0 or int(seq[run]) not in loop_nodes.get(int(end), ()):
+                continue
+            if run > best.get(int(end), (0, -1))[0]:
+                best[int(end)] = (run, int(seq[run]))
+    vertex = np.array(sorted(best), np.int64)
+    return vertex, np.array([best[v][1] for v in vertex.tolist()], np.int64)
+
+
+def _leading_run(flags: np.ndarray) -> int:
+    """Number of leading True values in ``flags``."""
+    return int(np.argmin(flags)) if not flags.all() else len(flags)
+
+
+def _boundary_nodes(mesh, nodes) -> np.ndarray:
+    """(n + k,) bool path nodes on the input boundary: input vertices on a loop, and extra
+    nodes on a boundary edge."""
+    n = len(mesh.vertices)
+    out = np.zeros(n + len(nodes.kind), bool)
+    for loop in mesh.boundary_loops:
+        out[loop] = True
+    on_edge = nodes.kind == EDGE
+    out[n:][on_edge] = mesh.edge_face_count[nodes.element[on_edge]] == 1
+    return out
+
+
+def _node_surface_points(mesh, nodes, node: np.ndarray):
+    """``(faces (m,) int64, bary (m, 3) float64)`` of path nodes that are input vertices or
+    points on input edges."""
+    n = len(mesh.vertices)
+    faces = np.zeros(len(node), np.int64)
+    bary = np.zeros((len(node), 3))
+    ef = edge_faces(mesh)
+    vf = np.zeros(n, np.int64)
+    vf[mesh.faces.ravel()] = np.repeat(np.arange(len(mesh.faces)), 3)
+    for i, x in enumerate(node.tolist()):
+        if x < n:
+            faces[i] = vf[x]
+            bary[i, mesh.faces[vf[x]] == x] = 1.0
+            continue
+        e = int(nodes.element[x - n])
+        if nodes.kind[x - n] != EDGE:
+            raise ValueError(f"node {x} lies inside a face, not on an edge")
+        faces[i] = ef[e, 0]
+        t = nodes.t[x - n]
+        corners = mesh.faces[faces[i]]
+        bary[i, corners == mesh.edges[e, 0]] = 1.0 - t
+        bary[i, corners == mesh.edges[e, 1]] = t
+    return faces, bary
 
 
 def _with(tm, faces, bary, triangles, on_boundary):

@@ -175,24 +175,12 @@ def _cut(mesh, tm: TextureMesh, timings) -> _Cut:
     boundary = (left < 0).any(axis=1)
     paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0)
     overlay = cut_along_paths(mesh, paths, insertion.vertex_of_texture)
-    hugging = _hugging_edges(tm, overlay, boundary)
-    if len(hugging):
-        paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0, hugging)
-        overlay = cut_along_paths(mesh, paths, insertion.vertex_of_texture)
     t1 = time.perf_counter()
     patches = label_patches(overlay, tm.triangles, tm.triangle_edges, tm.edges)
     timings["geodesics"] += t1 - t0
     timings["cut"] += time.perf_counter() - t1
     bad = np.union1d(overlay.bad_edges, tm.triangle_edges[patches.bad_triangles].ravel())
     return _Cut(insertion, paths, overlay, patches, bad)
-
-
-def _hugging_edges(tm: TextureMesh, overlay, boundary: np.ndarray) -> np.ndarray:
-    """Interior texture edges with an end on the input boundary whose geodesic touches
-    another path: candidates for rerouting off the boundary."""
-    e = overlay.shared_node_edges
-    ends_on_boundary = tm.on_boundary[tm.edges[e]].any(axis=1)
-    return e[ends_on_boundary & ~boundary[e]]
 
 
 def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds):
