@@ -23,7 +23,15 @@ demo: $(STAMP)
 	mkdir -p demo
 	$(BIN)/tritex texture data/spot.obj -o demo/spot.glb --render demo/spot.png --report demo/spot.report.json
 
-test: $(STAMP) $(NODE_STAMP)
+# The viewer page, built from viewer/src into the Python package (src/tritex/viewer/static/,
+# package data, not committed): `tritex view` serves it.
+VIEWER_JS := src/tritex/viewer/static/viewer.js
+$(VIEWER_JS): $(NODE_STAMP) viewer/build.mjs $(wildcard viewer/src/*)
+	cd viewer && npm run --silent build
+
+viewer-page: $(VIEWER_JS)
+
+test: $(STAMP) $(NODE_STAMP) $(VIEWER_JS)
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)
