@@ -89,6 +89,5 @@ PERLIN_FREQUENCY_RANGE = (4, 64)
 PERLIN_KERNEL = 0.8
 PERLIN_MIN_SPACING_PX = 6.0  # octaves with a finer lattice than this are dropped
 PERLIN_SCALE = 21.5  # brings one octave's standard deviation to about 1
-PERLIN_CORNER_DAMPING = 0.35  # gradients of corner-configuration nodes, scaled
-PERLIN_ABS_SOFTNESS = 0.03  # ridge modes: |x| is sqrt(x^2 + s^2) - s
+PERLIN_ABS_SOFTNESS = 0.08  # ridge modes: |x| is sqrt(x^2 + s^2) - s
 PERLIN_RIDGE_LEVEL = 0.3  # ridge modes follow this level of the sum (corners sit at 0)

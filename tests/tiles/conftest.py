@@ -42,3 +42,17 @@ def fake_tileset(conditions, variants: int = 1):
     sigs = np.repeat(conditions.signatures(), variants, axis=0)
     mats = np.stack([conditions.corner_materials(s) for s in sigs])
     return SimpleNamespace(conditions=conditions, signatures=sigs, corner_materials=mats)
+
+
+def meeting_edges(conditions, signatures):
+    """Every pair of tile edges that may meet: ``(a, b, (A_a, b_a), (A_b, b_b))``, tile indices
+    and the maps laying a strip-frame point on edge i of tile a and edge j of tile b."""
+    from tritex.tiles.frames import strip_transform
+
+    for a, sa in enumerate(signatures):
+        for b, sb in enumerate(signatures):
+            for i in range(3):
+                for j in range(3):
+                    if conditions.complement[sa[i]] == sb[j]:
+                        yield (a, b, strip_transform(i, conditions.flipped[sa[i]]),
+                               strip_transform(j, conditions.flipped[sb[j]]))

@@ -4,8 +4,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from tests.tiles.conftest import fake_tileset, graph, triangle_graphs
 
+from tests.tiles.conftest import fake_tileset, graph, triangle_graphs
 from tritex.errors import ParameterError, TileSetError
 from tritex.tiles import ConditionSet, assign
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
-from tests.tiles.conftest import SMALL, small_tileset
 
+from tests.tiles.conftest import SMALL, small_tileset
 from tritex.errors import ParameterError
 from tritex.tiles import PRESETS, generate_tileset
 from tritex.tiles.frames import CORNERS

@@ -1,14 +1,15 @@
 import numpy as np
 import pytest
 
+from tests.tiles.conftest import meeting_edges
 from tritex.errors import ParameterError
 from tritex.tiles import ConditionSet
-from tritex.tiles.frames import band_samples, strip_transform
+from tritex.tiles.frames import band_samples
 from tritex.tiles.perlin import PerlinStyle, PerlinTexture, lattice_noise, node_table
 from tritex.tiles.ramps import hex_ramp
 from tritex.tolerances import TILE_BAND_TAPER
 
-BAND = (10.5 / 256, 3.5 / 256)
+BAND = (11 / 256, 5 / 256)
 
 
 @pytest.mark.parametrize("n", [2, 3])
@@ -18,17 +19,10 @@ def test_octave_matches_exactly_across_every_edge_pair(n, m):
     sigs = cs.signatures()
     tables = [node_table(cs, s, m, BAND, np.uint64(9), 100 + k) for k, s in enumerate(sigs)]
     band = band_samples(BAND[0], 0.003, BAND[1], TILE_BAND_TAPER)
-    for a, sa in enumerate(sigs):
-        for b, sb in enumerate(sigs):
-            for i in range(3):
-                for j in range(3):
-                    if cs.complement[sa[i]] != sb[j]:
-                        continue
-                    ma, ta = strip_transform(i, cs.flipped[sa[i]])
-                    mb, tb = strip_transform(j, cs.flipped[sb[j]])
-                    fa = lattice_noise(tables[a], band @ ma.T + ta)
-                    fb = lattice_noise(tables[b], band @ mb.T + tb)
-                    np.testing.assert_allclose(fa, fb, atol=1e-10)
+    for a, b, (ma, ta), (mb, tb) in meeting_edges(cs, sigs):
+        fa = lattice_noise(tables[a], band @ ma.T + ta)
+        fb = lattice_noise(tables[b], band @ mb.T + tb)
+        np.testing.assert_allclose(fa, fb, atol=1e-10)
 
 
 def test_corner_has_zero_value_and_gradient():

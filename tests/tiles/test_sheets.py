@@ -1,6 +1,6 @@
 import numpy as np
-from tests.tiles.conftest import small_tileset
 
+from tests.tiles.conftest import small_tileset
 from tritex.tiles.sheets import assembled, contact_sheet, hexagon_lattice
 
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
-from tests.tiles.conftest import small_tileset
 
+from tests.tiles.conftest import small_tileset
 from tritex.errors import ParameterError
 from tritex.tiles.frames import CORNERS
 

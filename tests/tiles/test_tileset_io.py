@@ -4,9 +4,9 @@ import sys
 
 import numpy as np
 import pytest
+
 from tests.conftest import SHARED_TOOLS
 from tests.tiles.conftest import small_tileset
-
 from tritex.errors import TileSetError
 from tritex.tiles import generate_tileset, load_tileset
 

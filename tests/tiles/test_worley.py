@@ -1,12 +1,13 @@
 import numpy as np
 import pytest
 
+from tests.tiles.conftest import meeting_edges
 from tritex.tiles import ConditionSet
-from tritex.tiles.frames import band_samples, rotation, strip_transform
+from tritex.tiles.frames import band_samples, rotation
 from tritex.tiles.points import Features, dart_throw, kth_distance
 from tritex.tiles.worley import tile_features, worley_distances, worley_layout
 
-BAND, CORNER_BAND = 10.5 / 256, 3.5 / 256
+BAND, CORNER_BAND = 11 / 256, 5 / 256
 
 
 def _layout(cs, order=2, density=24, seed=0):
@@ -24,18 +25,11 @@ def test_bands_match_exactly_across_every_edge_pair(n, order):
     sigs = cs.signatures()
     feats = [tile_features(layout, cs, s, rng) for s in sigs]
     band = band_samples(BAND, 0.004, CORNER_BAND, 0.3)
-    for a, sa in enumerate(sigs):
-        for b, sb in enumerate(sigs):
-            for i in range(3):
-                for j in range(3):
-                    if cs.complement[sa[i]] != sb[j]:
-                        continue
-                    ma, ta = strip_transform(i, cs.flipped[sa[i]])
-                    mb, tb = strip_transform(j, cs.flipped[sb[j]])
-                    fa = worley_distances(feats[a], band @ ma.T + ta, order)
-                    fb = worley_distances(feats[b], band @ mb.T + tb, order)
-                    for x, y in zip(fa, fb, strict=True):
-                        np.testing.assert_allclose(x, y, atol=1e-12)
+    for a, b, (ma, ta), (mb, tb) in meeting_edges(cs, sigs):
+        fa = worley_distances(feats[a], band @ ma.T + ta, order)
+        fb = worley_distances(feats[b], band @ mb.T + tb, order)
+        for x, y in zip(fa, fb, strict=True):
+            np.testing.assert_allclose(x, y, atol=1e-12)
 
 
 def test_distances_match_brute_force():

@@ -51,7 +51,9 @@ def layout_atlas(n_tiles: int, tile_size: int, gutter: int) -> AtlasLayout:
     """
     t, g = float(tile_size), float(gutter)
     height = t * SQRT3_2
-    step = t / 2 + (2 * g + 1) / SQRT3_2  # parallel slanted edges 2g+1 apart
+    # Parallel slanted edges at least 2g+1 apart; whole-pixel steps, so that every tile pointing
+    # one way sits on the pixel grid alike (its gutter pixels are computed once).
+    step = float(np.ceil(t / 2 + (2 * g + 1) / SQRT3_2))
     row_h = np.ceil(height + 2 * g + 1)
     # Columns so that the atlas is about as wide as it is tall.
     cols = max(1, int(np.ceil(np.sqrt(n_tiles * row_h / step))))
@@ -152,8 +154,16 @@ def render_atlas(layout: AtlasLayout, tile_size: int, gutter: int, shade, taps=N
     """
     img = np.zeros((*layout.shape, 3))
     covered = np.zeros(layout.shape, dtype=bool)
+    templates = {}
     for k, corners in enumerate(layout.corners_px):
-        rows, cols, pts = gutter_pixels(corners, tile_size, gutter, layout.shape)
+        # Tiles differing by whole pixels share their gutter pixels, shifted.
+        shift = np.floor(corners.min(axis=0)) - gutter - 1
+        key = tuple(np.round(corners - shift, 9).ravel())
+        if key not in templates:
+            templates[key] = gutter_pixels(corners - shift, tile_size, gutter,
+                                           (np.inf, np.inf))
+        rows, cols, pts = templates[key]
+        rows, cols = rows + int(shift[1]), cols + int(shift[0])
         if taps is None:
             colour = shade(k, pts)
         else:

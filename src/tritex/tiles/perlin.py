@@ -29,7 +29,6 @@ from .._numba import njit
 from ..errors import ParameterError
 from ..tolerances import (
     PERLIN_ABS_SOFTNESS,
-    PERLIN_CORNER_DAMPING,
     PERLIN_KERNEL,
     PERLIN_MIN_SPACING_PX,
     PERLIN_RIDGE_LEVEL,
@@ -358,11 +357,7 @@ def _corner_gradients(material, offset, seed):
         steps[out] += 1
     keys = np.column_stack([np.full(len(off), material), off])
     grad = _gradients(seed, _KIND_CORNER, keys)
-    # The corner itself has a zero gradient; the other nodes of the configuration, which repeat
-    # every 60 degrees, are damped so that the repetition does not draw a star.
-    grad *= PERLIN_CORNER_DAMPING
-    centre = (offset == 0).all(axis=1)
-    grad[centre] = 0.0
+    grad[(offset == 0).all(axis=1)] = 0.0  # the corner itself: zero gradient
     out = np.zeros_like(grad)
     for k in range(6):
         sel = steps % 6 == k

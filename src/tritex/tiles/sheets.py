@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .assign import assign
-from .frames import CORNERS, SQRT3_2
+from .frames import CORNERS, SQRT3_2, distance_to_tile
 
 
 def contact_sheet(tileset, columns: int = 6) -> np.ndarray:
@@ -63,7 +63,14 @@ def _upright(atlas, corners_px, t: int, g: int):
     ay = -ey / t
     origin = c[0] - g * ax - (h - g) * ay
     coeffs = (ax[0], ay[0], origin[0], ax[1], ay[1], origin[1])
-    return atlas.transform((w, h), Image.AFFINE, coeffs, resample=Image.BILINEAR)
+    view = np.asarray(atlas.transform((w, h), Image.AFFINE, coeffs, resample=Image.BILINEAR))
+    # Only the tile and its own gutter: blank out neighbours caught by the rectangle.
+    ys, xs = np.mgrid[0:h, 0:w]
+    pts = np.column_stack([(xs.ravel() + 0.5 - g) / t, (h - g - ys.ravel() - 0.5) / t])
+    outside = (distance_to_tile(pts) * t > g).reshape(h, w)
+    view = view.copy()
+    view[outside] = 255
+    return Image.fromarray(view)
 
 
 def hexagon_lattice(radius: int):

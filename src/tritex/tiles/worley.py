@@ -422,8 +422,9 @@ class WorleyStyle:
 
     With ``s`` the cell spacing, ``F1, F2`` the nearest and second-nearest distances and ``v``
     the nearest point's random value: a cell's colour is ``ramp(v)`` darkened towards its rim
-    by ``dome * (F1 / s)^2``, and ``edge_colour`` fills where ``F2 - F1`` is below
-    ``edge_width * s`` (the Voronoi borders), with a soft fade over ``edge_soft * s``.
+    by ``dome * q / (1/2 + q)`` with ``q = (F1 / s)^2``, and ``edge_colour`` fills where
+    ``F2 - F1`` is below ``edge_width * s`` (the Voronoi borders), with a soft fade over
+    ``edge_soft * s``.
 
     Attributes
     ----------
@@ -434,8 +435,8 @@ class WorleyStyle:
     edge_colour : tuple of float
         RGB of cell borders.
     edge_width, edge_soft : float
-        Border half-width and fade, in cell spacings (``edge_width = 0``: no borders, the field
-        then only needs the nearest point).
+        Border half-width and fade, in cell spacings (both 0: no borders; the field then only
+        needs the nearest point, and cells meet with a jump of colour).
     dome : float
         Darkening from a cell's centre to its rim, 0 to 1.
     """
@@ -449,7 +450,8 @@ class WorleyStyle:
 
     @property
     def order(self) -> int:
-        return 2 if self.edge_width > 0 else 1
+        """Nearest points the field needs: 2 with borders, 1 without."""
+        return 2 if self.edge_width > 0 or self.edge_soft > 0 else 1
 
 
 class WorleyTexture:
@@ -481,7 +483,8 @@ class WorleyTexture:
 
         def shade(points):
             f1, f2, value = worley_distances(feats, points, st.order)
-            colour = st.ramp(value) * (1.0 - st.dome * np.minimum(f1 / s, 1.0) ** 2)[:, None]
+            q = (f1 / s) ** 2  # the rim darkening saturates smoothly (a clamp would crease)
+            colour = st.ramp(value) * (1.0 - st.dome * q / (0.5 + q))[:, None]
             if st.order == 1:
                 return colour
             # F2 - F1 grows about twice as fast as the distance across a border.
