@@ -43,8 +43,12 @@ SLIVER_SINE = 1e-12
 POINT_ON_SIDE_BARY = 1e-9
 # Geodesic path points are matched to mesh vertices and edges within this (x diagonal).
 PATH_POINT_REL = 1e-9
-# Rounds of local texture-mesh repair (flips, bisections) before tiling gives up.
-REPAIR_MAX_ROUNDS = 4
+# Rounds of local texture-mesh repair (slides, flips, bisections) before tiling gives up: a
+# slit tip in a boundary takes three (slide, slide back, split), and its flip a fourth.
+REPAIR_MAX_ROUNDS = 8
+# Passes that split faces with all three corners on one patch side (flat in UV); each pass
+# splits every such face whose edge is not shared with another one being split.
+FLAT_FACE_PASSES = 4
 
 # Tiles (tiles/): tile-set limits, the bands that must match across edges, and synthesis knobs.
 TILE_SIZE_RANGE = (16, 4096)  # tile edge length in atlas pixels

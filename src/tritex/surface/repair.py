@@ -26,9 +26,9 @@ from .patches import left_triangles
 from .texture_mesh import TextureMesh
 
 
-def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
-                        bad_edges: np.ndarray) -> TextureMesh:
-    """A texture mesh with the defective edges flipped or bisected.
+def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.ndarray,
+                        visited: frozenset = frozenset()):
+    """A texture mesh with boundary vertices slid, or defective edges flipped or bisected.
 
     Parameters
     ----------
@@ -37,29 +37,62 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
         Its geodesic edges (their lengths give the triangles' intrinsic angles).
     bad_edges : (b,) int64
         Texture edges to repair (the defects the cut and the patch checks found).
+    visited : frozenset of tuple
+        ``(texture vertex, place)`` pairs of earlier rounds' slides (from the previous call).
+        A vertex asked to slide back to a place it left (it sits at a slit's tip, where each
+        side sees only its own lip) stays, and the boundary edge is split at the place
+        instead.
 
     Returns
     -------
     TextureMesh
         Same vertices first (new ones appended), new triangles.
+    visited : frozenset of tuple
+        ``visited`` with this round's slides added.
     """
     vertex, node = _boundary_slides(tm, paths, bad_edges)
+    faces, bary = _node_surface_points(tm.mesh, paths.nodes, node)
+    target = [(v, _place(f, b)) for v, f, b in zip(vertex.tolist(), faces, bary, strict=True)]
+    back = np.array([t in visited for t in target], bool)
+    if back.any():
+        split = _boundary_edge_holding(tm, paths, vertex[back], node[back])
+        at = dict(zip(split.tolist(), zip(faces[back], bary[back], strict=True), strict=True))
+        return _bisect(tm, paths, tm.triangles, split, at), visited
     moved = np.isin(tm.edges[bad_edges], vertex).any(axis=1)
-    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved])
+    removed = {x for x in visited if x[0] == "edge"}
+    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved], removed)
     if len(vertex) or len(flipped):
-        faces, bary = tm.faces.copy(), tm.bary.copy()
-        faces[vertex], bary[vertex] = _node_surface_points(tm.mesh, paths.nodes, node)
-        return _with(tm, faces, bary, triangles, tm.on_boundary)
-    return _bisect(tm, paths, triangles, bad_edges)
+        here = {(v, _place(tm.faces[v], tm.bary[v])) for v in vertex.tolist()}
+        here |= {("edge", *tm.edges[e].tolist()) for e in flipped.tolist()}
+        new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
+        new_faces[vertex], new_bary[vertex] = faces, bary
+        return _with(tm, new_faces, new_bary, triangles, tm.on_boundary), visited | here
+    return _bisect(tm, paths, triangles, bad_edges), visited
+
+
+def _place(face, bary) -> tuple:
+    """A hashable key of a surface point."""
+    return (int(face), *np.round(bary, 12).tolist())
+
+
+def _boundary_edge_holding(tm: TextureMesh, paths: GeodesicPaths, vertex, node) -> np.ndarray:
+    """(m,) int64 the boundary texture edge at ``vertex[i]`` whose path runs through
+    ``node[i]``."""
+    out = []
+    for v, x in zip(vertex.tolist(), node.tolist(), strict=True):
+        at = np.flatnonzero(paths.on_boundary & (tm.edges == v).any(axis=1))
+        out.append(next(int(e) for e in at if x in paths.path(e)[1:-1]))
+    return np.asarray(out, np.int64)
 
 
 def _boundary_slides(tm: TextureMesh, paths: GeodesicPaths, candidates: np.ndarray):
     """Boundary texture vertices to slide, and the path node each slides to.
 
-    For each candidate interior edge with an end ``a`` on the input boundary, the run of path
-    nodes after ``a`` that lie on the boundary too; when the run's last node lies strictly
-    inside one of ``a``'s two boundary edges' paths (between ``a`` and its neighbours on the
-    loop), ``a`` slides there. The longest run wins where one vertex has several.
+    For each candidate interior edge with an end ``a`` on the input boundary, the last node of
+    its path (counted from ``a``) that lies strictly inside one of ``a``'s two boundary edges'
+    paths (on the loop between ``a`` and its neighbours there): the geodesic touches the loop
+    there after hugging it, and the rest of it, a geodesic too, starts there. Where one vertex
+    has several, the one farthest along its path wins.
 
     Returns
     -------
@@ -68,7 +101,6 @@ def _boundary_slides(tm: TextureMesh, paths: GeodesicPaths, candidates: np.ndarr
     node : (m,) int64
         Path node each moves to (an input vertex or a point on a boundary edge).
     """
-    on_loop = _boundary_nodes(tm.mesh, paths.nodes)
     loop_nodes = {}  # texture vertex -> inner nodes of its boundary edges' paths
     for e in np.flatnonzero(paths.on_boundary).tolist():
         inner = paths.path(e)[1:-1].tolist()
@@ -77,19 +109,13 @@ def _boundary_slides(tm: TextureMesh, paths: GeodesicPaths, candidates: np.ndarr
     best = {}
     for e in candidates[~paths.on_boundary[candidates]].tolist():
         p = paths.path(e)
-        for end, seq in ((tm.edges[e, 0], p), (tm.edges[e, 1], p[::-1])):
-            run = _leading_run(on_loop[seq[1:-1]])
-            if run == 0 or int(seq[run]) not in loop_nodes.get(int(end), ()):
-                continue
-            if run > best.get(int(end), (0, -1))[0]:
-                best[int(end)] = (run, int(seq[run]))
+        for end, seq in ((int(tm.edges[e, 0]), p), (int(tm.edges[e, 1]), p[::-1])):
+            arc = loop_nodes.get(end, set())
+            hits = [k for k, x in enumerate(seq[1:-1].tolist(), 1) if x in arc]
+            if hits and hits[-1] > best.get(end, (0, -1))[0]:
+                best[end] = (hits[-1], int(seq[hits[-1]]))
     vertex = np.array(sorted(best), np.int64)
     return vertex, np.array([best[v][1] for v in vertex.tolist()], np.int64)
-
-
-def _leading_run(flags: np.ndarray) -> int:
-    """Number of leading True values in ``flags``."""
-    return int(np.argmin(flags)) if not flags.all() else len(flags)
 
 
 def _boundary_nodes(mesh, nodes) -> np.ndarray:
@@ -136,13 +162,16 @@ def _with(tm, faces, bary, triangles, on_boundary):
     )
 
 
-def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray):
+def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray,
+                       removed: frozenset = frozenset()):
     """Flip candidate edges whose opposite intrinsic angles sum past 180 degrees.
 
     Angles come from the geodesic lengths of the triangles' sides (law of cosines), so an edge
     whose geodesic runs through the opposite corner (angle 180) is always flipped. Worst
     first; a triangle takes part in one flip per round; a flip that would duplicate an edge
-    is skipped. Returns ``(triangles, flipped edges)``.
+    is skipped, and so is one that would bring back an edge in ``removed`` (``("edge", a, b)``
+    with ``a < b``: flipped away in an earlier round, where flips went round in circles).
+    Returns ``(triangles, flipped edges)``.
     """
     triangles = tm.triangles.copy()
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
@@ -163,7 +192,8 @@ def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarr
         u, w = tm.edges[inner[i]]
         x = int(tm.triangles[ta[i], (ja[i] + 2) % 3])
         y = int(tm.triangles[tb[i], (jb[i] + 2) % 3])
-        if x == y or (min(x, y), max(x, y)) in existing:
+        new = (min(x, y), max(x, y))
+        if x == y or new in existing or ("edge", *new) in removed:
             continue
         # ta = (u, w, x) counter-clockwise, tb = (w, u, y): the quad is u, y, w, x.
         triangles[ta[i]] = (u, y, x)
@@ -186,8 +216,10 @@ def _corner_angles(sides: np.ndarray) -> np.ndarray:
     return out
 
 
-def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split):
-    """Split the given edges at their geodesic midpoints, closing red-green style."""
+def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split,
+            points: dict | None = None):
+    """Split the given edges at their geodesic midpoints (or at ``points[e] = (face, bary)``),
+    closing red-green style."""
     import igl
 
     # Edges of the (possibly flipped) triangles, and the closure of the marked set.
@@ -216,13 +248,17 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     bary = np.asarray(igl.barycentric_coordinates(closest, c[:, 0], c[:, 1], c[:, 2]))
     bary = np.clip(bary, 0.0, None)
     bary /= bary.sum(axis=1, keepdims=True)
+    face = face.astype(np.int64)
+    for i, e in enumerate(old_index[split].tolist()):
+        if points is not None and e in points:
+            face[i], bary[i] = points[e]
     k = len(tm.faces)
     mid_vertex = np.full(len(edges), -1, np.int64)
     mid_vertex[split] = k + np.arange(len(split))
     boundary_edge = np.bincount(tri_edges.ravel(), minlength=len(edges)) == 1
     new_triangles = _split_triangles(triangles, tri_edges, mid_vertex)
     return _with(
-        tm, np.r_[tm.faces, face.astype(np.int64)], np.concatenate([tm.bary, bary]),
+        tm, np.r_[tm.faces, face], np.concatenate([tm.bary, bary]),
         new_triangles, np.r_[tm.on_boundary, boundary_edge[split]],
     )
 

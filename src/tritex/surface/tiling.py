@@ -134,6 +134,7 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     timings = {"geodesics": 0.0, "cut": 0.0, "repair": 0.0}
     tm = texture_mesh
     found_cross, found_edges, rounds = 0, 0, 0
+    visited = frozenset()
     while True:
         cut = _cut(mesh, tm, timings)
         bad_edges = cut.bad_edges
@@ -148,7 +149,7 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
                 f"{0.7 * texture_mesh.edge_length:.4g})"
             )
         t0 = time.perf_counter()
-        tm = repair_texture_mesh(tm, cut.paths, bad_edges)
+        tm, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
         timings["repair"] += time.perf_counter() - t0
         rounds += 1
     return _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds)
@@ -183,6 +184,35 @@ def _cut(mesh, tm: TextureMesh, timings) -> _Cut:
     return _Cut(insertion, paths, overlay, patches, bad)
 
 
+def _open_flat_faces(ov, face_patch, sides, tm):
+    """The cut mesh with every face whose corners all lie on one patch side split open
+    (:mod:`~tritex.surface.flat_faces`); ``(vertices, faces, face_source, face_patch)``."""
+    from .flat_faces import split_flat_faces
+    from .uv_boundary import boundary_uv
+
+    vertices, faces, face_source = ov.vertices, ov.faces, ov.face_source
+    for _ in range(tol.FLAT_FACE_PASSES):
+        nv = len(vertices)
+        bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+        key = face_patch[:, None] * nv + faces
+        pos = np.minimum(np.searchsorted(bkey, key), len(bkey) - 1)
+        fixed = bkey[pos] == key
+        all_fixed = fixed.all(axis=1)
+        q = buv[pos[all_fixed]]
+        area = np.cross(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0])
+        flat = np.zeros(len(faces), bool)
+        flat[np.flatnonzero(all_fixed)[area <= 0]] = True
+        if not flat.any():
+            break
+        cut = np.sort(ov.cut, axis=1)
+        nxt = faces[:, [1, 2, 0]]
+        is_cut = np.isin(np.minimum(faces, nxt) * nv + np.maximum(faces, nxt),
+                         cut[:, 0] * nv + cut[:, 1])
+        vertices, faces, face_source, face_patch = split_flat_faces(
+            vertices, faces, face_source, face_patch, is_cut, flat)
+    return vertices, faces, face_source, face_patch
+
+
 def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds):
     from ..metrics.distortion import distortion_summary, face_distortion
     from .uv_boundary import boundary_uv, side_parameters
@@ -191,21 +221,22 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
     t0 = time.perf_counter()
     ov = cut.overlay
     sides = side_parameters(ov.vertices, cut.paths.ptr, cut.paths.node)
-    nv = len(ov.vertices)
+    vertices, faces, face_source, face_patch = _open_flat_faces(ov, cut.patches.face_patch, sides,
+                                                                tm)
+    nv = len(vertices)
     bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
     is_boundary = np.zeros(nv, bool)
     is_boundary[sides.node] = True
-    face_patch = cut.patches.face_patch
     if uv_method == "harmonic":
-        uv = harmonic_uv(ov.vertices, ov.faces, face_patch, is_boundary, bkey, buv)
+        uv = harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv)
     else:
         from .uv_geodesic import geodesic_uv
 
-        uv = geodesic_uv(ov.vertices, ov.faces, face_patch, is_boundary, bkey, buv, sides, tm)
+        uv = geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm)
     timings["parameterize"] = time.perf_counter() - t0
-    dist = face_distortion(ov.vertices, ov.faces, uv, tm.edge_length)
+    dist = face_distortion(vertices, faces, uv, tm.edge_length)
     figures = TilingFigures(
-        face_ratio=len(ov.faces) / len(mesh.faces),
+        face_ratio=len(faces) / len(mesh.faces),
         crossing_chords_found=found_cross,
         crossing_chords=len(ov.crossing_pairs),
         defective_edges_found=found_edges,
@@ -215,7 +246,7 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
         timings_s={k: round(v, 4) for k, v in timings.items()},
     )
     return Tiling(
-        vertices=ov.vertices, faces=ov.faces, face_patch=face_patch, uv=uv,
-        face_source=ov.face_source, texture_mesh=tm,
+        vertices=vertices, faces=faces, face_patch=face_patch, uv=uv,
+        face_source=face_source, texture_mesh=tm,
         corner_vertex=cut.insertion.vertex_of_texture, sides=sides, figures=figures,
     )

@@ -1,0 +1,69 @@
+"""Split the faces whose three corners all lie on one patch side, which no UV map can open.
+
+A patch boundary is mapped onto the tile by arc length (``uv_boundary``), so a face whose three
+vertices are consecutive points of one side (an ear of the input's boundary that a boundary
+side runs around, or a geodesic that turns at a vertex along two sides of one face) gets a UV
+triangle of zero area: a flipped face for any interior method. Splitting its uncut edge at the
+midpoint gives both halves a free interior vertex. The midpoint lies on the segment joining two
+points of one input face, so it is on the input surface, and both split faces stay inside their
+input faces.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def split_flat_faces(vertices: np.ndarray, faces: np.ndarray, face_source: np.ndarray,
+                     face_patch: np.ndarray, is_cut: np.ndarray, flat: np.ndarray):
+    """Split the uncut longest edge of each flat face (and the face across it) at its midpoint.
+
+    Parameters
+    ----------
+    vertices : (v, 3) float64
+        Output vertices.
+    faces : (f, 3) int64
+        Output faces, counter-clockwise.
+    face_source : (f,) int64
+        Input face each output face lies in.
+    face_patch : (f,) int64
+        Patch of each face.
+    is_cut : (f, 3) bool
+        Whether side ``j`` of each face (corner j to j+1) lies on a patch side.
+    flat : (f,) bool
+        Faces to open up.
+
+    Returns
+    -------
+    vertices : (v + s, 3) float64
+        With one midpoint appended per split edge.
+    faces : (f + h, 3) int64
+        Each split face (h in all) replaced in place by its first half, second halves appended.
+    face_source, face_patch : (f + h,) int64
+        Of the new face list.
+    """
+    nv = len(vertices)
+    nxt = faces[:, [1, 2, 0]]
+    edge_len = np.linalg.norm(vertices[nxt] - vertices[faces], axis=2)
+    edge_len[is_cut] = -1.0
+    rows = np.flatnonzero(flat & (edge_len.max(axis=1) > 0))
+    side = np.argmax(edge_len[rows], axis=1)
+    side_key = np.minimum(faces, nxt) * nv + np.maximum(faces, nxt)  # (f, 3)
+    chosen = np.unique(side_key[rows, side])
+    hit = np.isin(side_key, chosen)
+    # An edge whose faces would be split twice waits for the next call.
+    clash = np.unique(side_key[hit.sum(axis=1) > 1])
+    hit &= ~np.isin(side_key, clash)
+    chosen = np.setdiff1d(chosen, clash)
+    f, j = np.nonzero(hit)
+    mid = nv + np.searchsorted(chosen, side_key[f, j])
+    u, w, x = faces[f, j], nxt[f, j], faces[f, (j + 2) % 3]
+    out = faces.copy()
+    out[f] = np.c_[u, mid, x]
+    mids = 0.5 * (vertices[chosen // nv] + vertices[chosen % nv])
+    return (
+        np.concatenate([vertices, mids]),
+        np.concatenate([out, np.c_[mid, w, x]]),
+        np.r_[face_source, face_source[f]],
+        np.r_[face_patch, face_patch[f]],
+    )
