@@ -111,7 +111,7 @@ def _add_view(sub):
                    help="report to show beside the k-th file (default FILE's .report.json)")
     p.add_argument("--show", help="toggles on: comma-separated texture, boundaries, wireframe, "
                                   "patches, mip (default texture)")
-    p.add_argument("--view", metavar="X,Y,Z", help="camera direction (default 1,0.35,0.75)")
+    p.add_argument("--view", metavar="X,Y,Z", help="camera direction (default 1,0.3,0.45)")
     p.add_argument("--size", default="1280x800", help="screenshot size (default 1280x800)")
     p.set_defaults(run=_cmd_view)
 

@@ -268,7 +268,7 @@ async function start() {
   }
   const view = (params.get('view') || '').split(',').map(Number);
   const dir = view.length === 3 && view.every(Number.isFinite)
-    ? new THREE.Vector3(...view).normalize() : new THREE.Vector3(1, 0.35, 0.75).normalize();
+    ? new THREE.Vector3(...view).normalize() : new THREE.Vector3(1, 0.3, 0.45).normalize();
   camera.position.copy(dir.multiplyScalar(1.08 / Math.sin(THREE.MathUtils.degToRad(FOV / 2))));
   camera.lookAt(0, 0, 0);
   controls.update();

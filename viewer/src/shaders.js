@@ -88,7 +88,7 @@ void main() {
   if (showBoundaries > 0.5) {
     vec3 e = mix(vec3(1e6), pixels, vMask);
     float d = min(min(e.x, e.y), e.z);
-    colour = mix(colour, vec3(1.0, 0.05, 0.3), 1.0 - smoothstep(0.8, 1.8, d));
+    colour = mix(colour, vec3(1.0, 0.05, 0.3), 1.0 - smoothstep(0.5, 1.3, d));
   }
   gl_FragColor = vec4(colour, 1.0);
   #include <colorspace_fragment>
