@@ -163,3 +163,22 @@ def test_screenshot_from_the_installed_command(chromium, glbs, tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == str(out)
     assert load(out).shape == (400, 640, 3)
+
+
+def test_serving_mode_prints_the_url_and_serves_the_model(built_page, glbs):
+    """``tritex view FILE --no-browser --port 0``: one line with the URL, then it serves."""
+    import sys
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tritex.cli", "view", str(glbs["cells"]), "--no-browser",
+         "--port", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        line = proc.stdout.readline()
+        assert line.startswith("tritex view: serving spot.glb at http://127.0.0.1:"), line
+        url = line.split(" at ")[1].split()[0]
+        assert _get(url + "model/0.glb")[2] == glbs["cells"].read_bytes()
+        assert json.loads(_get(url + "config.json")[2])["models"][0]["report"] is not None
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
