@@ -17,7 +17,7 @@ from tests.viewer.conftest import VIEWER
 from tests.viewer.viewer_images import PANEL_PX, changed, detail, load, model_mask
 from tritex import ParameterError
 from tritex.cli import main
-from tritex.commands.view import load_models, page_url, parse_show, parse_size
+from tritex.commands.view import load_models, page_url, parse_show, parse_size, parse_view
 from tritex.viewer import ViewerModel, ViewerServer, find_report
 
 
@@ -32,6 +32,10 @@ def test_parse_size_and_show():
         parse_size("10x480")
     with pytest.raises(ParameterError, match="'--show' - value 'shadows' is not one of"):
         parse_show("texture,shadows")
+    assert parse_view("1, 0.5,0") == "1,0.5,0" and parse_view(None) is None
+    for bad in ("0,0,0", "1,2", "a,b,c", "nan,0,1"):
+        with pytest.raises(ParameterError, match="'--view'"):
+            parse_view(bad)
 
 
 def test_page_url_query():

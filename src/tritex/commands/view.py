@@ -40,6 +40,20 @@ def parse_show(text: str | None) -> list[str] | None:
     return names
 
 
+def parse_view(text: str | None) -> str | None:
+    """``"1,0.3,0.45"`` (a direction from the model to the camera, not zero) or None."""
+    if text is None:
+        return None
+    try:
+        xyz = [float(p) for p in text.split(",")]
+    except ValueError:
+        xyz = []
+    if len(xyz) != 3 or not all(abs(v) < 1e9 for v in xyz) or not any(xyz):
+        raise ParameterError(f"parameter '--view' - value '{text}' is not a non-zero X,Y,Z "
+                             "direction (for example 1,0.3,0.45)")
+    return ",".join(f"{v:g}" for v in xyz)
+
+
 def load_models(files, reports):
     """The :class:`~tritex.viewer.ViewerModel` for each file: the k-th ``--report`` for the
     k-th file, else ``NAME.report.json`` beside it when there is one."""
@@ -93,6 +107,7 @@ def run_view(args) -> None:
     models = load_models(args.files, args.report)
     show = parse_show(args.show)
     size = parse_size(args.size)
+    view = parse_view(args.view)
     if args.port is not None and not 0 <= args.port <= 65535:
         raise ParameterError(f"parameter '--port' - value '{args.port}' is outside the range "
                              "of 0-65535")
@@ -105,7 +120,7 @@ def run_view(args) -> None:
             raise ParameterError(f"parameter '--screenshot' - value '{args.screenshot}' must "
                                  "end in .png")
         with ViewerServer(models, port=args.port or 0) as server:
-            result = capture(page_url(server.url, show, args.view), width=size[0],
+            result = capture(page_url(server.url, show, view), width=size[0],
                              height=size[1])
         with atomic_path(out) as tmp:
             tmp.write_bytes(result.png)
@@ -121,7 +136,7 @@ def run_view(args) -> None:
         return
 
     server = ViewerServer(models, port=8000 if args.port is None else args.port)
-    url = page_url(server.url, show, args.view)
+    url = page_url(server.url, show, view)
     print(f"tritex view: serving {', '.join(m.name for m in models)} at {url} "  # noqa: T201
           "(Ctrl-C to stop)", flush=True)
     if not args.no_browser:
