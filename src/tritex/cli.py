@@ -46,6 +46,15 @@ def _add_texture(sub):
     p.add_argument("--render", help="also write a PNG contact sheet of four views")
     p.add_argument("--report", help="also write the measured report (JSON)")
     p.add_argument("--obj", action="store_true", help="also write OBJ + MTL + PNG beside the .glb")
+    p.add_argument("--materials", metavar="NAME=PRESET,...",
+                   help="node materials, each with its preset, e.g. forest=scales,ground=stone")
+    p.add_argument("--material-map", metavar="colors|FILE.npy|RULE",
+                   help="where materials go: the mesh's vertex colours, weights per vertex, or "
+                        "a rule like 'ground: slope > 35 or height > 0.7; forest: else'")
+    p.add_argument("--material-mode", choices=("random", "probability", "argmax"),
+                   default="probability", help="how a texture vertex draws its material")
+    p.add_argument("--up", choices=("x", "y", "z"), default="y",
+                   help="up axis for a rule's height and slope (default y)")
     p.set_defaults(run=_cmd_texture)
 
 

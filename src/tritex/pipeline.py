@@ -68,14 +68,15 @@ class Result:
             f"parameter 'path' - value '{path}' has extension '{suffix}'; use .glb or .obj"
         )
 
-    def render(self, path, *, size: int = 512) -> Path:
-        """Write a PNG contact sheet of four views (front, back, left, top)."""
-        from .render.contact_sheet import render_contact_sheet
+    def render(self, path, *, size: int = 512, views=None) -> Path:
+        """Write a PNG contact sheet: four views (front, back, left, top) unless ``views``
+        names others (``tritex.render.contact_sheet.VIEWS``)."""
+        from .render.contact_sheet import FOUR_VIEWS, render_contact_sheet
 
-        return render_contact_sheet(self.textured, path, size=size)
+        return render_contact_sheet(self.textured, path, size=size, views=views or FOUR_VIEWS)
 
 
-def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int):
+def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materials=None):
     """A :class:`~tritex.tiles.TileSet` from what the user named.
 
     Parameters
@@ -84,9 +85,14 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int):
         A tile set, a tile-set folder, ``"worley"``, ``"perlin"`` or a preset name.
     conditions, tile_size, seed :
         For generated sets.
+    materials : dict of str to str, optional
+        ``{material: preset}``: a generated set with these node materials (``tiles`` unused).
     """
     from .tiles import PRESETS, TileSet, generate_tileset, load_tileset
 
+    if materials:
+        return generate_tileset(materials=dict(materials), conditions=conditions,
+                                tile_size=tile_size, seed=seed)
     if isinstance(tiles, TileSet):
         return tiles
     if Path(str(tiles)).is_dir():
@@ -114,6 +120,10 @@ def texture(
     uv: str = "harmonic",
     tile_size: int = DEFAULT_TILE_SIZE,
     seed: int = 0,
+    materials=None,
+    material_map=None,
+    material_mode: str = "probability",
+    up: str = "y",
     stages: Stages | None = None,
 ) -> Result:
     """Texture ``mesh`` with tiles laid on a texture mesh at the chosen scale.
@@ -136,6 +146,18 @@ def texture(
     seed : int
         Seeds the texture mesh, the tiles and the assignment: the same inputs and seed give
         the same result.
+    materials : dict of str to str, optional
+        ``{material: preset}`` (paper section 2.3): a tile set with these node materials,
+        ``conditions`` labels per material, transitions where a tile's corners differ.
+    material_map : str, os.PathLike or MaterialRule, optional
+        Where each material goes: ``"colors"`` (the mesh file's vertex colours, nearest to
+        each material's mean tile colour), a ``.npy`` of weights per file vertex and
+        material, or a rule such as ``"ground: slope > 35 or height > 0.7; forest: else"``.
+        Without it, materials are drawn uniformly.
+    material_mode : {"random", "probability", "argmax"}
+        How a texture vertex's material is drawn from the map.
+    up : {"x", "y", "z"}
+        The up axis of rules' height and slope.
     stages : Stages, optional
         Progress display and timings (a silent one by default).
 
@@ -144,6 +166,7 @@ def texture(
     Result
     """
     from .export.textured_mesh import textured_mesh
+    from .materials import material_agreement, material_probabilities, texture_vertex_materials
     from .mesh import Mesh, load_mesh
     from .metrics.seams import seam_figures
     from .surface import texture_mesh, tile_surface
@@ -158,14 +181,22 @@ def texture(
     with stages.stage("load", "loading"):
         mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
     with stages.stage("tiles", "tile set"):
-        tileset = resolve_tileset(tiles, conditions=conditions, tile_size=tile_size, seed=seed)
+        tileset = resolve_tileset(tiles, conditions=conditions, tile_size=tile_size, seed=seed,
+                                  materials=materials)
     with stages.stage("texture_mesh", "texture mesh"):
         tm = texture_mesh(mesh, scale=scale, edge_length=edge_length, patches=patches,
                           seed=seed)
     with stages.stage("tiling", "geodesics, cut, UV"):
         tiling = tile_surface(mesh, tm, uv_method=uv)
     with stages.stage("assign", "assigning tiles"):
-        assignment = assign(tiling.texture_mesh, tileset, seed=seed)
+        probabilities = None
+        if material_map is not None:
+            probabilities = material_probabilities(
+                mesh, material_map, tileset.conditions.materials,
+                key_colors=material_key_colors(tileset), up=up)
+        vertex_materials = None if probabilities is None else texture_vertex_materials(
+            tiling.texture_mesh, probabilities, material_mode)
+        assignment = assign(tiling.texture_mesh, tileset, seed=seed, materials=vertex_materials)
     with stages.stage("export", "atlas coordinates"):
         fp = tiling.face_patch
         corner_uv = tileset.atlas_uv(
@@ -176,6 +207,12 @@ def texture(
         seams = seam_figures(tiling.faces, fp, corner_uv, tiling.uv, tileset.atlas,
                              tileset.tile_size_px)
     report = _report(mesh, tiling, assignment, seams, stages)
+    if probabilities is not None:
+        report["materials"] = {
+            "names": list(tileset.conditions.materials), "mode": material_mode,
+            **material_agreement(tiling, tileset, assignment, probabilities,
+                                 3 * tiling.texture_mesh.edge_length),
+        }
     return Result(mesh, tiling.texture_mesh, tiling, tileset, assignment, textured, report)
 
 
@@ -204,3 +241,27 @@ def _report(mesh, tiling, assignment, seams, stages) -> dict:
         "timings_s": {k: round(float(v), 4) for k, v in timings.items()},
         "peak_rss_mb": round(peak_rss_mb(), 1),
     }
+
+
+def material_key_colors(tileset) -> np.ndarray:
+    """(m, 3) float64 mean RGB (0-255) of each material's tiles whose corners are all of it: the
+    colour a user paints to ask for that material."""
+    keys = []
+    h, w = tileset.atlas.shape[:2]
+    yy, xx = np.mgrid[0:h, 0:w]
+    pixels = np.stack([xx.ravel() + 0.5, yy.ravel() + 0.5], axis=1)
+    for m in range(len(tileset.conditions.materials)):
+        pure = np.flatnonzero((tileset.corner_materials == m).all(axis=1))
+        inside = np.zeros(len(pixels), bool)
+        for t in pure:
+            inside |= _in_triangle(pixels, tileset.corners_px[t])
+        keys.append(tileset.atlas.reshape(-1, 3)[inside].mean(axis=0) if inside.any()
+                    else np.full(3, 127.0))
+    return np.asarray(keys)
+
+
+def _in_triangle(p, c):
+    """(n,) bool: points (n, 2) inside the triangle with corners c (3, 2)."""
+    e = [c[(i + 1) % 3] - c[i] for i in range(3)]
+    d = [e[i][0] * (p[:, 1] - c[i][1]) - e[i][1] * (p[:, 0] - c[i][0]) for i in range(3)]
+    return ((d[0] >= 0) & (d[1] >= 0) & (d[2] >= 0)) | ((d[0] <= 0) & (d[1] <= 0) & (d[2] <= 0))

@@ -23,7 +23,9 @@ def run_texture(args) -> None:
     result = texture(
         args.mesh, args.tiles, scale=args.scale, edge_length=args.edge_length,
         patches=args.patches, conditions=args.conditions, uv=args.uv,
-        tile_size=args.tile_size, seed=args.seed, stages=stages,
+        tile_size=args.tile_size, seed=args.seed, materials=parse_materials(args.materials),
+        material_map=args.material_map, material_mode=args.material_mode, up=args.up,
+        stages=stages,
     )
     for r in result.texture_mesh.refinements:
         stages.note(f"component {r.component} was remeshed at edge length {r.edge_length:.4g}: "
@@ -43,3 +45,21 @@ def run_texture(args) -> None:
             result.report["timings_s"].get("export", 0.0) + stages.timings["write"], 4
         )
         write_json_atomic(args.report, result.report)
+
+
+def parse_materials(text):
+    """``"forest=scales,ground=stone"`` as ``{"forest": "scales", "ground": "stone"}``."""
+    if not text:
+        return None
+    out = {}
+    for item in text.split(","):
+        name, sep, preset = (part.strip() for part in item.partition("="))
+        if not sep or not name or not preset or name in out:
+            raise ParameterError(
+                f"parameter '--materials' - item '{item}' is not NAME=PRESET (each name once), "
+                "e.g. --materials forest=scales,ground=stone"
+            )
+        out[name] = preset
+    if len(out) < 2:
+        raise ParameterError(f"parameter '--materials' - value '{text}' names fewer than 2")
+    return out

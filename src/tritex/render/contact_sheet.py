@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import TritexError, check_range
+from ..errors import ParameterError, TritexError, check_range
 
 # Camera directions (from the object's centre towards the camera) and up vectors per view.
 VIEWS = {
@@ -16,7 +16,9 @@ VIEWS = {
     "back": ((0.0, 0.0, -1.0), (0.0, 1.0, 0.0)),
     "left": ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0)),
     "top": ((0.0, 1.0, 0.0), (0.0, 0.0, -1.0)),
+    "oblique": ((0.6, 0.8, 1.0), (0.0, 1.0, 0.0)),
 }
+FOUR_VIEWS = ("front", "back", "left", "top")
 
 _VERTEX = """
 #version 330
@@ -51,7 +53,7 @@ class RenderUnavailable(TritexError):
     """No OpenGL context could be made (no Mesa EGL on this machine)."""
 
 
-def render_contact_sheet(tm, path, *, size: int = 512, views=tuple(VIEWS)) -> Path:
+def render_contact_sheet(tm, path, *, size: int = 512, views=FOUR_VIEWS) -> Path:
     """Render ``tm`` from several sides into one PNG (a 2 x 2 grid for four views).
 
     Parameters
@@ -79,6 +81,11 @@ def render_contact_sheet(tm, path, *, size: int = 512, views=tuple(VIEWS)) -> Pa
     from ..io_atomic import atomic_path
 
     check_range("size", size, 64, 4096, integer=True)
+    unknown = [v for v in views if v not in VIEWS]
+    if unknown or not views:
+        raise ParameterError(
+            f"parameter 'views' - value '{','.join(unknown)}' is not among {', '.join(VIEWS)}"
+        )
     images = render_views(tm, size=size, views=views)
     cols = 2 if len(images) > 1 else 1
     rows = -(-len(images) // cols)
@@ -91,7 +98,7 @@ def render_contact_sheet(tm, path, *, size: int = 512, views=tuple(VIEWS)) -> Pa
     return Path(path)
 
 
-def render_views(tm, *, size: int = 512, views=tuple(VIEWS)) -> list[np.ndarray]:
+def render_views(tm, *, size: int = 512, views=FOUR_VIEWS) -> list[np.ndarray]:
     """Render ``tm`` from each named view; a list of (size, size, 3) uint8 images."""
     ctx = _context()
     try:
