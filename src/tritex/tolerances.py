@@ -44,8 +44,9 @@ POINT_ON_SIDE_BARY = 1e-9
 # Geodesic path points are matched to mesh vertices and edges within this (x diagonal).
 PATH_POINT_REL = 1e-9
 # Rounds of local texture-mesh repair (slides, flips, bisections) before tiling gives up: a
-# slit tip in a boundary takes three (slide, slide back, split), and its flip a fourth.
-REPAIR_MAX_ROUNDS = 8
+# slit tip in a boundary takes three (slide, slide back, split) and flips after; the bunny at
+# scale 0.05, with two slits, takes nine.
+REPAIR_MAX_ROUNDS = 12
 # Passes that split faces with all three corners on one patch side (flat in UV); each pass
 # splits every such face whose edge is not shared with another one being split.
 FLAT_FACE_PASSES = 4

@@ -56,8 +56,7 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
     back = np.array([t in visited for t in target], bool)
     if back.any():
         split = _boundary_edge_holding(tm, paths, vertex[back], node[back])
-        at = dict(zip(split.tolist(), zip(faces[back], bary[back], strict=True), strict=True))
-        return _bisect(tm, paths, tm.triangles, split, at), visited
+        return _split_boundary_edges(tm, split, faces[back], bary[back]), visited
     moved = np.isin(tm.edges[bad_edges], vertex).any(axis=1)
     removed = {x for x in visited if x[0] == "edge"}
     triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved], removed)
@@ -67,7 +66,22 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
         new_faces[vertex], new_bary[vertex] = faces, bary
         return _with(tm, new_faces, new_bary, triangles, tm.on_boundary), visited | here
-    return _bisect(tm, paths, triangles, bad_edges), visited
+    return _bisect(tm, paths, triangles, _longest_bad_sides(tm, paths.length, bad_edges)), visited
+
+
+def _longest_bad_sides(tm: TextureMesh, length: np.ndarray, bad_edges: np.ndarray):
+    """(m,) int64 the longest defective side of each triangle with two or more defective sides
+    (longest-edge bisection keeps the triangles' shape, where splitting every defective edge
+    piles new vertices around one and its geodesics cross again), or all of ``bad_edges``
+    where no triangle has two."""
+    bad = np.zeros(len(tm.edges), bool)
+    bad[bad_edges] = True
+    te = tm.triangle_edges
+    rows = np.flatnonzero(bad[te].sum(axis=1) >= 2)
+    if len(rows) == 0:
+        return bad_edges
+    side_length = np.where(bad[te[rows]], length[te[rows]], -1.0)
+    return np.unique(te[rows, np.argmax(side_length, axis=1)])
 
 
 def _place(face, bary) -> tuple:
@@ -216,10 +230,25 @@ def _corner_angles(sides: np.ndarray) -> np.ndarray:
     return out
 
 
-def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split,
-            points: dict | None = None):
-    """Split the given edges at their geodesic midpoints (or at ``points[e] = (face, bary)``),
-    closing red-green style."""
+def _split_boundary_edges(tm: TextureMesh, edges: np.ndarray, faces: np.ndarray,
+                          bary: np.ndarray) -> TextureMesh:
+    """Split boundary edges ``edges`` at surface points ``(faces, bary)``, and their one
+    triangle in two; a triangle with two such edges takes the first this round."""
+    left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges).max(axis=1)
+    _, first = np.unique(left[edges], return_index=True)
+    first = np.sort(first)
+    edges = edges[first]
+    mid_vertex = np.full(len(tm.edges), -1, np.int64)
+    mid_vertex[edges] = len(tm.faces) + np.arange(len(edges))
+    return _with(
+        tm, np.r_[tm.faces, faces[first]], np.concatenate([tm.bary, bary[first]]),
+        _split_triangles(tm.triangles, tm.triangle_edges, mid_vertex),
+        np.r_[tm.on_boundary, np.ones(len(edges), bool)],
+    )
+
+
+def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split):
+    """Split the given edges at their geodesic midpoints, closing red-green style."""
     import igl
 
     # Edges of the (possibly flipped) triangles, and the closure of the marked set.
@@ -249,9 +278,6 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     bary = np.clip(bary, 0.0, None)
     bary /= bary.sum(axis=1, keepdims=True)
     face = face.astype(np.int64)
-    for i, e in enumerate(old_index[split].tolist()):
-        if points is not None and e in points:
-            face[i], bary[i] = points[e]
     k = len(tm.faces)
     mid_vertex = np.full(len(edges), -1, np.int64)
     mid_vertex[split] = k + np.arange(len(split))

@@ -199,7 +199,8 @@ def _open_flat_faces(ov, face_patch, sides, tm):
         fixed = bkey[pos] == key
         all_fixed = fixed.all(axis=1)
         q = buv[pos[all_fixed]]
-        area = np.cross(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0])
+        a, b = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
+        area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
         flat = np.zeros(len(faces), bool)
         flat[np.flatnonzero(all_fixed)[area <= 0]] = True
         if not flat.any():
