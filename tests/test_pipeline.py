@@ -119,3 +119,24 @@ def test_cli_texture_writes_outputs_and_refuses_bad_input(tmp_path):
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "bad.glb").exists()
+
+
+def test_cli_batch_textures_each_mesh_and_reports_failures(tmp_path):
+    import shutil
+
+    src = tmp_path / "in"
+    src.mkdir()
+    shutil.copy(SPOT, src / "a.obj")
+    shutil.copy(SPOT, src / "b.obj")
+    (src / "bad.obj").write_text("v 0 0 0\n")
+    outs = {}
+    for jobs in ("1", "2"):
+        out = tmp_path / f"out{jobs}"
+        proc = subprocess.run([sys.executable, "-m", "tritex.cli", "texture", str(src),
+                               "--scale", "0.06", "--tile-size", "64", "--jobs", jobs,
+                               "-o", str(out)], capture_output=True, text=True)
+        assert proc.returncode == 2 and "bad.obj: failed" in proc.stderr
+        assert "1 of 3 meshes failed" in proc.stderr
+        assert sorted(p.name for p in out.iterdir()) == ["a.glb", "b.glb"]
+        outs[jobs] = (out / "a.glb").read_bytes()
+    assert outs["1"] == outs["2"]  # the same output whatever the number of workers

@@ -30,9 +30,13 @@ def _add_texture(sub):
     from .pipeline import DEFAULT_CONDITIONS, DEFAULT_TILE_SIZE, DEFAULT_TILES
 
     p = sub.add_parser("texture", help="texture a mesh and write a .glb (or OBJ)")
-    p.add_argument("mesh", help="input mesh (OBJ, PLY, STL, OFF, glTF/GLB)")
+    p.add_argument("mesh", nargs="+",
+                   help="input mesh (OBJ, PLY, STL, OFF, glTF/GLB); several, or a folder, "
+                        "texture each into the folder -o names")
+    p.add_argument("--jobs", type=int, help="processes for several meshes (default: all cores)")
     _add_size_options(p)
-    p.add_argument("-o", "--output", required=True, help="output .glb (or .obj)")
+    p.add_argument("-o", "--output", required=True,
+                   help="output .glb (or .obj); a folder for several meshes")
     p.add_argument("--tiles", default=DEFAULT_TILES,
                    help="worley, perlin, a preset (cells, scales, stone, cracks, fbm, turbulence, "
                         "marble, lava) or a tile-set folder (default cells)")
@@ -43,8 +47,10 @@ def _add_texture(sub):
     p.add_argument("--tile-size", type=int, default=DEFAULT_TILE_SIZE,
                    help="generated tile edge in pixels (default 256)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--render", help="also write a PNG contact sheet of four views")
-    p.add_argument("--report", help="also write the measured report (JSON)")
+    p.add_argument("--render", help="also write a PNG contact sheet of four views (with several "
+                                    "meshes: any value, one NAME.png each)")
+    p.add_argument("--report", help="also write the measured report, JSON (with several meshes: "
+                                    "any value, one NAME.report.json each)")
     p.add_argument("--obj", action="store_true", help="also write OBJ + MTL + PNG beside the .glb")
     p.add_argument("--materials", metavar="NAME=PRESET,...",
                    help="node materials, each with its preset, e.g. forest=scales,ground=stone")

@@ -4,47 +4,123 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import ParameterError
+from ..errors import ParameterError, TritexError
 from ..io_atomic import write_json_atomic
 from ..progress import Stages
 
 
 def run_texture(args) -> None:
-    """Run the subcommand with parsed ``args`` (see ``tritex texture --help``)."""
+    """Run the subcommand with parsed ``args`` (see ``tritex texture --help``).
+
+    One mesh writes ``--output`` (a .glb or .obj). Several meshes, or a folder of them, write
+    ``OUTDIR/<name>.glb`` each (``--render`` and ``--report`` then name folders too), in
+    parallel over ``--jobs`` processes; a mesh that fails is reported and the others go on.
+    """
+    meshes = expand_meshes(args.mesh)
+    if len(meshes) == 1 and not Path(args.mesh[0]).is_dir():
+        out = Path(args.output)
+        if out.suffix.lower() not in (".glb", ".obj"):
+            raise ParameterError(
+                f"parameter '--output' - value '{args.output}' must end in .glb (or .obj)"
+            )
+        texture_one(args, meshes[0], out, args.render, args.report, Stages(quiet=args.quiet))
+        return
+    run_batch(args, meshes)
+
+
+def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
+    """Texture one mesh and write its outputs; returns its report."""
     from ..pipeline import texture
     from ..render.contact_sheet import RenderUnavailable
 
-    out = Path(args.output)
-    if out.suffix.lower() not in (".glb", ".obj"):
-        raise ParameterError(
-            f"parameter '--output' - value '{args.output}' must end in .glb (or .obj)"
-        )
-    stages = Stages(quiet=args.quiet)
     result = texture(
-        args.mesh, args.tiles, scale=args.scale, edge_length=args.edge_length,
+        mesh, args.tiles, scale=args.scale, edge_length=args.edge_length,
         patches=args.patches, conditions=args.conditions, uv=args.uv,
         tile_size=args.tile_size, seed=args.seed, materials=parse_materials(args.materials),
         material_map=args.material_map, material_mode=args.material_mode, up=args.up,
         stages=stages,
     )
     for r in result.texture_mesh.refinements:
-        stages.note(f"component {r.component} was remeshed at edge length {r.edge_length:.4g}: "
-                    f"{r.reason}")
+        stages.note(f"{mesh}: component {r.component} was remeshed at edge length "
+                    f"{r.edge_length:.4g}: {r.reason}")
     with stages.stage("write", f"writing {out}"):
         result.save(out)
         if args.obj and out.suffix.lower() == ".glb":
             result.save(out.with_suffix(".obj"))
-    if args.render:
+    if render:
         try:
-            with stages.stage("render", f"rendering {args.render}"):
-                result.render(args.render)
+            with stages.stage("render", f"rendering {render}"):
+                result.render(render)
         except RenderUnavailable as exc:
             stages.note(str(exc))
-    if args.report:
-        result.report["timings_s"]["export"] = round(
-            result.report["timings_s"].get("export", 0.0) + stages.timings["write"], 4
+    result.report["timings_s"]["export"] = round(
+        result.report["timings_s"].get("export", 0.0) + stages.timings["write"], 4
+    )
+    if report:
+        write_json_atomic(report, result.report)
+    return result.report
+
+
+def expand_meshes(paths) -> list[Path]:
+    """Mesh files named by ``paths``: files as given, folders by their mesh files (sorted)."""
+    from ..mesh.load import FORMATS
+
+    out = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            found = sorted(q for q in p.iterdir() if q.suffix.lower() in FORMATS)
+            if not found:
+                raise ParameterError(f"parameter 'mesh' - folder '{p}' holds no mesh file")
+            out += found
+        else:
+            out.append(p)
+    return out
+
+
+def run_batch(args, meshes) -> None:
+    """Texture ``meshes`` into the folder ``args.output`` over a process pool."""
+    import concurrent.futures as cf
+    import os
+    import sys
+
+    folder = Path(args.output)
+    if folder.suffix.lower() in (".glb", ".obj"):
+        raise ParameterError(
+            f"parameter '--output' - value '{args.output}' is a file name but {len(meshes)} "
+            "meshes were given; name a folder"
         )
-        write_json_atomic(args.report, result.report)
+    stems = [m.stem for m in meshes]
+    if len(set(stems)) != len(stems):
+        raise ParameterError("parameter 'mesh' - two meshes share a name; outputs would clash")
+    folder.mkdir(parents=True, exist_ok=True)
+    jobs = max(1, min(args.jobs or os.cpu_count() or 1, len(meshes)))
+    failed = 0
+    with cf.ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(_batch_item, args, m, folder): m for m in meshes}
+        for done, fut in enumerate(cf.as_completed(futures), 1):
+            mesh = futures[fut]
+            try:
+                seconds = fut.result()
+                line = f"[{done}/{len(meshes)}] {mesh.name}: {seconds:.1f} s"
+            except TritexError as exc:
+                failed += 1
+                line = f"[{done}/{len(meshes)}] {mesh.name}: failed: {exc}"
+            if not args.quiet or "failed" in line:
+                sys.stderr.write(line + "\n")
+    if failed:
+        raise BatchFailed(f"{failed} of {len(meshes)} meshes failed (see above)")
+
+
+class BatchFailed(TritexError):
+    """Some meshes of a batch failed (each already reported)."""
+
+
+def _batch_item(args, mesh: Path, folder: Path) -> float:
+    stages = Stages(quiet=True)
+    render = folder / f"{mesh.stem}.png" if args.render else None
+    report = folder / f"{mesh.stem}.report.json" if args.report else None
+    texture_one(args, mesh, folder / f"{mesh.stem}.glb", render, report, stages)
+    return stages.total()
 
 
 def parse_materials(text):
