@@ -55,7 +55,8 @@ def _timed(mesh, tm, method):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--meshes", default="bunny,rocker-arm,fandisk,spot")
+    every = ",".join(sorted(p.stem for p in SHARED_MESHES.glob("*.obj")))
+    ap.add_argument("--meshes", default=every)
     ap.add_argument("--scales", default="0.02,0.03,0.05")
     args = ap.parse_args()
     # Compile (and cache) the kernels before timing anything.

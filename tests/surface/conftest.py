@@ -11,8 +11,8 @@ from functools import cache
 
 import numpy as np
 import pytest
-from tests.conftest import shared_mesh
 
+from tests.conftest import shared_mesh
 from tritex.mesh.topology import boundary_loops
 from tritex.surface import TextureMesh
 

@@ -1,8 +1,8 @@
 """Geodesic edges: paths recovered as input vertices, texture vertices and edge points."""
 
 import numpy as np
-from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
 
+from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
 from tritex.surface.face_triangulation import EDGE
 from tritex.surface.geodesics import geodesic_paths
 from tritex.surface.insert_points import insert_points

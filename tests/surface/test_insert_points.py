@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from tests.surface.conftest import make_texture_mesh
 
 import tritex
+from tests.surface.conftest import make_texture_mesh
 from tritex.mesh import Mesh
 from tritex.surface.insert_points import insert_points, locate_points
 

@@ -1,8 +1,8 @@
 """The cut: defects found by texture edge (crossings, shared points, through texture vertices)."""
 
 import numpy as np
-from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
 
+from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
 from tritex.mesh import Mesh
 from tritex.surface.geodesics import geodesic_paths
 from tritex.surface.insert_points import insert_points

@@ -1,8 +1,8 @@
 """Patch labelling: a patch is accepted by its sides, orientation and topology, not corners."""
 
 import numpy as np
-from tests.surface.conftest import make_texture_mesh
 
+from tests.surface.conftest import make_texture_mesh
 from tritex.surface.geodesics import geodesic_paths
 from tritex.surface.insert_points import insert_points
 from tritex.surface.overlay import cut_along_paths

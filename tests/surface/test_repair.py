@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
-from tests.surface.conftest import make_texture_mesh
 
 import tritex
-from tritex.surface.repair import _corner_angles, _flip_non_delaunay
+from tests.surface.conftest import make_texture_mesh
+from tritex.surface.repair import _corner_angles, _flip_non_delaunay, repair_texture_mesh
 from tritex.surface.texture_mesh import TextureMesh
 
 
@@ -53,3 +53,52 @@ def test_repaired_tiling_is_complete(method):
     tm = make_texture_mesh("spot", 0.03)
     t = tritex.tile_surface(tm.mesh, tm, uv_method=method)
     assert np.array_equal(np.unique(t.face_patch), np.arange(len(t.texture_mesh.triangles)))
+
+
+def test_flip_never_brings_back_an_edge_flipped_away():
+    tm = make_texture_mesh("spot", 0.05)
+    e = 10
+    length = np.ones(len(tm.edges))
+    length[e] = 2.0
+    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]))
+    new = {tuple(sorted(x)) for t in triangles.tolist() for x in zip(t, t[1:] + t[:1],
+                                                                       strict=True)}
+    new -= {tuple(x) for x in tm.edges.tolist()}
+    (x, y), = new
+    _, again = _flip_non_delaunay(tm, length, np.array([e]), frozenset({("edge", x, y)}))
+    assert flipped.tolist() == [e] and again.tolist() == []
+
+
+def test_hugging_boundary_vertices_slide_to_where_their_geodesic_leaves_the_loop():
+    """Woody's boundary is a sawtooth: geodesics to some boundary texture vertices run round
+    a reflex boundary vertex first. Each such vertex slides onto that boundary vertex, and
+    the geodesics no longer share the loop."""
+    from tritex.surface.repair import _boundary_nodes, _boundary_slides
+    from tritex.surface.tiling import _cut
+
+    tm = make_texture_mesh("woody", 0.03)
+    cut = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0})
+    assert len(cut.bad_edges) > 0
+    vertex, node = _boundary_slides(tm, cut.paths, cut.bad_edges)
+    assert len(vertex) > 0 and tm.on_boundary[vertex].all()
+    assert _boundary_nodes(tm.mesh, cut.paths.nodes)[node].all()
+    repaired, visited = repair_texture_mesh(tm, cut.paths, cut.bad_edges)
+    assert len(visited) == len(vertex)
+    assert np.array_equal(repaired.triangles, tm.triangles)
+    again = _cut(tm.mesh, repaired, {"geodesics": 0.0, "cut": 0.0})
+    assert len(again.bad_edges) == 0
+
+
+def test_a_slide_asked_back_splits_the_boundary_edge_instead():
+    from tritex.surface.repair import _boundary_slides, _node_surface_points, _place
+    from tritex.surface.tiling import _cut
+
+    tm = make_texture_mesh("woody", 0.03)
+    cut = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0})
+    vertex, node = _boundary_slides(tm, cut.paths, cut.bad_edges)
+    faces, bary = _node_surface_points(tm.mesh, cut.paths.nodes, node)
+    seen = frozenset({(int(vertex[0]), _place(faces[0], bary[0]))})
+    repaired, _ = repair_texture_mesh(tm, cut.paths, cut.bad_edges, seen)
+    assert len(repaired.faces) == len(tm.faces) + 1 and repaired.on_boundary[-1]
+    assert len(repaired.triangles) == len(tm.triangles) + 1
+    assert np.array_equal(repaired.positions[: len(tm.faces)], tm.positions)
