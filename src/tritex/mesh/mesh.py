@@ -80,11 +80,9 @@ class Mesh:
 
     @cached_property
     def _edge_topology(self):
-        directed = self.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-        from .topology import unique_rows
+        from .topology import edge_topology
 
-        edges, _, inverse = unique_rows(np.sort(directed, axis=1))
-        return edges, inverse.reshape(-1, 3)
+        return edge_topology(self.faces)
 
     @cached_property
     def edge_face_count(self) -> np.ndarray:

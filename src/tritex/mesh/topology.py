@@ -154,6 +154,25 @@ def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edge
     return inverse.reshape(m, 3).astype(np.int64), uniq[:, 0].astype(np.int64)
 
 
+def edge_topology(faces: np.ndarray):
+    """Unique undirected edges of a triangle mesh and the edge of each face side.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+
+    Returns
+    -------
+    edges : (e, 2) int64
+        Unique edges, each row sorted.
+    face_edges : (m, 3) int64
+        Index into ``edges`` of face side ``k`` (corner k to corner k+1).
+    """
+    directed = np.asarray(faces)[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    edges, _, inverse = unique_rows(np.sort(directed, axis=1))
+    return edges.astype(np.int64), inverse.reshape(-1, 3)
+
+
 def unique_rows(a: np.ndarray):
     """Unique rows of an integer array, like ``np.unique(a, axis=0, return_index=True,
     return_inverse=True)`` but through one lexsort (numpy's axis=0 path sorts a void view and

@@ -11,7 +11,7 @@ import numpy as np
 from ..errors import ParameterError, check_range
 from ..mesh import Mesh
 from ..mesh.surface_point import SurfacePoint, surface_positions
-from ..mesh.topology import unique_rows
+from ..mesh.topology import edge_topology
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,9 +66,7 @@ class TextureMesh:
 
     @cached_property
     def _edge_topology(self):
-        directed = self.triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-        edges, _, inverse = unique_rows(np.sort(directed, axis=1))
-        return edges, inverse.reshape(-1, 3)
+        return edge_topology(self.triangles)
 
     def as_mesh(self) -> Mesh:
         """The texture mesh as a plain :class:`Mesh` (positions and triangles)."""
