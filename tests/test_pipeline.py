@@ -140,3 +140,30 @@ def test_cli_batch_textures_each_mesh_and_reports_failures(tmp_path):
         assert sorted(p.name for p in out.iterdir()) == ["a.glb", "b.glb"]
         outs[jobs] = (out / "a.glb").read_bytes()
     assert outs["1"] == outs["2"]  # the same output whatever the number of workers
+
+
+def test_no_opengl_says_so_and_still_writes_the_rest(tmp_path, monkeypatch, capsys):
+    from tritex.cli import main
+    from tritex.render import contact_sheet
+
+    def no_context():
+        raise contact_sheet.RenderUnavailable("no OpenGL context could be made for the render")
+
+    monkeypatch.setattr(contact_sheet, "_context", no_context)
+    rc = main(["texture", str(SPOT), "--scale", "0.06", "--tile-size", "64",
+               "-o", str(tmp_path / "s.glb"), "--render", str(tmp_path / "s.png"),
+               "--report", str(tmp_path / "s.json")])
+    assert rc == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.glb", "s.json"]
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no OpenGL context" in err[0]
+
+
+def test_a_written_glb_loads_back_as_input(spot_result, tmp_path):
+    from tritex import load_mesh
+
+    spot_result.save(tmp_path / "spot.glb")
+    mesh = load_mesh(tmp_path / "spot.glb")
+    # Vertices split per patch in the file weld back into one closed surface.
+    assert mesh.n_components == 1 and mesh.boundary_loops == []
+    assert mesh.area == pytest.approx(spot_result.mesh.area, rel=1e-5)
