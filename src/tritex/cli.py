@@ -105,6 +105,14 @@ def _add_tiles(sub):
     p.add_argument("--frequency", type=int, help="perlin: lattice subdivisions per tile edge")
     p.add_argument("--ramp", help="colour ramp, '#rrggbb,#rrggbb,...'")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--from-image", metavar="PHOTO",
+                   help="build the tiles from this photo (edge regions and graph-cut interiors)")
+    p.add_argument("--from-template", metavar="PAINTED.png",
+                   help="check (and with --fix, repair) a painted `tritex template` atlas")
+    p.add_argument("--manifest", metavar="DIR/tileset.json",
+                   help="with --from-template: the template's tileset.json")
+    p.add_argument("--fix", action="store_true",
+                   help="with --from-template: blend disagreeing strips towards the shared strip")
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.set_defaults(run=_cmd_tiles)
 

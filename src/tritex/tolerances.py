@@ -96,3 +96,42 @@ PERLIN_MIN_SPACING_PX = 6.0  # octaves with a finer lattice than this are droppe
 PERLIN_SCALE = 21.5  # brings one octave's standard deviation to about 1
 PERLIN_ABS_SOFTNESS = 0.08  # ridge modes: |x| is sqrt(x^2 + s^2) - s
 PERLIN_RIDGE_LEVEL = 0.3  # ridge modes follow this level of the sum (corners sit at 0)
+
+# Photo tiles (tiles/exemplar.py, tiles/graphcut.py, tiles/template.py)
+PHOTO_MIN_PX = 128  # shortest side of a usable photo
+# The photo is smoothed by a Gaussian of this sigma (tile pixels) before it is sampled ...
+PHOTO_SMOOTH_PX = 0.6
+# ... and by this one within PHOTO_SOFT_CORE_PX of every edge, blending back over
+# PHOTO_SOFT_RAMP_PX: strips are sampled on differently turned pixel grids in neighbouring
+# tiles, and bilinear lookups of both (up to 2 px off the edge, reading pixels 1.4 px further)
+# must agree within the continuity limits, which pixel-scale photo detail would break.
+PHOTO_BAND_SMOOTH_PX = 1.4
+PHOTO_SOFT_CORE_PX = 3.5
+PHOTO_SOFT_RAMP_PX = 4.0
+# Near a corner an edge's band narrows linearly to nothing at the corner: it is
+# TILE_BAND_CORNER_PX wide at PHOTO_CORNER_RAMP (tile units) from the corner, and never wider
+# than a cone of half-angle PHOTO_CORNER_CONE_DEG, so the bands of two edges meeting at 60
+# degrees never overlap and other sources reach into the corner between them.
+PHOTO_CORNER_RAMP = 0.1
+PHOTO_CORNER_CONE_DEG = 25.0
+# Within this radius (tile units) of a corner, the third edge's source (the one not ending
+# there) may not appear: every source that does is pulled to the corner colour there.
+PHOTO_CORNER_DISK = 0.12
+# ... and the two edge sources ending there stay within a cone around their edges, of twice
+# the band's angle (at most this many degrees): the wedge between is the tile's own interior,
+# so the vertices of one strip's end do not all show the same pinwheel.
+PHOTO_CORNER_REACH_MAX_DEG = 28.0
+# Each source is pulled to the common corner colour at the tile corners it may show by an
+# additive bump of this radius (tile units): detail is kept, only the level moves, by what the
+# placement search left over.
+PHOTO_CORNER_BUMP = 0.06
+# The placement search scores candidate corners by local mean and detail over this radius
+# (tile pixels).
+PHOTO_CORNER_SMOOTH_PX = 4.0
+PHOTO_INTERIOR_CANDIDATES = 64  # random placements scored per interior source
+# A tile's interior source is forced within this radius (tile units) of its centroid.
+PHOTO_CENTRE_DISK = 0.07
+PHOTO_INTERIOR_SOURCES = 2  # interior sources per tile (the centre one and a free one)
+PHOTO_CUT_CYCLES = 2  # alpha-expansion passes
+PHOTO_SEAM_PENALTY = 0.002  # per cut pixel pair, in colour units (0-1): shortens seams
+GRAPHCUT_INFINITY = 1e9  # capacity of a forbidden choice

@@ -1,4 +1,5 @@
-"""``tritex tiles``: generate a procedural tile set and the pictures that let a person judge it."""
+"""``tritex tiles``: make a tile set (procedural, from a photo, or from a painted template) and
+the pictures that let a person judge it."""
 
 from __future__ import annotations
 
@@ -9,26 +10,47 @@ from ..errors import ParameterError
 
 
 def run_tiles(args) -> None:
-    """Generate the set, write ``tileset.json``, ``atlas.png``, ``contact.png`` and
-    ``assembled.png`` into ``args.output``, and print one line per file."""
+    """Generate the set (procedural, ``--from-image`` or ``--from-template``), write
+    ``tileset.json``, ``atlas.png``, ``contact.png`` and ``assembled.png`` into
+    ``args.output``, and print one line per file."""
     from ..tiles import generate_tileset
+
+    _check_sources(args)
+    if args.from_template:
+        from .template import run_from_template
+
+        run_from_template(args)
+        return
+    if args.from_image:
+        from ..tiles.exemplar import tileset_from_image
+
+        tileset = tileset_from_image(args.from_image, conditions=args.conditions,
+                                     variants=args.variants, tile_size=args.tile_size,
+                                     gutter=args.gutter, seed=args.seed)
+    else:
+        tileset = generate_tileset(
+            args.kind,
+            args.preset,
+            conditions=args.conditions,
+            materials=parse_materials(args.materials),
+            variants=args.variants,
+            tile_size=args.tile_size,
+            gutter=args.gutter,
+            seed=args.seed,
+            density=args.density,
+            octaves=args.octaves,
+            frequency=args.frequency,
+            ramp=args.ramp,
+        )
+    write_tileset_folder(tileset, args)
+
+
+def write_tileset_folder(tileset, args) -> None:
+    """Save ``tileset`` with its contact and assembled sheets into ``args.output``; print the
+    files written (and a summary on stderr unless ``--quiet``)."""
     from ..tiles.sheets import assembled, contact_sheet
     from ..tiles.tileset_io import write_png
 
-    tileset = generate_tileset(
-        args.kind,
-        args.preset,
-        conditions=args.conditions,
-        materials=parse_materials(args.materials),
-        variants=args.variants,
-        tile_size=args.tile_size,
-        gutter=args.gutter,
-        seed=args.seed,
-        density=args.density,
-        octaves=args.octaves,
-        frequency=args.frequency,
-        ramp=args.ramp,
-    )
     out = Path(args.output)
     written = [tileset.save(out)]
     write_png(out / "contact.png", contact_sheet(tileset))
@@ -40,6 +62,23 @@ def run_tiles(args) -> None:
                          f"{tileset.atlas.shape[1]}x{tileset.atlas.shape[0]} px\n")
     for path in written:
         sys.stdout.write(f"{path}\n")
+
+
+def _check_sources(args) -> None:
+    """Refuse options that do not go together."""
+    if args.from_image and args.from_template:
+        raise ParameterError("parameter '--from-image' - give either --from-image or "
+                             "--from-template, not both")
+    if bool(args.from_template) != bool(args.manifest):
+        raise ParameterError("parameter '--manifest' - --from-template and --manifest go "
+                             "together: give the painted PNG and the template's tileset.json")
+    if args.fix and not args.from_template:
+        raise ParameterError("parameter '--fix' - only applies with --from-template")
+    procedural = [f"--{n}" for n in ("kind", "preset", "materials", "density", "octaves",
+                                      "frequency", "ramp") if getattr(args, n) is not None]
+    if procedural and (args.from_image or args.from_template):
+        raise ParameterError(f"parameter '{procedural[0]}' - does not apply to tiles from a "
+                             "photo or a template")
 
 
 def parse_materials(text):

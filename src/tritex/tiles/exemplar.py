@@ -1,0 +1,670 @@
+r"""Tile sets from one photo (paper section 4.1, done automatically; shared/DESIGN.md section 1
+step 7).
+
+**Edges.** Each edge type owns one region of the photo straddling its edge: the rhombus of two
+equilateral triangles on the edge (its *strip*, in the strip frame of DESIGN.md section 2). A
+tile with ``E_k`` on an edge shows the ``y > 0`` half inside and the ``y < 0`` half in its
+gutter; ``Ē_k`` lays the same region turned 180 degrees, so the two tiles on an edge show one
+continuous piece of photo across it. A symmetric type (its own complement) must equal its
+180-degree turn: its strip is the region on one side of a seam through the edge's midpoint and
+the turned region on the other, the seam chosen by a minimum-error boundary cut (dynamic
+programming, as in image quilting). Regions are turned by multiples of 60 degrees only, so
+structured photos keep their directions on the triangular lattice.
+
+**Interiors.** Each tile is a composite of its three edge sources (each covers the whole
+tile) and two interior sources (random photo regions; one is forced around the centroid, so
+the ``--variants`` of one signature differ), joined by alpha-expansion graph cuts
+(:mod:`tritex.tiles.graphcut`) that put the seams where the sources agree. Each edge source is
+forced in its edge's *band*: the gutter plus the reach of bilinear lookups on both sides of the
+edge, which is therefore exactly the strip in every tile on that edge.
+
+**Corners.** Any number of tiles meets at a vertex, so whatever lies around a corner must
+glue with copies of itself at any valence. Copying one patch around the vertex would be a
+kaleidoscope star (a 60-degree-periodic pattern); flattening it to one colour, a blob. Here
+instead the *seams* carry the corner::
+
+          E_a band          strip a's end: colour ~ c, calm
+       ____________
+       \  cone  /        near the corner each band narrows to a 25-degree cone,
+        \ seam /         so two bands never overlap; the seam between the two
+         \    /          edge sources runs down the 10-degree gap between them
+          \  /           and every seam around the vertex ends at the vertex,
+           \/  <- c      where every strip end has exactly the colour c
+
+1. A placement search puts every strip where both its ends fall on *calm* photo pixels (low
+   local detail) of colour near one common corner colour ``c`` (the mean of the photo's
+   calmest fifth): photo regions, not copies, meet at the vertex, and they already nearly
+   agree there.
+2. An additive bump of radius ``PHOTO_CORNER_BUMP`` at each strip end moves what is left of the
+   difference so that every strip has exactly ``c`` at its ends. It shifts the level only,
+   keeping the photo's detail (no flat blob).
+3. Within ``PHOTO_CORNER_DISK`` of a corner only the two edge sources ending there may appear,
+   and near the corner their bands are cones (``PHOTO_CORNER_CONE_DEG``) that do not overlap:
+   the graph cut's seam between them runs into the corner between the cones. At a vertex of
+   any valence the picture is then ``v`` photo wedges, each joined to the next along an edge
+   (exactly, by the strip) and to itself across an optimised seam, all equal to ``c`` at the
+   vertex.
+
+See docs/tiles.md ("Tiles from a photo") and docs/images/photo-corner.png.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ParameterError, TileSetError, check_range
+from ..tolerances import (
+    PHOTO_BAND_SMOOTH_PX,
+    PHOTO_CENTRE_DISK,
+    PHOTO_CORNER_BUMP,
+    PHOTO_CORNER_CONE_DEG,
+    PHOTO_CORNER_DISK,
+    PHOTO_CORNER_RAMP,
+    PHOTO_CORNER_REACH_MAX_DEG,
+    PHOTO_CORNER_SMOOTH_PX,
+    PHOTO_CUT_CYCLES,
+    PHOTO_INTERIOR_CANDIDATES,
+    PHOTO_INTERIOR_SOURCES,
+    PHOTO_MIN_PX,
+    PHOTO_SEAM_PENALTY,
+    PHOTO_SMOOTH_PX,
+    PHOTO_SOFT_CORE_PX,
+    PHOTO_SOFT_RAMP_PX,
+    TILE_BAND_CORNER_PX,
+    TILE_BAND_EXTRA_PX,
+    TILE_GUTTER_DEFAULT,
+    TILE_GUTTER_RANGE,
+    TILE_MAX_BAND,
+    TILE_MAX_VARIANTS,
+    TILE_SIZE_RANGE,
+)
+from .atlas import layout_atlas, render_atlas, tile_to_px
+from .conditions import ConditionSet
+from .frames import CORNERS, EDGE_DIR, EDGE_NORMAL, SQRT3_2, distance_to_tile, strip_transform
+from .graphcut import expand_labels, seam_mask
+from .tileset import TileSet
+
+# Photo regions turn by multiples of 60 degrees (the lattice's own directions).
+ANGLES = np.arange(6) * (np.pi / 3.0)
+# The rhombus of an edge in its strip frame: the two tiles sharing the edge.
+RHOMBUS = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, SQRT3_2], [0.5, -SQRT3_2]])
+CENTROID = CORNERS.mean(axis=0)
+
+
+@dataclass(frozen=True)
+class Photo:
+    """A photo smoothed and prepared for cubic-spline sampling.
+
+    Attributes
+    ----------
+    coeffs : (c, h, w) float64
+        Spline coefficients per channel (c = 1 for a grey photo, else 3), smoothed by
+        ``PHOTO_SMOOTH_PX``.
+    soft : (c, h, w) float64
+        The same, smoothed by ``PHOTO_BAND_SMOOTH_PX``: what edges show close to the edge.
+    image : (h, w, c) float64
+        The photo in [0, 1], unsmoothed.
+    name : str
+    """
+
+    coeffs: np.ndarray
+    soft: np.ndarray
+    image: np.ndarray
+    name: str = "photo"
+
+    @property
+    def size(self) -> np.ndarray:
+        """(2,) float64 width and height in pixels."""
+        return np.array([self.image.shape[1], self.image.shape[0]], dtype=np.float64)
+
+    def sample(self, px, soft: bool = False) -> np.ndarray:
+        """Colours at photo pixel positions (n, 2) (x right, y down, centres at +0.5), from the
+        softer coefficients if ``soft``.
+
+        Returns
+        -------
+        (n, c) float64
+        """
+        from scipy.ndimage import map_coordinates
+
+        px = np.asarray(px, dtype=np.float64).reshape(-1, 2)
+        coords = [px[:, 1] - 0.5, px[:, 0] - 0.5]
+        return np.stack([map_coordinates(ch, coords, order=3, prefilter=False, mode="mirror")
+                         for ch in (self.soft if soft else self.coeffs)], axis=1)
+
+
+def read_photo(path) -> np.ndarray:
+    """The photo at ``path`` as an (h, w, c) float64 image in [0, 1] (c = 1 if grey, else 3).
+
+    Raises
+    ------
+    TileSetError
+        The file is missing, unreadable, or smaller than ``PHOTO_MIN_PX`` on a side.
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    path = Path(path)
+    try:
+        with Image.open(path) as im:
+            rgb = np.asarray(im.convert("RGB"), dtype=np.float64) / 255.0
+    except FileNotFoundError:
+        raise TileSetError(f"the photo '{path}' does not exist: give an image file") from None
+    except (UnidentifiedImageError, OSError) as exc:
+        raise TileSetError(f"the photo '{path}' cannot be read as an image ({exc}): give a "
+                           "PNG or JPEG file") from None
+    return as_photo_image(rgb, str(path))
+
+
+def as_photo_image(image, name: str = "photo") -> np.ndarray:
+    """Check an (h, w), (h, w, 1) or (h, w, 3) image in [0, 1]; return it as (h, w, c)."""
+    img = np.asarray(image, dtype=np.float64)
+    if img.ndim == 2:
+        img = img[..., None]
+    if img.ndim != 3 or img.shape[2] not in (1, 3) or not np.isfinite(img).all():
+        raise TileSetError(f"the photo '{name}' has shape {img.shape}: give an (h, w) or "
+                           "(h, w, 3) image of finite values")
+    if min(img.shape[:2]) < PHOTO_MIN_PX:
+        raise TileSetError(f"the photo '{name}' is {img.shape[1]}x{img.shape[0]} px: give one "
+                           f"at least {PHOTO_MIN_PX} px on each side")
+    if img.shape[2] == 3 and np.allclose(img, img[..., :1]):
+        img = img[..., :1]
+    return img
+
+
+def prepare_photo(image, scale: float, name: str = "photo") -> Photo:
+    """Smooth ``image`` by ``PHOTO_SMOOTH_PX`` and ``PHOTO_BAND_SMOOTH_PX`` tile pixels
+    (``scale`` photo pixels per tile pixel) and compute cubic-spline coefficients of both."""
+    from scipy.ndimage import gaussian_filter, spline_filter
+
+    def coeffs(sigma):
+        return np.stack([spline_filter(gaussian_filter(image[..., c], sigma * scale,
+                                                       mode="mirror"), order=3, mode="mirror")
+                         for c in range(image.shape[2])])
+
+    return Photo(coeffs(PHOTO_SMOOTH_PX), coeffs(PHOTO_BAND_SMOOTH_PX), image, name)
+
+
+@dataclass(frozen=True)
+class Source:
+    """One photo region over a tile: a frame, maps from it to the photo, and corner bumps.
+
+    Attributes
+    ----------
+    maps : (j, 2, 3) float64
+        Affine maps from frame points to photo pixels (``[M | o]``); j = 2 for a symmetric
+        strip: ``maps[1]`` is ``maps[0]`` turned 180 degrees about the edge's midpoint.
+    seam : (s, 2) float64 or None
+        For j = 2: the polyline ``y = f(x)`` (frame coordinates, x increasing); points below it
+        take ``maps[1]``.
+    bumps : (e, 2) float64
+        Frame points whose colour is moved by ``deltas`` (strip ends).
+    deltas : (e, c) float64
+    frame : (2, 2) float64, (2,) float64
+        ``A, b`` of :func:`tritex.tiles.frames.strip_transform`: tile point ``= A @ q + b``.
+        The identity for interior sources.
+    soft : (2,) float64 or None
+        For strips: within ``|y| <= soft[0]`` of the edge the photo's soft coefficients are
+        used, blending back to the sharp ones at ``|y| = soft[1]`` (frame units).
+    """
+
+    maps: np.ndarray
+    seam: np.ndarray | None = None
+    bumps: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    deltas: np.ndarray = field(default_factory=lambda: np.zeros((0, 1)))
+    frame: tuple = (np.eye(2), np.zeros(2))
+    soft: np.ndarray | None = None
+
+    def laid(self, edge: int, flipped: bool) -> Source:
+        """This strip laid on tile edge ``edge`` (turned 180 degrees for a ``Ē`` label)."""
+        return replace(self, frame=strip_transform(edge, flipped))
+
+    def colour(self, photo: Photo, points, bump_radius: float) -> np.ndarray:
+        """(n, c) float64 colours at tile-space points (n, 2)."""
+        a, b = self.frame
+        q = (np.asarray(points, dtype=np.float64) - b) @ a  # A is orthonormal
+        which = np.zeros(len(q), dtype=np.int64)
+        if self.seam is not None:
+            which[q[:, 1] < np.interp(q[:, 0], self.seam[:, 0], self.seam[:, 1])] = 1
+        out = np.zeros((len(q), photo.coeffs.shape[0]))
+        w = np.zeros(len(q))
+        if self.soft is not None:
+            w = np.clip((self.soft[1] - np.abs(q[:, 1])) / (self.soft[1] - self.soft[0]),
+                        0.0, 1.0)
+        for j in np.unique(which):
+            sel = which == j
+            out[sel] = _apply(photo, self.maps[j], q[sel])
+            near = sel & (w > 0)
+            if near.any():
+                soft = _apply(photo, self.maps[j], q[near], soft=True)
+                out[near] += w[near, None] * (soft - out[near])
+        for centre, delta in zip(self.bumps, self.deltas, strict=True):
+            r2 = ((q - centre) ** 2).sum(axis=1) / bump_radius**2
+            out += (np.clip(1.0 - r2, 0.0, None) ** 2)[:, None] * delta
+        return out
+
+
+def _apply(photo: Photo, m, q, soft: bool = False) -> np.ndarray:
+    return photo.sample(q @ m[:, :2].T + m[:, 2], soft)
+
+
+@dataclass(frozen=True)
+class ExemplarResult:
+    """A photo tile set and what its figures need.
+
+    Attributes
+    ----------
+    tileset : TileSet
+    labels : (h, w) int64
+        Per atlas pixel, the source it shows (0-2: edge sources of edges 0-2, 3+: interior
+        sources; -1 outside every tile and gutter).
+    tile_index : (h, w) int64
+        Per atlas pixel, the tile it belongs to (-1 outside).
+    photo : Photo
+    """
+
+    tileset: TileSet
+    labels: np.ndarray
+    tile_index: np.ndarray
+    photo: Photo
+
+
+def tileset_from_image(photo, **kwargs) -> TileSet:
+    """A complete tile set from one photo; see :func:`exemplar_tiles` for the parameters.
+
+    Examples
+    --------
+    >>> ts = tileset_from_image("gravel.png", conditions=2, variants=2, seed=0)  # doctest: +SKIP
+    >>> ts.save("gravel/")                                                        # doctest: +SKIP
+    """
+    return exemplar_tiles(photo, **kwargs).tileset
+
+
+def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 256,
+                   gutter: int | None = None, seed: int = 0) -> ExemplarResult:
+    """Build every signature's tiles from one photo (see the module docstring).
+
+    Parameters
+    ----------
+    photo : str, Path or (h, w[, 3]) float array in [0, 1]
+        The exemplar, at least ``PHOTO_MIN_PX`` pixels on each side, grey or colour.
+    conditions : int or ConditionSet
+        Number of labels ``n`` (``n // 2`` oriented edge types, one symmetric if odd), or a
+        condition set with one material.
+    variants : int
+        Tiles per signature (different interiors, same edges), 1 to ``TILE_MAX_VARIANTS``.
+    tile_size : int
+        Tile edge in atlas pixels. The photo is used at one photo pixel per tile pixel, or
+        magnified where an edge's rhombus would not fit in it.
+    gutter : int, optional
+        Default 8, narrowed for small tiles as for procedural sets.
+    seed : int
+
+    Returns
+    -------
+    ExemplarResult
+
+    Raises
+    ------
+    ParameterError
+        A parameter out of range.
+    TileSetError
+        An unreadable or too small photo.
+    """
+    check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
+    if gutter is None:
+        room = int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX)
+        gutter = max(TILE_GUTTER_RANGE[0], min(TILE_GUTTER_DEFAULT, room))
+    check_range("gutter", gutter, *TILE_GUTTER_RANGE, integer=True)
+    check_range("variants", variants, 1, TILE_MAX_VARIANTS, integer=True)
+    check_range("seed", seed, 0, 2**63 - 1, integer=True)
+    if (gutter + TILE_BAND_EXTRA_PX) / tile_size > TILE_MAX_BAND:
+        top = max(int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX), 0)
+        raise ParameterError(
+            f"parameter 'gutter' - value '{gutter}' is outside the range of "
+            f"{TILE_GUTTER_RANGE[0]}-{top} for {tile_size}-pixel tiles; use a larger tile size"
+        )
+    cs = conditions if isinstance(conditions, ConditionSet) else ConditionSet.from_count(
+        conditions)
+    if len(cs.materials) > 1:
+        raise ParameterError("parameter 'conditions' - photo tile sets have one material; "
+                             "give a condition set without materials")
+    if isinstance(photo, (str, Path)):
+        name, image = Path(photo).name, read_photo(photo)
+    else:
+        name, image = "array", as_photo_image(photo)
+    margin = gutter + TILE_BAND_EXTRA_PX + 2.0  # tile px around the rhombus the sources cover
+    scale = _scale(image, tile_size, margin)
+    prepared = prepare_photo(image, scale, name)
+    rng = np.random.default_rng([seed, 0])
+    corner, cost = corner_cost(image, scale)
+    strips = place_strips(prepared, cs, cost, corner, scale, tile_size, margin, rng)
+
+    sigs = np.repeat(cs.signatures(), variants, axis=0)
+    layout = layout_atlas(len(sigs), tile_size, gutter)
+    cut = _Cutter(prepared, tile_size, gutter)
+    tiles = []
+    for k, sig in enumerate(sigs):
+        trng = np.random.default_rng([seed, 1, k])
+        edges = [strips[cs.label_type[s]].laid(i, bool(cs.flipped[s]))
+                 for i, s in enumerate(sig)]
+        interiors = [interior_source(prepared, cost, corner, scale, tile_size, margin, trng)
+                     for _ in range(PHOTO_INTERIOR_SOURCES)]
+        sources = edges + interiors
+        tiles.append((sources, cut.compose(sources)))
+
+    labels = np.full(layout.shape, -1, dtype=np.int64)
+    owner = np.full(layout.shape, -1, dtype=np.int64)
+
+    def shade(k, pts):
+        sources, raster = tiles[k]
+        lab = cut.lookup(raster, pts)
+        out = np.zeros((len(pts), prepared.coeffs.shape[0]))
+        for lbl in np.unique(lab):
+            sel = lab == lbl
+            out[sel] = sources[lbl].colour(prepared, pts[sel], PHOTO_CORNER_BUMP)
+        px = np.floor(tile_to_px(layout.corners_px[k], pts)).astype(np.int64)
+        labels[px[:, 1], px[:, 0]] = lab
+        owner[px[:, 1], px[:, 0]] = k
+        return np.repeat(out, 3 // out.shape[1], axis=1)
+
+    atlas = render_atlas(layout, tile_size, gutter, shade)
+    mats = np.zeros((len(sigs), 3), dtype=np.int64)
+    generator = {"kind": "photo", "photo": name, "scale": round(float(scale), 6),
+                 "variants": variants, "seed": seed,
+                 "corner_colour": np.round(corner, 6).tolist()}
+    ts = TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter, generator)
+    return ExemplarResult(ts, labels, owner, prepared)
+
+
+def _scale(image, tile_size: int, margin: float) -> float:
+    """Photo pixels per tile pixel: 1, or less where no turned rhombus fits with room to move."""
+    size = np.array([image.shape[1], image.shape[0]], dtype=np.float64) - 4.0
+    best = 0.0
+    for theta in ANGLES:
+        ext = np.ptp(RHOMBUS @ _turn(theta).T, axis=0) * tile_size + 2.0 * margin
+        best = max(best, float((size / ext).min()))
+    return min(1.0, 0.8 * best)
+
+
+def _turn(theta: float) -> np.ndarray:
+    """(2, 2) map from a frame (y up) to photo pixels (y down) turned by ``theta``."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]]) @ np.diag([1.0, -1.0])
+
+
+def corner_cost(image, scale: float):
+    """The common corner colour and, per photo pixel, how bad a strip end it would be.
+
+    A good end is *typical*: close to the corner colour (the photo's median, smoothed over
+    ``PHOTO_CORNER_SMOOTH_PX``) and with the photo's median local detail (a calm end would
+    show a flat disk at every vertex, a busy one a star of seams).
+
+    Returns
+    -------
+    corner : (c,) float64
+    cost : (h, w) float64
+    """
+    from scipy.ndimage import gaussian_filter
+
+    r = PHOTO_CORNER_SMOOTH_PX * scale
+    mean = np.stack([gaussian_filter(image[..., c], r, mode="mirror")
+                     for c in range(image.shape[2])], axis=-1)
+    sq = np.stack([gaussian_filter(image[..., c] ** 2, r, mode="mirror")
+                   for c in range(image.shape[2])], axis=-1)
+    detail = np.sqrt(np.clip(sq - mean**2, 0.0, None).sum(axis=-1))
+    corner = np.median(mean.reshape(-1, mean.shape[2]), axis=0)
+    return corner, ((mean - corner) ** 2).sum(axis=-1) + (detail - np.median(detail)) ** 2
+
+
+def place_strips(photo: Photo, cs, cost, corner, scale: float, tile_size: int, margin: float,
+                 rng) -> list:
+    """One strip :class:`Source` per edge type of ``cs``, in its strip frame.
+
+    Each strip's rhombus (plus ``margin`` tile pixels) lies in the photo, turned by a multiple
+    of 60 degrees, where ``cost`` at its two ends is low; strips placed earlier push later
+    ones away (less visible repetition). Symmetric types get their seam (module docstring).
+    """
+    h, w = cost.shape
+    unit = scale * tile_size
+    centres = []
+    strips = []
+    for t in cs.edge_types:
+        best = None
+        for theta in ANGLES:
+            m = unit * _turn(theta)
+            rel = RHOMBUS @ m.T
+            lo = np.ceil(-rel.min(axis=0) + margin * scale + 2).astype(int)
+            hi = np.floor(np.array([w, h]) - rel.max(axis=0) - margin * scale - 2).astype(int)
+            if (hi <= lo).any():
+                continue
+            end = np.round(rel[1]).astype(int)
+            ys, xs = np.mgrid[lo[1]:hi[1], lo[0]:hi[0]]
+            total = cost[ys, xs] + cost[ys + end[1], xs + end[0]]
+            mid = np.stack([xs, ys], axis=-1) + rel[1] / 2
+            for c in centres:
+                d2 = ((mid - c) ** 2).sum(axis=-1)
+                total = total + np.median(cost) * np.exp(-d2 / (2 * (0.3 * unit) ** 2))
+            total = total + rng.random(total.shape) * 0.05 * np.median(cost)
+            j = np.unravel_index(np.argmin(total), total.shape)
+            if best is None or total[j] < best[0]:
+                best = (total[j], m, np.array([xs[j] + 0.5, ys[j] + 0.5]))
+        _, m, o = best
+        centres.append(o + m @ [0.5, 0.0])
+        maps = np.hstack([m, o[:, None]])[None]
+        seam = None
+        if t.symmetric:
+            turned = np.hstack([-m, (o + m @ [1.0, 0.0])[:, None]])
+            maps = np.stack([maps[0], turned])
+            seam = symmetric_seam(photo, maps, tile_size, margin)
+        soft = np.array([PHOTO_SOFT_CORE_PX, PHOTO_SOFT_CORE_PX + PHOTO_SOFT_RAMP_PX])
+        strip = Source(maps, seam, soft=soft / tile_size)
+        ends = np.array([[0.0, 0.0], [1.0, 0.0]])
+        deltas = corner - strip.colour(photo, ends, PHOTO_CORNER_BUMP)
+        strips.append(replace(strip, bumps=ends, deltas=deltas))
+    return strips
+
+
+def symmetric_seam(photo: Photo, maps, tile_size: int, margin: float) -> np.ndarray:
+    """The seam ``y = f(x)`` of a symmetric strip, ``f(1 - x) = -f(x)``, by dynamic
+    programming over x in [0, 1/2] (one pixel per column, steps of at most one pixel), ending
+    at the midpoint, where the region and its turned copy differ least.
+
+    Returns
+    -------
+    (s, 2) float64
+        Polyline in the strip frame over x in [0, 1].
+    """
+    half = tile_size // 2
+    reach = int(np.ceil(margin))
+    xs = np.arange(half + 1) / tile_size
+    ys = np.arange(-reach, reach + 1) / tile_size
+    q = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    diff = np.linalg.norm(_apply(photo, maps[0], q) - _apply(photo, maps[1], q), axis=1)
+    diff = diff.reshape(len(xs), len(ys))
+    acc = diff.copy()
+    back = np.zeros(acc.shape, dtype=np.int64)
+    for i in range(1, len(xs)):
+        prev = np.stack([np.roll(acc[i - 1], 1), acc[i - 1], np.roll(acc[i - 1], -1)])
+        prev[0, 0] = prev[2, -1] = np.inf
+        back[i] = np.argmin(prev, axis=0) - 1
+        acc[i] += prev.min(axis=0)
+    path = np.zeros(len(xs), dtype=np.int64)
+    path[-1] = reach  # y = 0 at the midpoint
+    for i in range(len(xs) - 1, 0, -1):
+        path[i - 1] = path[i] + back[i, path[i]]
+    f = ys[path]
+    x = np.concatenate([xs, 1.0 - xs[-2::-1]])
+    return np.column_stack([x, np.concatenate([f, -f[-2::-1]])])
+
+
+def interior_source(photo: Photo, cost, corner, scale: float, tile_size: int, margin: float,
+                    rng) -> Source:
+    """A photo region over the whole tile, turned by a multiple of 60 degrees, pulled to the
+    corner colour at the three tile corners.
+
+    The best of ``PHOTO_INTERIOR_CANDIDATES`` random placements by ``cost`` at the corners.
+    """
+    reach = scale * (tile_size / np.sqrt(3.0) + margin) + 2.0
+    n = PHOTO_INTERIOR_CANDIDATES
+    turns = rng.integers(len(ANGLES), size=n)
+    centres = reach + rng.random((n, 2)) * np.maximum(photo.size - 2 * reach, 0.0)
+    best = None
+    for theta, o in zip(ANGLES[turns], centres, strict=True):
+        m = scale * tile_size * _turn(theta)
+        px = np.floor((CORNERS - CENTROID) @ m.T + o).astype(np.int64)
+        px = np.clip(px, 0, np.array(cost.shape[::-1]) - 1)
+        score = cost[px[:, 1], px[:, 0]].sum()
+        if best is None or score < best[0]:
+            best = (score, np.hstack([m, (o - m @ CENTROID)[:, None]])[None])
+    source = Source(best[1])
+    deltas = corner - source.colour(photo, CORNERS, PHOTO_CORNER_BUMP)
+    return replace(source, bumps=CORNERS.copy(), deltas=deltas)
+
+
+def in_band(points, edge: int, tile_size: int, gutter: int) -> np.ndarray:
+    """(n,) bool: tile-space points (n, 2) in edge ``edge``'s band, either side of the edge.
+
+    The band is ``gutter + TILE_BAND_EXTRA_PX`` pixels wide, narrowed near the corners to a
+    wedge from the corner: ``TILE_BAND_CORNER_PX`` wide at ``PHOTO_CORNER_RAMP`` from it, and
+    never wider than a cone of half-angle ``PHOTO_CORNER_CONE_DEG``.
+    """
+    rel = np.asarray(points, dtype=np.float64) - CORNERS[edge]
+    x, y = rel @ EDGE_DIR[edge], rel @ EDGE_NORMAL[edge]
+    d = np.minimum(x, 1.0 - x) * tile_size
+    width = np.minimum(gutter + TILE_BAND_EXTRA_PX, band_slope(tile_size) * d)
+    return (d > 0) & (np.abs(y) * tile_size <= width)
+
+
+def band_slope(tile_size: int) -> float:
+    """Half-width over distance from the corner of a band near its ends."""
+    return min(np.tan(np.radians(PHOTO_CORNER_CONE_DEG)),
+               TILE_BAND_CORNER_PX / (PHOTO_CORNER_RAMP * tile_size))
+
+
+def _cone(points, edge: int, slope: float) -> np.ndarray:
+    """(n,) bool: points within the double cone ``|y| <= slope * d`` around edge ``edge``
+    (``d`` the distance along it from its nearer end)."""
+    rel = np.asarray(points, dtype=np.float64) - CORNERS[edge]
+    x, y = rel @ EDGE_DIR[edge], rel @ EDGE_NORMAL[edge]
+    return np.abs(y) <= slope * np.minimum(x, 1.0 - x)
+
+
+class _Cutter:
+    """Composes tiles on a raster of tile space (one pixel per tile pixel) by graph cuts."""
+
+    def __init__(self, photo: Photo, tile_size: int, gutter: int):
+        self.photo, self.t, self.g = photo, tile_size, gutter
+        m = gutter + 2
+        self.origin = np.array([-m, -m], dtype=np.float64) / tile_size
+        nx, ny = tile_size + 2 * m, int(np.ceil(tile_size * SQRT3_2)) + 2 * m
+        xs = self.origin[0] + (np.arange(nx) + 0.5) / tile_size
+        ys = self.origin[1] + (np.arange(ny) + 0.5) / tile_size
+        self.shape = (ny, nx)
+        self.points = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+        inside = distance_to_tile(self.points) * tile_size <= gutter + 1.5
+        self.inside = inside.reshape(self.shape)
+        pts = self.points
+        self.bands = np.stack([in_band(pts, i, tile_size, gutter) for i in range(3)])
+        self.corner_disks = np.stack(
+            [np.linalg.norm(pts - CORNERS[c], axis=1) <= PHOTO_CORNER_DISK for c in range(3)])
+        reach = np.tan(min(2.0 * np.arctan(band_slope(tile_size)),
+                           np.radians(PHOTO_CORNER_REACH_MAX_DEG)))
+        self.reach = np.stack([_cone(pts, i, reach) for i in range(3)])
+        self.centre = np.linalg.norm(pts - CENTROID, axis=1) <= PHOTO_CENTRE_DISK
+        # Start from the nearest edge's source (it obeys every band and corner rule).
+        dist = np.stack([np.abs((pts - CORNERS[i]) @ EDGE_NORMAL[i]) for i in range(3)])
+        self.nearest = np.argmin(dist, axis=0)
+
+    def compose(self, sources) -> np.ndarray:
+        """(ny, nx) int64 label raster of one tile (sources 0-2 edges, 3 the centre one)."""
+        n = len(sources)
+        colours = np.stack([s.colour(self.photo, self.points, PHOTO_CORNER_BUMP)
+                            for s in sources]).reshape(n, *self.shape, -1)
+        allowed = np.ones((n, len(self.points)), dtype=bool)
+        for c in range(3):  # corner c: the third edge's source is not pulled to c there, and
+            disk = self.corner_disks[c]  # the two others stay near their edges (no pinwheel)
+            allowed[(c + 1) % 3, disk] = False
+            for e in ((c - 1) % 3, c):
+                allowed[e, disk & ~self.reach[e]] = False
+        allowed[:, self.centre] = False
+        allowed[3, self.centre] = True
+        for i in range(3):
+            allowed[:, self.bands[i]] = False
+            allowed[i, self.bands[i]] = True
+        allowed[:, ~self.inside.ravel()] = False
+        start = np.where(self.centre | ~allowed[self.nearest, np.arange(len(self.nearest))],
+                         3, self.nearest)
+        for i in range(3):
+            start[self.bands[i]] = i
+        labels, _ = expand_labels(colours, allowed.reshape(n, *self.shape),
+                                  start.reshape(self.shape), cycles=PHOTO_CUT_CYCLES,
+                                  penalty=PHOTO_SEAM_PENALTY)
+        return labels
+
+    def lookup(self, raster, points) -> np.ndarray:
+        """(n,) int64 labels at tile-space points: the raster's, bands exact."""
+        ij = np.floor((points - self.origin) * self.t).astype(np.int64)
+        j = np.clip(ij[:, 0], 0, self.shape[1] - 1)
+        i = np.clip(ij[:, 1], 0, self.shape[0] - 1)
+        lab = raster[i, j].copy()
+        for e in range(3):
+            lab[in_band(points, e, self.t, self.g)] = e
+        return lab
+
+
+def photo_figures(result: ExemplarResult) -> dict:
+    """The issue's figures for a photo tile set: colour statistics and seam gradients.
+
+    Returns
+    -------
+    dict
+        ``mean_ratio`` and ``std_ratio`` (c,): tiles' per-channel mean and standard deviation
+        over the photo's; ``seam_gradient``: mean gradient magnitude (0-255 per pixel) at
+        seam pixels inside tiles; ``photo_gradient`` and ``tile_gradient``: the same over the
+        whole photo and over every tile pixel; ``seam_pixels``.
+    """
+    ts = result.tileset
+    atlas = ts.atlas.astype(np.float64)
+    photo = result.photo.image * 255.0
+    inner = _inside_tiles(ts)
+    c = photo.shape[2]
+    tiles = atlas[..., :c][inner]
+    inner_labels = np.where(inner, result.labels, -1) + (result.tile_index + 1) * 16
+    seams = seam_mask(inner_labels, inner) & inner
+    grad_atlas = _gradient(atlas[..., :c])
+    return {
+        "mean_ratio": (tiles.mean(axis=0) / photo.reshape(-1, c).mean(axis=0)).tolist(),
+        "std_ratio": (tiles.std(axis=0) / photo.reshape(-1, c).std(axis=0)).tolist(),
+        "seam_gradient": float(grad_atlas[seams].mean()) if seams.any() else 0.0,
+        "photo_gradient": float(_gradient(photo).mean()),
+        "tile_gradient": float(grad_atlas[inner].mean()),
+        "seam_pixels": int(seams.sum()),
+    }
+
+
+def _inside_tiles(ts) -> np.ndarray:
+    """(h, w) bool: atlas pixels whose centres lie inside a tile, one pixel in from its edges."""
+    h, w = ts.atlas.shape[:2]
+    out = np.zeros((h, w), dtype=bool)
+    for corners in ts.corners_px:
+        lo = np.floor(corners.min(axis=0)).astype(int)
+        hi = np.ceil(corners.max(axis=0)).astype(int)
+        ys, xs = np.mgrid[lo[1]:hi[1], lo[0]:hi[0]]
+        px = np.column_stack([xs.ravel() + 0.5, ys.ravel() + 0.5])
+        c = np.asarray(corners)
+        ex = c[1] - c[0]
+        ey = (c[2] - c[0] - 0.5 * ex) / SQRT3_2
+        pts = np.linalg.solve(np.stack([ex, ey]).T, (px - c[0]).T).T
+        margin = 1.5 / ts.tile_size_px
+        keep = np.all([(pts - CORNERS[i]) @ EDGE_NORMAL[i] >= margin for i in range(3)], axis=0)
+        out[ys.ravel()[keep], xs.ravel()[keep]] = True
+    return out
+
+
+def _gradient(img) -> np.ndarray:
+    """(h, w) float64 gradient magnitude (central differences, Euclidean over channels)."""
+    gy, gx = np.gradient(np.asarray(img, dtype=np.float64), axis=(0, 1))
+    return np.sqrt((gx**2 + gy**2).sum(axis=-1))

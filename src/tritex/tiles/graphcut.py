@@ -1,0 +1,152 @@
+"""Optimal seams between image sources on a pixel grid: alpha-expansion graph cuts (Boykov,
+Veksler and Zabih 2001) with the texture seam cost of Kwatra et al. (2003).
+
+Every pixel takes its colour from one of ``L`` sources, all defined over the whole grid. Two
+4-neighbours ``p, q`` labelled ``a`` and ``b`` pay
+
+    V_pq(a, b) = |C_a(p) - C_b(p)| + |C_a(q) - C_b(q)| + penalty * [a != b]
+
+(Euclidean norm over channels): what an observer sees change across the seam. For each pair
+of pixels this is a metric on labels, so each expansion move ("keep your label or take
+``alpha``") is a submodular binary problem, solved exactly by one max-flow (PyMaxflow). Each
+pixel may be restricted to a subset of labels (forced regions: edge bands, corners).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..tolerances import GRAPHCUT_INFINITY
+
+_RIGHT = np.array([[0, 0, 0], [0, 0, 1], [0, 0, 0]])
+_DOWN = np.array([[0, 0, 0], [0, 0, 0], [0, 1, 0]])
+
+
+def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float = 0.0):
+    """Minimise the seam energy by alpha-expansion, from a labelling that obeys ``allowed``.
+
+    Parameters
+    ----------
+    colours : (L, h, w, c) float
+        Each source's colour at every pixel.
+    allowed : (L, h, w) bool
+        Which labels each pixel may take; pixels allowed no label are outside the grid (they
+        keep their label and cut nothing).
+    labels : (h, w) int
+        The starting labelling; ``allowed[labels[p], p]`` must hold where any label is allowed.
+    cycles : int
+        Passes over all labels.
+    penalty : float
+        Extra cost of every cut edge (shortens seams).
+
+    Returns
+    -------
+    labels : (h, w) int64
+    energy : float
+        The seam energy of the result.
+
+    Examples
+    --------
+    >>> c = np.zeros((2, 1, 4, 1)); c[1, :, 2:] = 1.0    # source 1 differs on the right half
+    >>> ok = np.ones((2, 1, 4), bool); ok[1, :, 0] = False; ok[0, :, 3] = False
+    >>> expand_labels(c, ok, np.array([[0, 1, 1, 1]]))[0].tolist()
+    [[0, 0, 0, 1]]
+    """
+    import maxflow
+
+    colours = np.asarray(colours, dtype=np.float64)
+    allowed = np.asarray(allowed, dtype=bool)
+    labels = np.asarray(labels, dtype=np.int64).copy()
+    n_labels = colours.shape[0]
+    inside = allowed.any(axis=0)
+    rows, cols = np.indices(labels.shape)
+    energy = _energy(colours, labels, inside, penalty)
+    for _ in range(cycles):
+        improved = False
+        for alpha in range(n_labels):
+            if not allowed[alpha].any():
+                continue
+            cur = colours[labels, rows, cols]  # (h, w, c) current colours
+            new = colours[alpha]
+            cost1 = np.zeros(labels.shape)  # paid when a pixel takes alpha
+            cost0 = np.zeros(labels.shape)  # paid when it keeps its label
+            graph = maxflow.Graph[float]()
+            nodes = graph.add_grid_nodes(labels.shape)
+            for axis, structure in ((1, _RIGHT), (0, _DOWN)):
+                e = _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty)
+                a_, b_, c_ = e  # E(keep, keep), E(keep, alpha), E(alpha, keep); E(alpha, alpha) = 0
+                p, q = _pair_slices(axis)
+                _add_unary(cost0, cost1, p, c_ - a_)
+                _add_unary(cost0, cost1, q, -c_)
+                w = np.zeros(labels.shape)
+                w[p] = np.maximum(b_ + c_ - a_, 0.0)  # >= 0: V is a metric
+                graph.add_grid_edges(nodes, weights=w, structure=structure, symmetric=False)
+            cost1[~allowed[alpha]] = GRAPHCUT_INFINITY
+            graph.add_grid_tedges(nodes, cost1, cost0)
+            graph.maxflow()
+            take = graph.get_grid_segments(nodes) & allowed[alpha] & inside
+            if not take.any():
+                continue
+            trial = np.where(take, alpha, labels)
+            e_trial = _energy(colours, trial, inside, penalty)
+            if e_trial < energy - 1e-9:
+                labels, energy, improved = trial, e_trial, True
+        if not improved:
+            break
+    return labels, energy
+
+
+def seam_mask(labels, inside) -> np.ndarray:
+    """(h, w) bool: pixels of ``inside`` with a 4-neighbour in ``inside`` labelled otherwise."""
+    out = np.zeros(labels.shape, dtype=bool)
+    for axis in (0, 1):
+        p, q = _pair_slices(axis)
+        cut = (labels[p] != labels[q]) & inside[p] & inside[q]
+        out[p] |= cut
+        out[q] |= cut
+    return out
+
+
+def _pair_slices(axis: int):
+    if axis == 1:
+        return (slice(None), slice(None, -1)), (slice(None), slice(1, None))
+    return (slice(None, -1), slice(None)), (slice(1, None), slice(None))
+
+
+def _add_unary(cost0, cost1, where, k) -> None:
+    """Add ``k * x`` (x = 1: take alpha) to the pixels ``where``, as non-negative capacities."""
+    cost1[where] += np.maximum(k, 0.0)
+    cost0[where] += np.maximum(-k, 0.0)
+
+
+def _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty):
+    """For each neighbour pair along ``axis``: V(l_p, l_q), V(l_p, alpha), V(alpha, l_q)."""
+    p, q = _pair_slices(axis)
+    lp, lq = labels[p], labels[q]
+    rows, cols = np.indices(labels.shape)
+    # Colour of q's label at p, and of p's label at q.
+    cq_at_p = colours[lq, rows[p], cols[p]]
+    cp_at_q = colours[lp, rows[q], cols[q]]
+    both = inside[p] & inside[q]
+
+    def norm(x):
+        return np.sqrt((x * x).sum(axis=-1))
+
+    a = norm(cur[p] - cq_at_p) + norm(cp_at_q - cur[q]) + penalty * (lp != lq)
+    b = norm(cur[p] - new[p]) + norm(cp_at_q - new[q]) + penalty * (lp != alpha)
+    c = norm(new[p] - cq_at_p) + norm(new[q] - cur[q]) + penalty * (lq != alpha)
+    return a * both, b * both, c * both
+
+
+def _energy(colours, labels, inside, penalty) -> float:
+    rows, cols = np.indices(labels.shape)
+    total = 0.0
+    for axis in (0, 1):
+        p, q = _pair_slices(axis)
+        lp, lq = labels[p], labels[q]
+        diff = (np.sqrt(((colours[lp, rows[p], cols[p]] - colours[lq, rows[p], cols[p]]) ** 2)
+                        .sum(-1))
+                + np.sqrt(((colours[lp, rows[q], cols[q]] - colours[lq, rows[q], cols[q]]) ** 2)
+                          .sum(-1)))
+        total += float(((diff + penalty * (lp != lq)) * (inside[p] & inside[q])).sum())
+    return total
