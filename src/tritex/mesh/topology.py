@@ -194,7 +194,7 @@ def unique_rows(a: np.ndarray):
     a = np.asarray(a)
     if len(a) == 0:
         return a.copy(), np.zeros(0, np.int64), np.zeros(0, np.int64)
-    order = np.lexsort(a.T[::-1])
+    order = _row_order(a)
     s = a[order]
     new = np.r_[True, (s[1:] != s[:-1]).any(axis=1)]
     group = np.cumsum(new) - 1
@@ -203,3 +203,16 @@ def unique_rows(a: np.ndarray):
     first = np.full(int(group[-1]) + 1, len(a), np.int64)
     np.minimum.at(first, group, order)
     return s[new], first, inverse
+
+
+def _row_order(a: np.ndarray) -> np.ndarray:
+    """Stable lexicographic order of the rows of ``a``: one argsort of packed int64 keys when
+    the rows fit in 63 bits (edges, faces), else a lexsort (quantised coordinates)."""
+    lo = a.min(axis=0).astype(np.int64)
+    span = (a.max(axis=0).astype(np.int64) - lo + 1).astype(object)
+    if int(np.prod(span)) < 2**62:
+        key = np.zeros(len(a), np.int64)
+        for j in range(a.shape[1]):
+            key = key * int(span[j]) + (a[:, j].astype(np.int64) - lo[j])
+        return np.argsort(key, kind="stable")
+    return np.lexsort(a.T[::-1])
