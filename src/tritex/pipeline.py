@@ -8,6 +8,8 @@
 
 from __future__ import annotations
 
+import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -88,11 +90,12 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
     materials : dict of str to str, optional
         ``{material: preset}``: a generated set with these node materials (``tiles`` unused).
     """
-    from .tiles import PRESETS, TileSet, generate_tileset, load_tileset
+    from .tiles import TileSet, generate_tileset, load_tileset
 
     if materials:
         return generate_tileset(materials=dict(materials), conditions=conditions,
                                 tile_size=tile_size, seed=seed)
+    check_tiles_name(tiles, materials)
     if isinstance(tiles, TileSet):
         return tiles
     if Path(str(tiles)).is_dir():
@@ -100,13 +103,26 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
     name = str(tiles)
     if name in ("worley", "perlin"):
         return generate_tileset(name, conditions=conditions, tile_size=tile_size, seed=seed)
-    if name in PRESETS:
-        return generate_tileset(preset=name, conditions=conditions, tile_size=tile_size,
-                                seed=seed)
-    raise ParameterError(
-        f"parameter 'tiles' - value '{name}' is not a tile-set folder, 'worley', 'perlin' or a "
-        f"preset ({', '.join(sorted(PRESETS))})"
-    )
+    return generate_tileset(preset=name, conditions=conditions, tile_size=tile_size, seed=seed)
+
+
+def check_tiles_name(tiles, materials=None) -> None:
+    """Refuse at once a ``tiles`` value that names no tile set (before any long work)."""
+    from .tiles import PRESETS, TileSet
+
+    if materials or isinstance(tiles, TileSet) or Path(str(tiles)).is_dir():
+        return
+    if str(tiles) not in ("worley", "perlin", *PRESETS):
+        raise ParameterError(
+            f"parameter 'tiles' - value '{tiles}' is not a tile-set folder, 'worley', 'perlin' "
+            f"or a preset ({', '.join(sorted(PRESETS))})"
+        )
+
+
+def _timed(fn, *args, **kwargs):
+    """``fn(*args, **kwargs)`` and the seconds it took."""
+    t0 = time.perf_counter()
+    return fn(*args, **kwargs), time.perf_counter() - t0
 
 
 def texture(
@@ -178,16 +194,20 @@ def texture(
     check_range("tile_size", tile_size, 16, 4096, integer=True)
     if scale is None and edge_length is None and patches is None:
         scale = DEFAULT_SCALE
-    with stages.stage("load", "loading"):
-        mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
-    with stages.stage("tiles", "tile set"):
-        tileset = resolve_tileset(tiles, conditions=conditions, tile_size=tile_size, seed=seed,
-                                  materials=materials)
-    with stages.stage("texture_mesh", "texture mesh"):
-        tm = texture_mesh(mesh, scale=scale, edge_length=edge_length, patches=patches,
-                          seed=seed)
-    with stages.stage("tiling", "geodesics, cut, UV"):
-        tiling = tile_surface(mesh, tm, uv_method=uv)
+    check_tiles_name(tiles, materials)
+    # The tile set does not depend on the mesh: make it on the second core meanwhile.
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        pending = pool.submit(_timed, resolve_tileset, tiles, conditions=conditions,
+                              tile_size=tile_size, seed=seed, materials=materials)
+        with stages.stage("load", "loading"):
+            mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
+        with stages.stage("texture_mesh", "texture mesh"):
+            tm = texture_mesh(mesh, scale=scale, edge_length=edge_length, patches=patches,
+                              seed=seed)
+        with stages.stage("tiling", "geodesics, cut, UV"):
+            tiling = tile_surface(mesh, tm, uv_method=uv)
+        with stages.stage("tiles_wait", "tile set"):
+            tileset, stages.timings["tiles"] = pending.result()
     with stages.stage("assign", "assigning tiles"):
         probabilities = None
         if material_map is not None:
@@ -220,6 +240,7 @@ def _report(mesh, tiling, assignment, seams, stages) -> dict:
     fig = tiling.figures
     timings = dict(stages.timings)
     timings.pop("tiling", None)
+    timings.pop("tiles_wait", None)
     timings.update({k: v for k, v in fig.timings_s.items()})
     timings["total"] = stages.total()
     n_patches = len(tiling.texture_mesh.triangles)
