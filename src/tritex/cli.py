@@ -123,6 +123,25 @@ def _cmd_tiles(args) -> None:
     run_tiles(args)
 
 
+def _add_template(sub):
+    p = sub.add_parser("template", help="write a paintable tile-set atlas and its guide overlay")
+    p.add_argument("--conditions", type=int, default=2,
+                   help="boundary-condition labels n: n//2 oriented edges, +1 symmetric if odd")
+    p.add_argument("--from-image", metavar="PHOTO", help="pre-fill from this photo (default grey)")
+    p.add_argument("--variants", type=int, default=1, help="tiles per signature (default 1)")
+    p.add_argument("--tile-size", type=int, default=256, help="tile edge in pixels (default 256)")
+    p.add_argument("--gutter", type=int, default=8, help="gutter width in pixels (default 8)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("-o", "--output", required=True, help="output folder")
+    p.set_defaults(run=_cmd_template)
+
+
+def _cmd_template(args) -> None:
+    from .commands.template import run_template
+
+    run_template(args)
+
+
 def _add_view(sub):
     p = sub.add_parser("view", help="show .glb files in the web viewer (or screenshot them)")
     p.add_argument("files", nargs="+", metavar="FILE", help="one .glb, or two side by side")
@@ -146,7 +165,7 @@ def _cmd_view(args) -> None:
 
 
 # Subcommand registrars, in the order ``tritex --help`` lists them.
-COMMANDS = [_add_texture, _add_texture_mesh, _add_tiles, _add_view]
+COMMANDS = [_add_texture, _add_texture_mesh, _add_tiles, _add_template, _add_view]
 
 
 def build_parser() -> argparse.ArgumentParser:

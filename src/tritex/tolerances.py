@@ -47,6 +47,10 @@ PATH_POINT_REL = 1e-9
 # slit tip in a boundary takes three (slide, slide back, split) and flips after; the bunny at
 # scale 0.05, with two slits, takes nine.
 REPAIR_MAX_ROUNDS = 12
+# A repair flip needs its quad strictly convex: each of the two corners the flipped edge joins
+# has an intrinsic angle below this (degrees). At 180 the new diagonal's geodesic runs through
+# that corner (a vertex that bisected the diagonal in an earlier round).
+REPAIR_FLIP_MAX_CORNER_DEG = 175.0
 # Passes that split faces with all three corners on one patch side (flat in UV); each pass
 # splits every such face whose edge is not shared with another one being split.
 FLAT_FACE_PASSES = 4
@@ -135,3 +139,12 @@ PHOTO_INTERIOR_SOURCES = 2  # interior sources per tile (the centre one and a fr
 PHOTO_CUT_CYCLES = 2  # alpha-expansion passes
 PHOTO_SEAM_PENALTY = 0.002  # per cut pixel pair, in colour units (0-1): shortens seams
 GRAPHCUT_INFINITY = 1e9  # capacity of a forbidden choice
+# Painted templates: bands are pre-filled this grey without a photo; a painting passes when
+# every edge pair that may meet agrees within these (0-255, as the outside checker's limits);
+# --fix blends the shared strip back into the painting over this many pixels past the band.
+TEMPLATE_GREY = 128
+TEMPLATE_MEAN_ERROR = 0.5
+TEMPLATE_MAX_ERROR = 3.0
+TEMPLATE_BLEND_PX = 4.0
+TEMPLATE_CHECK_PX = 2  # pairs are compared this many pixels either side of the edge
+TEMPLATE_CHECK_T = 0.1  # ... and from this fraction of the edge to 1 minus it

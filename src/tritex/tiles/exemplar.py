@@ -313,19 +313,7 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
     TileSetError
         An unreadable or too small photo.
     """
-    check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
-    if gutter is None:
-        room = int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX)
-        gutter = max(TILE_GUTTER_RANGE[0], min(TILE_GUTTER_DEFAULT, room))
-    check_range("gutter", gutter, *TILE_GUTTER_RANGE, integer=True)
-    check_range("variants", variants, 1, TILE_MAX_VARIANTS, integer=True)
-    check_range("seed", seed, 0, 2**63 - 1, integer=True)
-    if (gutter + TILE_BAND_EXTRA_PX) / tile_size > TILE_MAX_BAND:
-        top = max(int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX), 0)
-        raise ParameterError(
-            f"parameter 'gutter' - value '{gutter}' is outside the range of "
-            f"{TILE_GUTTER_RANGE[0]}-{top} for {tile_size}-pixel tiles; use a larger tile size"
-        )
+    gutter = check_tile_params(tile_size, gutter, variants, seed)
     cs = conditions if isinstance(conditions, ConditionSet) else ConditionSet.from_count(
         conditions)
     if len(cs.materials) > 1:
@@ -377,6 +365,30 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
                  "corner_colour": np.round(corner, 6).tolist()}
     ts = TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter, generator)
     return ExemplarResult(ts, labels, owner, prepared)
+
+
+def check_tile_params(tile_size: int, gutter, variants: int, seed: int) -> int:
+    """Check the common parameters of photo and template tile sets; return the gutter (its
+    default narrowed for small tiles as for procedural sets).
+
+    Raises
+    ------
+    ParameterError
+    """
+    check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
+    if gutter is None:
+        room = int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX)
+        gutter = max(TILE_GUTTER_RANGE[0], min(TILE_GUTTER_DEFAULT, room))
+    check_range("gutter", gutter, *TILE_GUTTER_RANGE, integer=True)
+    check_range("variants", variants, 1, TILE_MAX_VARIANTS, integer=True)
+    check_range("seed", seed, 0, 2**63 - 1, integer=True)
+    if (gutter + TILE_BAND_EXTRA_PX) / tile_size > TILE_MAX_BAND:
+        top = max(int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX), 0)
+        raise ParameterError(
+            f"parameter 'gutter' - value '{gutter}' is outside the range of "
+            f"{TILE_GUTTER_RANGE[0]}-{top} for {tile_size}-pixel tiles; use a larger tile size"
+        )
+    return gutter
 
 
 def _scale(image, tile_size: int, margin: float) -> float:
