@@ -98,13 +98,15 @@ def seam_figures(faces, face_patch, atlas_uv, tile_uv, atlas, tile_size_px) -> d
 
 def _edge_parameter(p: np.ndarray) -> np.ndarray:
     """(k,) float64 parameter along the tile edge nearest to each tile-space point (k, 2):
-    0 at the edge's start corner, 1 at its end (edges run counter-clockwise)."""
-    corners = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(3) / 2]])
-    best_d, best_t = np.full(len(p), np.inf), np.zeros(len(p))
-    for i in range(3):
-        a, e = corners[i], corners[(i + 1) % 3] - corners[i]
-        s = np.clip((p - a) @ e, 0.0, 1.0)
-        d = np.linalg.norm(p - (a + s[:, None] * e), axis=1)
-        better = d < best_d
-        best_d[better], best_t[better] = d[better], s[better]
-    return best_t
+    0 at the edge's start corner, 1 at its end (edge i runs from corner i to corner i + 1).
+
+    The nearest edge is the one opposite the smallest barycentric coordinate; along it the
+    parameter is the end corner's share of the two others.
+    """
+    w1 = p[:, 0] - p[:, 1] / np.sqrt(3.0)
+    w2 = 2.0 * p[:, 1] / np.sqrt(3.0)
+    w = np.stack([1.0 - w1 - w2, w1, w2], axis=1)
+    edge = (np.argmin(w, axis=1) + 1) % 3
+    rows = np.arange(len(p))
+    start, end = w[rows, edge], w[rows, (edge + 1) % 3]
+    return np.clip(end / np.maximum(start + end, 1e-300), 0.0, 1.0)
