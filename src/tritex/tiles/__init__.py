@@ -3,12 +3,14 @@
     cs = ConditionSet.from_count(2)                 # E and Ē: 4 signatures
     ts = generate_tileset("worley", "cells", conditions=2, variants=2, seed=0)
     ts.save("cells/")                               # tileset.json + atlas.png
+    ts = tileset_from_image("gravel.png", conditions=4, variants=2)   # from a photo
     a = assign(texture_mesh, ts, seed=0)            # tile and rotation per triangle
     uv = ts.atlas_uv(a.tile[f], a.rotation[f], corners_in_tile_space)
 """
 
 from .assign import Assignment, assign, check_complete
 from .conditions import ConditionSet, EdgeType, canonical
+from .exemplar import tileset_from_image
 from .generate import generate_tileset
 from .presets import PRESETS
 from .ramps import Ramp
@@ -28,4 +30,5 @@ __all__ = [
     "generate_tileset",
     "load_tileset",
     "save_tileset",
+    "tileset_from_image",
 ]
