@@ -23,27 +23,26 @@ glue with copies of itself at any valence. Copying one patch around the vertex w
 kaleidoscope star (a 60-degree-periodic pattern); flattening it to one colour, a blob. Here
 instead the *seams* carry the corner::
 
-          E_a band          strip a's end: colour ~ c, calm
-       ____________
-       \  cone  /        near the corner each band narrows to a 25-degree cone,
-        \ seam /         so two bands never overlap; the seam between the two
-         \    /          edge sources runs down the 10-degree gap between them
-          \  /           and every seam around the vertex ends at the vertex,
-           \/  <- c      where every strip end has exactly the colour c
+        strip cone of edge i-1      interior wedge        strip cone of edge i
+                       \   .   interior source   .   /
+                        \    .                 .    /    cones: 5 px wide at 0.1 of the
+                         \     .             .     /     edge; edge sources may reach twice
+                          \       .       .       /      the cone's angle (dots), the rest
+                           \         . .         /       is the tile's own interior
+                            \________c________/          c: one colour for every source
 
-1. A placement search puts every strip where both its ends fall on *calm* photo pixels (low
-   local detail) of colour near one common corner colour ``c`` (the mean of the photo's
-   calmest fifth): photo regions, not copies, meet at the vertex, and they already nearly
-   agree there.
-2. An additive bump of radius ``PHOTO_CORNER_BUMP`` at each strip end moves what is left of the
-   difference so that every strip has exactly ``c`` at its ends. It shifts the level only,
-   keeping the photo's detail (no flat blob).
-3. Within ``PHOTO_CORNER_DISK`` of a corner only the two edge sources ending there may appear,
-   and near the corner their bands are cones (``PHOTO_CORNER_CONE_DEG``) that do not overlap:
-   the graph cut's seam between them runs into the corner between the cones. At a vertex of
-   any valence the picture is then ``v`` photo wedges, each joined to the next along an edge
-   (exactly, by the strip) and to itself across an optimised seam, all equal to ``c`` at the
-   vertex.
+1. A placement search puts every strip where both its ends fall on pixels of the photo's
+   median colour ``c`` and median local detail (a calm end would show a flat disk at every
+   vertex, a busy one a star of seams).
+2. An additive bump of radius ``PHOTO_CORNER_BUMP`` moves every source (strip ends; interior
+   sources at all three tile corners) to exactly ``c`` at the corners it may show. It shifts
+   the level only, by what the search left over, and keeps the photo's detail (no flat blob).
+3. Near a corner each band narrows to a thin cone (``in_band``), so the bands of two edges
+   never overlap; the two edge sources ending there may reach only twice as far from their
+   edges, the third edge's source not at all (``PHOTO_CORNER_DISK``), and the wedge between is
+   the tile's own interior source. At a vertex of any valence the picture is ``v`` thin strip
+   cones and ``v`` interior wedges (different in every tile), joined by graph-cut seams that all
+   end at the vertex, where every source has the colour ``c``.
 
 See docs/tiles.md ("Tiles from a photo") and docs/images/photo-corner.png.
 """
