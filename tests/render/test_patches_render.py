@@ -2,9 +2,9 @@
 
 import numpy as np
 from PIL import Image
-from tests.surface.conftest import make_texture_mesh
 
 import tritex
+from tests.surface.conftest import make_texture_mesh
 from tritex.render.patches import patch_colors, render_patches
 
 
