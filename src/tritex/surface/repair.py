@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import tolerances as tol
 from .face_triangulation import EDGE, edge_faces
 from .geodesics import GeodesicPaths
 from .patches import left_triangles
@@ -41,14 +42,16 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         ``(texture vertex, place)`` pairs of earlier rounds' slides (from the previous call).
         A vertex asked to slide back to a place it left (it sits at a slit's tip, where each
         side sees only its own lip) stays, and the boundary edge is split at the place
-        instead.
+        instead. Also ``("edge", a, b)`` for edges flipped away or bisected in earlier rounds:
+        no flip brings one back (a bisected edge's geodesic runs through its midpoint vertex,
+        and bisecting it again would put a second vertex there).
 
     Returns
     -------
     TextureMesh
         Same vertices first (new ones appended), new triangles.
     visited : frozenset of tuple
-        ``visited`` with this round's slides added.
+        ``visited`` with this round's slides, flips and bisections added.
     """
     vertex, node = _boundary_slides(tm, paths, bad_edges)
     faces, bary = _node_surface_points(tm.mesh, paths.nodes, node)
@@ -66,7 +69,8 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
         new_faces[vertex], new_bary[vertex] = faces, bary
         return _with(tm, new_faces, new_bary, triangles, tm.on_boundary), visited | here
-    return _bisect(tm, paths, triangles, _longest_bad_sides(tm, paths.length, bad_edges)), visited
+    new_tm, split = _bisect(tm, paths, triangles, _longest_bad_sides(tm, paths.length, bad_edges))
+    return new_tm, visited | {("edge", *e) for e in split.tolist()}
 
 
 def _longest_bad_sides(tm: TextureMesh, length: np.ndarray, bad_edges: np.ndarray):
@@ -182,7 +186,9 @@ def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarr
 
     Angles come from the geodesic lengths of the triangles' sides (law of cosines), so an edge
     whose geodesic runs through the opposite corner (angle 180) is always flipped. Worst
-    first; a triangle takes part in one flip per round; a flip that would duplicate an edge
+    first; only across a strictly convex quad (``REPAIR_FLIP_MAX_CORNER_DEG``: the new
+    diagonal must not run through a corner); a triangle takes part in one flip per round; a
+    flip that would duplicate an edge
     is skipped, and so is one that would bring back an edge in ``removed`` (``("edge", a, b)``
     with ``a < b``: flipped away in an earlier round, where flips went round in circles).
     Returns ``(triangles, flipped edges)``.
@@ -196,12 +202,16 @@ def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarr
     ja = np.argmax(tm.triangle_edges[ta] == inner[:, None], axis=1)
     jb = np.argmax(tm.triangle_edges[tb] == inner[:, None], axis=1)
     opposite = angle[ta, (ja + 2) % 3] + angle[tb, (jb + 2) % 3]
+    # The quad's angles at u and w: the new diagonal must pass strictly between them.
+    convex = np.maximum(angle[ta, ja] + angle[tb, (jb + 1) % 3],
+                        angle[ta, (ja + 1) % 3] + angle[tb, jb])
+    convex = convex < np.deg2rad(tol.REPAIR_FLIP_MAX_CORNER_DEG)
     order = np.argsort(-opposite, kind="stable")
     existing = {tuple(e) for e in tm.edges.tolist()}
     touched = np.zeros(len(triangles), bool)
     flipped = []
     for i in order.tolist():
-        if opposite[i] <= np.pi or touched[ta[i]] or touched[tb[i]]:
+        if opposite[i] <= np.pi or not convex[i] or touched[ta[i]] or touched[tb[i]]:
             continue
         u, w = tm.edges[inner[i]]
         x = int(tm.triangles[ta[i], (ja[i] + 2) % 3])
@@ -248,7 +258,10 @@ def _split_boundary_edges(tm: TextureMesh, edges: np.ndarray, faces: np.ndarray,
 
 
 def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split):
-    """Split the given edges at their geodesic midpoints, closing red-green style."""
+    """Split the given edges at their geodesic midpoints, closing red-green style.
+
+    Returns ``(texture mesh, (s, 2) int64 the edges split, rows sorted)``.
+    """
     import igl
 
     # Edges of the (possibly flipped) triangles, and the closure of the marked set.
@@ -286,7 +299,7 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     return _with(
         tm, np.r_[tm.faces, face], np.concatenate([tm.bary, bary]),
         new_triangles, np.r_[tm.on_boundary, boundary_edge[split]],
-    )
+    ), edges[split]
 
 
 def _match_rows(a, b):
