@@ -148,3 +148,13 @@ TEMPLATE_MAX_ERROR = 3.0
 TEMPLATE_BLEND_PX = 4.0
 TEMPLATE_CHECK_PX = 2  # pairs are compared this many pixels either side of the edge
 TEMPLATE_CHECK_T = 0.1  # ... and from this fraction of the edge to 1 minus it
+# Photo corner cores: every edge band keeps at least PHOTO_CORNER_CORE_PX either side of its
+# edge up to the corner (the reach of bilinear lookups 1 px off the edge), and where the two
+# bands of a corner overlap (a point within it of both edge lines) every source shows the
+# corner colour, its detail fading back over PHOTO_CORNER_FADE_PX more (tile pixels; lookups
+# on the two tiles' different pixel grids differ by about the fade's slope times the detail).
+PHOTO_CORNER_CORE_PX = 2.5
+PHOTO_CORNER_FADE_PX = 7.0
+# Whole-edge continuity (tiles/continuity.py): parameters within this distance of either end
+# of an edge form its corner zones.
+TILE_CORNER_ZONE = 0.1

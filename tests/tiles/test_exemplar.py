@@ -14,6 +14,7 @@ import pytest
 from tests.conftest import SHARED, SHARED_TOOLS
 from tritex.cli import main
 from tritex.errors import ParameterError, TileSetError
+from tritex.tiles.continuity import edge_figures
 from tritex.tiles.exemplar import (
     exemplar_tiles,
     in_band,
@@ -70,6 +71,16 @@ def test_outside_checker_and_look(tmp_path, name):
     assert look["seam_gradient"] <= 1.5 * look["photo_gradient"]
     # Seams are no busier than the tiles themselves (the stricter comparison).
     assert look["seam_gradient"] <= 1.2 * look["tile_gradient"]
+
+
+@pytest.mark.parametrize("name", ["gravel", "grass", "brick"])
+def test_whole_edge_continuity(name):
+    # Corner zones (t < 0.1 or t > 0.9, which the outside checker skips) as continuous as the
+    # rest of the edge: on the edge and 1 px either side, at 128 px tiles (a mesh's seams
+    # sample them; before the corner cores they reached 37-53 of 255 within 5 px of a corner).
+    fig = edge_figures(photo_set(name).tileset)
+    assert fig["mean"] <= 0.5
+    assert fig["corner_max"] <= 3.5 and fig["max"] <= 3.5
 
 
 def test_deterministic_and_variants():

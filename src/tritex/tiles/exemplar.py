@@ -60,7 +60,9 @@ from ..tolerances import (
     PHOTO_CENTRE_DISK,
     PHOTO_CORNER_BUMP,
     PHOTO_CORNER_CONE_DEG,
+    PHOTO_CORNER_CORE_PX,
     PHOTO_CORNER_DISK,
+    PHOTO_CORNER_FADE_PX,
     PHOTO_CORNER_RAMP,
     PHOTO_CORNER_REACH_MAX_DEG,
     PHOTO_CORNER_SMOOTH_PX,
@@ -331,7 +333,7 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
 
     sigs = np.repeat(cs.signatures(), variants, axis=0)
     layout = layout_atlas(len(sigs), tile_size, gutter)
-    cut = _Cutter(prepared, tile_size, gutter)
+    cut = _Cutter(prepared, corner, tile_size, gutter)
     tiles = []
     for k, sig in enumerate(sigs):
         trng = np.random.default_rng([seed, 1, k])
@@ -352,6 +354,7 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
         for lbl in np.unique(lab):
             sel = lab == lbl
             out[sel] = sources[lbl].colour(prepared, pts[sel], PHOTO_CORNER_BUMP)
+        out += corner_core(pts, tile_size)[:, None] * (corner - out)
         px = np.floor(tile_to_px(layout.corners_px[k], pts)).astype(np.int64)
         labels[px[:, 1], px[:, 0]] = lab
         owner[px[:, 1], px[:, 0]] = k
@@ -540,13 +543,39 @@ def in_band(points, edge: int, tile_size: int, gutter: int) -> np.ndarray:
 
     The band is ``gutter + TILE_BAND_EXTRA_PX`` pixels wide, narrowed near the corners to a
     wedge from the corner: ``TILE_BAND_CORNER_PX`` wide at ``PHOTO_CORNER_RAMP`` from it, and
-    never wider than a cone of half-angle ``PHOTO_CORNER_CONE_DEG``.
+    never wider than a cone of half-angle ``PHOTO_CORNER_CONE_DEG``, but never narrower than
+    ``PHOTO_CORNER_CORE_PX`` (what lookups next to the edge read; where the bands of a corner
+    overlap, :func:`corner_core` makes every source the corner colour).
     """
     rel = np.asarray(points, dtype=np.float64) - CORNERS[edge]
     x, y = rel @ EDGE_DIR[edge], rel @ EDGE_NORMAL[edge]
     d = np.minimum(x, 1.0 - x) * tile_size
-    width = np.minimum(gutter + TILE_BAND_EXTRA_PX, band_slope(tile_size) * d)
+    width = np.maximum(np.minimum(gutter + TILE_BAND_EXTRA_PX, band_slope(tile_size) * d),
+                       PHOTO_CORNER_CORE_PX)
     return (d > 0) & (np.abs(y) * tile_size <= width)
+
+
+def corner_core(points, tile_size: int) -> np.ndarray:
+    """(n,) float64 weight in [0, 1] of the corner colour at tile-space points (n, 2).
+
+    Near corner ``V`` a point's *core distance* ``s`` is its distance to the farther of the
+    two edge lines through ``V`` (``r sin(60 deg - phi)``, ``phi`` its angle to the nearer edge
+    ray, clipped to 30 degrees, so that a gutter point is measured as its mirror image inside
+    the tile across that edge, which is how the neighbour sees it). The weight is 1 for
+    ``s <= PHOTO_CORNER_CORE_PX`` (the points in both edges' bands) and falls smoothly to 0 at
+    ``PHOTO_CORNER_CORE_PX + PHOTO_CORNER_FADE_PX``. It depends on the distance to the corner
+    and the angle to the edge only, so both tiles on an edge weigh its band alike.
+    """
+    p = np.asarray(points, dtype=np.float64)
+    s = np.full(len(p), np.inf)
+    for c in range(3):
+        rel = p - CORNERS[c]
+        r = np.linalg.norm(rel, axis=1)
+        cos = np.maximum(rel @ EDGE_DIR[c], -rel @ EDGE_DIR[(c - 1) % 3]) / np.maximum(r, 1e-12)
+        phi = np.minimum(np.arccos(np.clip(cos, -1.0, 1.0)), np.pi / 6)
+        s = np.minimum(s, r * np.sin(np.pi / 3 - phi) * tile_size)
+    u = np.clip((s - PHOTO_CORNER_CORE_PX) / PHOTO_CORNER_FADE_PX, 0.0, 1.0)
+    return 1.0 - u * u * (3.0 - 2.0 * u)
 
 
 def band_slope(tile_size: int) -> float:
@@ -566,8 +595,8 @@ def _cone(points, edge: int, slope: float) -> np.ndarray:
 class _Cutter:
     """Composes tiles on a raster of tile space (one pixel per tile pixel) by graph cuts."""
 
-    def __init__(self, photo: Photo, tile_size: int, gutter: int):
-        self.photo, self.t, self.g = photo, tile_size, gutter
+    def __init__(self, photo: Photo, corner, tile_size: int, gutter: int):
+        self.photo, self.corner, self.t, self.g = photo, corner, tile_size, gutter
         m = gutter + 2
         self.origin = np.array([-m, -m], dtype=np.float64) / tile_size
         nx, ny = tile_size + 2 * m, int(np.ceil(tile_size * SQRT3_2)) + 2 * m
@@ -592,8 +621,10 @@ class _Cutter:
     def compose(self, sources) -> np.ndarray:
         """(ny, nx) int64 label raster of one tile (sources 0-2 edges, 3 the centre one)."""
         n = len(sources)
-        colours = np.stack([s.colour(self.photo, self.points, PHOTO_CORNER_BUMP)
-                            for s in sources]).reshape(n, *self.shape, -1)
+        core = corner_core(self.points, self.t)[:, None]
+        colours = np.stack([c + core * (self.corner - c) for c in (
+            s.colour(self.photo, self.points, PHOTO_CORNER_BUMP) for s in sources)])
+        colours = colours.reshape(n, *self.shape, -1)
         allowed = np.ones((n, len(self.points)), dtype=bool)
         for c in range(3):  # corner c: the third edge's source is not pulled to c there, and
             disk = self.corner_disks[c]  # the two others stay near their edges (no pinwheel)
