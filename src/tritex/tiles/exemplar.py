@@ -65,6 +65,7 @@ from ..tolerances import (
     PHOTO_CORNER_FADE_PX,
     PHOTO_CORNER_RAMP,
     PHOTO_CORNER_REACH_MAX_DEG,
+    PHOTO_CORNER_SIDE_PX,
     PHOTO_CORNER_SMOOTH_PX,
     PHOTO_CUT_CYCLES,
     PHOTO_INTERIOR_CANDIDATES,
@@ -558,23 +559,30 @@ def in_band(points, edge: int, tile_size: int, gutter: int) -> np.ndarray:
 def corner_core(points, tile_size: int) -> np.ndarray:
     """(n,) float64 weight in [0, 1] of the corner colour at tile-space points (n, 2).
 
-    Near corner ``V`` a point's *core distance* ``s`` is its distance to the farther of the
-    two edge lines through ``V`` (``r sin(60 deg - phi)``, ``phi`` its angle to the nearer edge
-    ray, clipped to 30 degrees, so that a gutter point is measured as its mirror image inside
-    the tile across that edge, which is how the neighbour sees it). The weight is 1 for
-    ``s <= PHOTO_CORNER_CORE_PX`` (the points in both edges' bands) and falls smoothly to 0 at
-    ``PHOTO_CORNER_CORE_PX + PHOTO_CORNER_FADE_PX``. It depends on the distance to the corner
-    and the angle to the edge only, so both tiles on an edge weigh its band alike.
+    For each edge ending at a corner ``V``, a point at ``x`` along the edge from ``V`` and
+    ``y`` from its line weighs ``A(x sin 60 - y cos 60) * C(y)``: the first argument is its
+    distance to the other edge line through ``V`` inside the tile, and to that line's mirror
+    image across the edge outside it (as the neighbour on the edge sees it). ``A`` and ``C``
+    are 1 up to ``PHOTO_CORNER_CORE_PX`` (so points in both edges' bands show the corner
+    colour) and fall smoothly to 0 over ``PHOTO_CORNER_FADE_PX`` and ``PHOTO_CORNER_SIDE_PX``;
+    ``C`` is the steeper, so in an edge's band the largest weight is that edge's own ``A``,
+    alike in both tiles on the edge, while the wedge between the bands keeps its detail.
     """
     p = np.asarray(points, dtype=np.float64)
-    s = np.full(len(p), np.inf)
+    out = np.zeros(len(p))
     for c in range(3):
         rel = p - CORNERS[c]
-        r = np.linalg.norm(rel, axis=1)
-        cos = np.maximum(rel @ EDGE_DIR[c], -rel @ EDGE_DIR[(c - 1) % 3]) / np.maximum(r, 1e-12)
-        phi = np.minimum(np.arccos(np.clip(cos, -1.0, 1.0)), np.pi / 6)
-        s = np.minimum(s, r * np.sin(np.pi / 3 - phi) * tile_size)
-    u = np.clip((s - PHOTO_CORNER_CORE_PX) / PHOTO_CORNER_FADE_PX, 0.0, 1.0)
+        for direction in (EDGE_DIR[c], -EDGE_DIR[(c - 1) % 3]):
+            x = rel @ direction * tile_size
+            y = np.abs(rel @ np.array([-direction[1], direction[0]])) * tile_size
+            w = _ramp(x * SQRT3_2 - 0.5 * y, PHOTO_CORNER_FADE_PX) * _ramp(y, PHOTO_CORNER_SIDE_PX)
+            out = np.maximum(out, w)
+    return out
+
+
+def _ramp(s, width: float) -> np.ndarray:
+    """1 for ``s <= PHOTO_CORNER_CORE_PX``, smoothly down to 0 at ``width`` more."""
+    u = np.clip((s - PHOTO_CORNER_CORE_PX) / width, 0.0, 1.0)
     return 1.0 - u * u * (3.0 - 2.0 * u)
 
 
