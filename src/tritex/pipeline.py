@@ -119,6 +119,23 @@ def check_tiles_name(tiles, materials=None) -> None:
         )
 
 
+def _tile_or_refine_thin_parts(mesh, tm, uv, size, stages):
+    """Tile ``mesh`` along ``tm``; where the tiling's own repairs fail (geodesics of texture
+    edges laid across limbs thinner than L keep crossing: the armadillo's fingers at 0.02-0.05),
+    tile again along a texture mesh made denser on the thin parts, and say so."""
+    from .errors import TritexError
+    from .surface import texture_mesh, tile_surface
+
+    try:
+        return tile_surface(mesh, tm, uv_method=uv)
+    except ParameterError:
+        raise
+    except TritexError as exc:
+        stages.note(f"{exc.args[0].split(';')[0]}; tiling again with the texture mesh made "
+                    "denser on thin parts (the texture is finer there)")
+    return tile_surface(mesh, texture_mesh(mesh, refine_thin=True, **size), uv_method=uv)
+
+
 def _timed(fn, *args, **kwargs):
     """``fn(*args, **kwargs)`` and the seconds it took."""
     t0 = time.perf_counter()
@@ -185,7 +202,7 @@ def texture(
     from .materials import material_agreement, material_probabilities, texture_vertex_materials
     from .mesh import Mesh, load_mesh
     from .metrics.seams import seam_figures
-    from .surface import texture_mesh, tile_surface
+    from .surface import texture_mesh
     from .tiles import assign
 
     stages = stages or Stages(quiet=True)
@@ -201,11 +218,11 @@ def texture(
                               tile_size=tile_size, seed=seed, materials=materials)
         with stages.stage("load", "loading"):
             mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
+        size = {"scale": scale, "edge_length": edge_length, "patches": patches, "seed": seed}
         with stages.stage("texture_mesh", "texture mesh"):
-            tm = texture_mesh(mesh, scale=scale, edge_length=edge_length, patches=patches,
-                              seed=seed)
+            tm = texture_mesh(mesh, **size)
         with stages.stage("tiling", "geodesics, cut, UV"):
-            tiling = tile_surface(mesh, tm, uv_method=uv)
+            tiling = _tile_or_refine_thin_parts(mesh, tm, uv, size, stages)
         with stages.stage("tiles_wait", "tile set"):
             tileset, stages.timings["tiles"] = pending.result()
     with stages.stage("assign", "assigning tiles"):

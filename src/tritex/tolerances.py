@@ -27,6 +27,13 @@ FOLDED_FACING = -0.5
 # fraction of its chord (a circular arc of 2 x 33 degrees): beyond, interior neighbours are
 # hidden behind the arc and their geodesics hug the hole.
 BOUNDARY_BULGE_MAX = 0.15
+# Texture meshes refined on thin parts (texture_mesh(refine_thin=True)): parts thinner than
+# THIN_THICKNESS x L keep the vertices of a remesh at L / THIN_REFINE (armadillo at 0.02-0.05:
+# 2 x / 2.5 left 24 crossing edges at 0.03; 3 x / 3 tiles).
+THIN_THICKNESS = 3.0
+THIN_REFINE = 3.0
+# Rays cast into the solid start this far (x diagonal) inside the surface.
+RAY_OFFSET_REL = 1e-6
 # More than this fraction of sideways triangles: the scale is too coarse for the component.
 SIDEWAYS_MAX_FRACTION = 0.01
 # Each time a component's texture mesh fails its checks at length L, retry at L / this factor.

@@ -178,3 +178,20 @@ def test_too_coarse_for_a_thin_handle_refines_the_component():
 def test_fine_enough_torus_is_not_refined():
     tm = texture_mesh(torus(1.0, 0.3), edge_length=0.15)
     assert tm.refinements == () and tm.as_mesh().component_euler().tolist() == [0]
+
+
+def test_thin_parts_are_found_by_their_thickness():
+    from tritex.surface.remesh import thin_vertices
+
+    tube = torus(1.0, 0.1)  # 0.2 thick
+    assert thin_vertices(tube, 0.1).all()  # thinner than 3 x 0.1
+    assert not thin_vertices(tube, 0.05).any()  # thicker than 3 x 0.05
+
+
+def test_refine_thin_makes_thin_parts_denser():
+    mesh = torus(1.0, 0.1)
+    plain = texture_mesh(mesh, edge_length=0.1)
+    dense = texture_mesh(mesh, edge_length=0.1, refine_thin=True)
+    assert dense.thin_parts_refined and dense.summary()["thin_parts_refined"]
+    assert len(dense.triangles) > 4 * len(plain.triangles)  # ~ THIN_REFINE^2 on a thin tube
+    assert dense.as_mesh().component_euler().tolist() == [0]

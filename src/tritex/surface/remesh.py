@@ -56,7 +56,8 @@ class ComponentRefinement:
     reason: str  # what failed at the requested length
 
 
-def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int) -> TextureMesh:
+def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
+                        refine_thin: bool = False) -> TextureMesh:
     """Texture mesh of every component of ``mesh`` at target edge length ``edge_length``.
 
     Parameters
@@ -78,7 +79,8 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int) -> TextureMes
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
-        f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp)
+        f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp,
+                                                         refine_thin)
         if refined is not None:
             refinements.append(refined)
         faces.append(face_ids[f])
@@ -94,6 +96,7 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int) -> TextureMes
         edge_length=float(edge_length),
         on_boundary=np.concatenate(boundary),
         refinements=tuple(refinements),
+        thin_parts_refined=refine_thin,
     )
 
 
@@ -103,10 +106,10 @@ def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
     return Mesh(mesh.vertices[used], inverse.reshape(-1, 3), mesh.name)
 
 
-def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int):
+def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, thin: bool):
     length, first_problem = edge_length, None
     for _ in range(tol.REFINE_MAX_TRIES):
-        f, b, t, on_b, problem = _try_length(part, length, rng)
+        f, b, t, on_b, problem = _try_length(part, length, rng, thin)
         if problem is None:
             refined = None
             if first_problem is not None:
@@ -121,12 +124,15 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int):
     )
 
 
-def _try_length(part: Mesh, length: float, rng):
-    u, g = _remesh(part.vertices, part.faces, length, tol.REMESH_ITERATIONS)
-    if part.boundary_loops:
-        u, g = resample_boundary_loops(u, g, length, rng)
-        u, g = _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS)
-    u, g = _calibrate_count(part, u, g, length)
+def _try_length(part: Mesh, length: float, rng, thin: bool):
+    if thin and not part.boundary_loops:
+        u, g = _remesh_denser_on_thin_parts(part, length)
+    else:
+        u, g = _remesh(part.vertices, part.faces, length, tol.REMESH_ITERATIONS)
+        if part.boundary_loops:
+            u, g = resample_boundary_loops(u, g, length, rng)
+            u, g = _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS)
+        u, g = _calibrate_count(part, u, g, length)
     faces, bary, _ = closest_surface_points(part, u)
     on_b = np.zeros(len(u), bool)
     for loop in boundary_loops(g):
@@ -135,11 +141,51 @@ def _try_length(part: Mesh, length: float, rng):
     return faces, bary, g, on_b, _problem(part, faces, bary, g)
 
 
-def _remesh(u, g, length, iterations):
+def _remesh(u, g, length, iterations, feature=None):
     import gpytoolbox
 
-    u, g = gpytoolbox.remesh_botsch(u, g.astype(np.int32), i=iterations, h=length)
+    extra = {} if feature is None else {"feature": feature.astype(np.int32)}
+    u, g = gpytoolbox.remesh_botsch(u, g.astype(np.int32), i=iterations, h=length, **extra)
     return np.asarray(u, np.float64), np.asarray(g, np.int64)
+
+
+def thin_vertices(part: Mesh, length: float) -> np.ndarray:
+    """(n,) bool: input vertices on parts thinner than ``THIN_THICKNESS x length``.
+
+    Thickness is the shape diameter along the inward normal: the distance to the first
+    surface hit by a ray from the vertex into the solid (libigl's AABB ray cast), the least
+    of three rays a little apart, so that a ray slipping through an edge does not count.
+    """
+    v, f = part.vertices, part.faces
+    n = np.zeros_like(v)
+    for k in range(3):
+        np.add.at(n, f[:, k], part._cross)
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    side = np.cross(n, np.where(np.abs(n[:, :1]) < 0.9, [[1.0, 0, 0]], [[0, 1.0, 0]]))
+    side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), 1e-300)
+    start = v - tol.RAY_OFFSET_REL * part.diagonal * n  # just inside, off its own faces
+    thickness = np.full(len(v), np.inf)
+    for tilt in (0.0, 0.2, -0.2):
+        d = -n + tilt * side
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        hit, t, _ = part.aabb.intersect_ray_first(v, f, start, d)
+        thickness = np.minimum(thickness, np.where(np.asarray(hit) >= 0, t, np.inf))
+    return thickness < tol.THIN_THICKNESS * length
+
+
+def _remesh_denser_on_thin_parts(part: Mesh, length: float):
+    """Remesh at ``length`` everywhere but on thin parts (fingers, ears, handles a few L
+    round), which keep the vertices of a remesh at ``length / THIN_REFINE`` (fixed as feature
+    vertices), so that texture edges there stay short enough for their geodesics not to cut
+    across the limb and cross."""
+    from scipy.spatial import cKDTree
+
+    fine_u, fine_g = _remesh(part.vertices, part.faces, length / tol.THIN_REFINE,
+                             tol.REMESH_ITERATIONS)
+    thin = thin_vertices(part, length)
+    _, nearest = cKDTree(part.vertices).query(fine_u)
+    return _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS,
+                   feature=np.flatnonzero(thin[nearest]))
 
 
 def _calibrate_count(part: Mesh, u, g, length):

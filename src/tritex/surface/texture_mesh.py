@@ -35,6 +35,8 @@ class TextureMesh:
     refinements : tuple of ComponentRefinement
         Components remeshed at a finer length than asked, because the requested one was too
         coarse for them (a thin limb or a handle); empty when none was.
+    thin_parts_refined : bool
+        Whether closed components were made denser on their thin parts (``refine_thin``).
     """
 
     mesh: Mesh
@@ -44,6 +46,7 @@ class TextureMesh:
     edge_length: float
     on_boundary: np.ndarray
     refinements: tuple = ()
+    thin_parts_refined: bool = False
 
     @cached_property
     def positions(self) -> np.ndarray:
@@ -114,7 +117,8 @@ def resolve_edge_length(mesh: Mesh, *, edge_length=None, scale=None, patches=Non
 
 
 def texture_mesh(
-    mesh: Mesh, *, edge_length=None, scale=None, patches=None, seed: int = 0
+    mesh: Mesh, *, edge_length=None, scale=None, patches=None, seed: int = 0,
+    refine_thin: bool = False,
 ) -> TextureMesh:
     """Lay a near-equilateral texture mesh over ``mesh``.
 
@@ -126,6 +130,10 @@ def texture_mesh(
         Exactly one size control; see :func:`resolve_edge_length`.
     seed : int
         Random seed (the result is deterministic given it).
+    refine_thin : bool
+        Make closed components denser (edge ``L / THIN_REFINE``) on parts thinner than
+        ``THIN_THICKNESS x L`` (fingers, ears), where geodesics between texture vertices
+        ``L`` apart would cut across the limb; the texture there is finer than asked.
 
     Returns
     -------
@@ -144,4 +152,4 @@ def texture_mesh(
 
     length = resolve_edge_length(mesh, edge_length=edge_length, scale=scale, patches=patches)
     check_range("seed", seed, 0, 2**32 - 1, integer=True)
-    return remesh_texture_mesh(mesh, length, seed)
+    return remesh_texture_mesh(mesh, length, seed, refine_thin=bool(refine_thin))
