@@ -184,8 +184,10 @@ def _remesh_denser_on_thin_parts(part: Mesh, length: float):
                              tol.REMESH_ITERATIONS)
     thin = thin_vertices(part, length)
     _, nearest = cKDTree(part.vertices).query(fine_u)
-    return _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS,
-                   feature=np.flatnonzero(thin[nearest]))
+    keep = thin[nearest]
+    if keep.all():  # all of it is thin: the fine remesh is the texture mesh
+        return fine_u, fine_g
+    return _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS, feature=np.flatnonzero(keep))
 
 
 def _calibrate_count(part: Mesh, u, g, length):
