@@ -167,3 +167,16 @@ def test_a_written_glb_loads_back_as_input(spot_result, tmp_path):
     # Vertices split per patch in the file weld back into one closed surface.
     assert mesh.n_components == 1 and mesh.boundary_loops == []
     assert mesh.area == pytest.approx(spot_result.mesh.area, rel=1e-5)
+
+
+def test_no_visible_repetition_on_a_flat_square(tmp_path):
+    """Issue 5: the outside checker's autocorrelation peak beyond lag 0.05 stays <= 0.25 (one
+    image repeated with period 0.1 scores 0.83, an unrepeated image 0.07)."""
+    tool = str(SHARED_TOOLS / "check_periodicity.py")
+    plane, out = tmp_path / "plane.obj", tmp_path / "plane.glb"
+    subprocess.run([sys.executable, tool, "--make-plane", str(plane), "64"], check=True)
+    texture(plane, edge_length=0.1).save(out)
+    proc = subprocess.run([sys.executable, tool, str(out), "0.05"], capture_output=True,
+                          text=True)
+    figures = json.loads(proc.stdout)
+    assert figures["uncovered"] == 0.0 and figures["peak"] <= 0.25
