@@ -168,3 +168,21 @@ PHOTO_CORNER_SIDE_PX = 2.0  # ... and away from the edge, into the tile
 # Whole-edge continuity (tiles/continuity.py): parameters within this distance of either end
 # of an edge form its corner zones.
 TILE_CORNER_ZONE = 0.1
+# Procedural tiles: within FULL px of an edge (either side) the prefilter is a Gaussian of
+# SIGMA px on two hexagonal rings (reach 2 px), fading back to the 7 taps over FADE px; FULL +
+# FADE + 2 stays within TILE_BAND_CORNER_PX, so every tap it weighs lies in the band.
+TILE_EDGE_FILTER_SIGMA_PX = 1.0
+TILE_EDGE_FILTER_FULL_PX = 1.5
+TILE_EDGE_FILTER_FADE_PX = 1.5
+# Seams inside a strip (symmetric strips, strips between two materials) blend their two sides
+# over this half-width (tile pixels): both tiles on the edge sample the strip on differently
+# turned pixel grids, and bilinear lookups of a hard step would differ by the step.
+PHOTO_SEAM_FEATHER_PX = 4.0
+# Photo tiles with materials (tiles/exemplar_materials.py): a strip between two materials
+# changes photo along a seam through its midpoint, found by a minimum-error cut within this
+# half-width (tile units) of the midpoint, over rows within PHOTO_TRANSITION_REACH of the
+# edge (beyond them it keeps its last column); within PHOTO_MATERIAL_DISK of a tile corner
+# only sources from that corner's photo may show.
+PHOTO_TRANSITION_WINDOW = 0.15
+PHOTO_TRANSITION_REACH = 0.3
+PHOTO_MATERIAL_DISK = 0.3

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .frames import SQRT3_2, distance_to_tile
+from .frames import SQRT3_2, distance_to_boundary, distance_to_tile
 
 
 @dataclass(frozen=True)
@@ -132,7 +132,50 @@ def hexagonal_taps(radius_px: float, centre_weight: float):
     return np.vstack([[0.0, 0.0], ring]), weights
 
 
-def render_atlas(layout: AtlasLayout, tile_size: int, gutter: int, shade, taps=None):
+@dataclass(frozen=True)
+class EdgePrefilter:
+    """A wider prefilter along tile edges: a Gaussian on two hexagonal rings of taps.
+
+    Bilinear lookups on two pixel grids turned 60 degrees against each other differ where the
+    field has detail at pixel scale; within ``full_px`` of the tile's boundary (inside or
+    outside: the same distance in both tiles on an edge) each pixel averages the field with
+    these weights instead, blending back to the everywhere filter over ``fade_px``.
+
+    Attributes
+    ----------
+    offsets : (19, 2) float64
+        In pixels: the centre, the hexagon of :func:`hexagonal_taps` (``spacing``), then the
+        hexagons at ``sqrt(3) * spacing`` (turned 30 degrees) and ``2 * spacing``.
+    weights : (19,) float64
+        Gaussian of ``sigma_px``, summing to 1.
+    full_px, fade_px : float
+    """
+
+    offsets: np.ndarray
+    weights: np.ndarray
+    full_px: float
+    fade_px: float
+
+    @classmethod
+    def gaussian(cls, spacing_px: float, sigma_px: float, full_px: float, fade_px: float):
+        angles = np.arange(6) * np.pi / 3
+        rings = [np.zeros((1, 2))]
+        for r, turn in ((1.0, 0.0), (np.sqrt(3.0), np.pi / 6), (2.0, 0.0)):
+            rings.append(r * spacing_px * np.stack([np.cos(angles + turn),
+                                                    np.sin(angles + turn)], axis=1))
+        offsets = np.vstack(rings)
+        w = np.exp(-0.5 * (offsets**2).sum(axis=1) / sigma_px**2)
+        return cls(offsets, w / w.sum(), float(full_px), float(fade_px))
+
+    def share(self, pixels_px) -> np.ndarray:
+        """(m,) float64 in [0, 1]: this filter's part at pixels ``pixels_px`` from the boundary
+        (1 up to ``full_px``, a smoothstep down to 0 at ``full_px + fade_px``)."""
+        s = np.clip((self.full_px + self.fade_px - pixels_px) / self.fade_px, 0.0, 1.0)
+        return s * s * (3.0 - 2.0 * s)
+
+
+def render_atlas(layout: AtlasLayout, tile_size: int, gutter: int, shade, taps=None,
+                 edge: EdgePrefilter | None = None):
     """Shade every tile and its gutter into one image.
 
     Parameters
@@ -145,6 +188,8 @@ def render_atlas(layout: AtlasLayout, tile_size: int, gutter: int, shade, taps=N
     taps : (offsets (s, 2), weights (s,)), optional
         Prefilter: each pixel averages the field at these offsets (pixels, in tile space);
         see :func:`hexagonal_taps`. Default: the pixel centre alone.
+    edge : EdgePrefilter, optional
+        The filter near the boundary, with ``taps`` (required then) its first offsets.
 
     Returns
     -------
@@ -160,18 +205,37 @@ def render_atlas(layout: AtlasLayout, tile_size: int, gutter: int, shade, taps=N
         shift = np.floor(corners.min(axis=0)) - gutter - 1
         key = tuple(np.round(corners - shift, 9).ravel())
         if key not in templates:
-            templates[key] = gutter_pixels(corners - shift, tile_size, gutter,
-                                           (np.inf, np.inf))
-        rows, cols, pts = templates[key]
+            rows, cols, pts = gutter_pixels(corners - shift, tile_size, gutter,
+                                            (np.inf, np.inf))
+            share = (edge.share(distance_to_boundary(pts) * tile_size) if edge is not None
+                     else np.zeros(len(pts)))
+            templates[key] = rows, cols, pts, share
+        rows, cols, pts, share = templates[key]
         rows, cols = rows + int(shift[1]), cols + int(shift[0])
         if taps is None:
             colour = shade(k, pts)
         else:
-            offsets, weights = taps
-            many = (pts[None, :, :] + offsets[:, None, :] / tile_size).reshape(-1, 2)
-            colour = np.tensordot(weights, shade(k, many).reshape(len(weights), len(pts), 3), 1)
+            colour = np.empty((len(pts), 3))
+            far = share == 0.0
+            colour[far] = _filtered(shade, k, pts[far], *taps, tile_size)
+            if not far.all():
+                base = np.zeros(len(edge.offsets))
+                base[:len(taps[1])] = taps[1]
+                s = share[~far, None]
+                colour[~far] = _filtered(shade, k, pts[~far], edge.offsets,
+                                         (1.0 - s) * base + s * edge.weights, tile_size)
         img[rows, cols] = np.clip(colour, 0.0, 1.0)
         covered[rows, cols] = True
     if covered.any():
         img[~covered] = img[covered].mean(axis=0)
     return np.round(img * 255.0).astype(np.uint8)
+
+
+def _filtered(shade, k, pts, offsets, weights, tile_size) -> np.ndarray:
+    """(m, 3) colours of tile ``k`` averaged over ``offsets`` (pixels) about ``pts``, with
+    ``weights`` (s,) shared by every point or (m, s) per point."""
+    many = (pts[None, :, :] + offsets[:, None, :] / tile_size).reshape(-1, 2)
+    colours = shade(k, many).reshape(len(offsets), len(pts), 3)
+    if np.ndim(weights) == 1:
+        return np.tensordot(weights, colours, 1)
+    return np.einsum("ms,smc->mc", weights, colours)

@@ -99,3 +99,22 @@ def distance_to_tile(p) -> np.ndarray:
         best = np.minimum(best, np.linalg.norm(rel - t[:, None] * EDGE_DIR[i], axis=1))
         inside &= rel @ EDGE_NORMAL[i] >= 0.0
     return np.where(inside, 0.0, best)
+
+
+def distance_to_boundary(p) -> np.ndarray:
+    """Distance from each point to the tile's boundary, inside or outside, in tile units.
+
+    Away from the corners, a point ``d`` inside one tile's edge is ``d`` outside its
+    neighbour's, so both tiles see the same distance there.
+
+    Parameters
+    ----------
+    p : (k, 2) float
+
+    Returns
+    -------
+    (k,) float64
+    """
+    p = np.asarray(p, dtype=np.float64)
+    inside = np.min([(p - CORNERS[i]) @ EDGE_NORMAL[i] for i in range(3)], axis=0)
+    return np.where(inside > 0.0, inside, distance_to_tile(p))

@@ -12,6 +12,9 @@ from ..tolerances import (
     MATERIAL_BLEND_RADIUS,
     TILE_BAND_CORNER_PX,
     TILE_BAND_EXTRA_PX,
+    TILE_EDGE_FILTER_FADE_PX,
+    TILE_EDGE_FILTER_FULL_PX,
+    TILE_EDGE_FILTER_SIGMA_PX,
     TILE_GUTTER_DEFAULT,
     TILE_GUTTER_RANGE,
     TILE_MAX_BAND,
@@ -21,7 +24,7 @@ from ..tolerances import (
     TILE_SIZE_RANGE,
     WORLEY_DENSITY_RANGE,
 )
-from .atlas import hexagonal_taps, layout_atlas, render_atlas
+from .atlas import EdgePrefilter, hexagonal_taps, layout_atlas, render_atlas
 from .conditions import ConditionSet
 from .frames import CORNERS
 from .presets import DEFAULT_PRESET, get_preset, preset_kind
@@ -118,9 +121,12 @@ def generate_tileset(
         shaders.append(_tile_shader(textures, sig, mats[k], rng))
     layout = layout_atlas(len(sigs), tile_size, gutter)
     # Sharp features (cell borders, veins) alias differently in differently turned tiles:
-    # prefilter every field alike.
+    # prefilter every field alike, and more widely next to the edges, where bilinear lookups
+    # on the two tiles' pixel grids must agree.
     taps = hexagonal_taps(TILE_PREFILTER_RADIUS_PX, TILE_PREFILTER_CENTRE)
-    atlas = render_atlas(layout, tile_size, gutter, lambda k, pts: shaders[k](pts), taps)
+    edge = EdgePrefilter.gaussian(TILE_PREFILTER_RADIUS_PX, TILE_EDGE_FILTER_SIGMA_PX,
+                                  TILE_EDGE_FILTER_FULL_PX, TILE_EDGE_FILTER_FADE_PX)
+    atlas = render_atlas(layout, tile_size, gutter, lambda k, pts: shaders[k](pts), taps, edge)
     generator = {
         "kind": kind or preset_kind(styles[0]),
         "preset": base if materials is None else
