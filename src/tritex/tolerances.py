@@ -34,8 +34,6 @@ THIN_THICKNESS = 3.0
 THIN_REFINE = 3.0
 # Rays cast into the solid start this far (x diagonal) inside the surface.
 RAY_OFFSET_REL = 1e-6
-# Texture edges shorter than this x L with an interior end are collapsed (left next to holes).
-SHORT_EDGE = 0.4
 # More than this fraction of sideways triangles: the scale is too coarse for the component.
 SIDEWAYS_MAX_FRACTION = 0.01
 # Each time a component's texture mesh fails its checks at length L, retry at L / this factor.

@@ -5,10 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import tolerances as tol
 from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
-from ..mesh.topology import edge_topology
 from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 
 # A triangle is worth improving when an angle is below this or above 180 - 2x this.
@@ -164,74 +162,3 @@ def _worse_triangles(part, old, new, g) -> np.ndarray:
     was_fine = f0 > 0
     return was_fine & ((f1 <= 0) | (a1 < np.minimum(a0, _POOR_ANGLE_DEG)))
 
-
-def collapse_short_edges(part, faces, bary, g, on_b, length: float):
-    """Collapse texture edges shorter than ``SHORT_EDGE x length`` that have an interior end.
-
-    The interior end joins the other end where the link condition holds (no pinch) and no
-    triangle around it folds or gets a smaller minimum angle than the worst it had. Such
-    edges are left next to boundary loops, where the remesher cannot move vertices.
-
-    Parameters
-    ----------
-    part : Mesh
-    faces : (k,) int64
-    bary : (k, 3) float64
-    g : (t, 3) int64
-    on_b : (k,) bool
-    length : float
-
-    Returns
-    -------
-    faces, bary, g, on_b
-        The texture mesh without the collapsed vertices (renumbered).
-    """
-    x = surface_positions(part, faces, bary)
-    up = part.face_normals[faces]
-    edges, _ = edge_topology(g)
-    lengths = np.linalg.norm(x[edges[:, 1]] - x[edges[:, 0]], axis=1)
-    short = np.flatnonzero(lengths < tol.SHORT_EDGE * length)
-    if len(short) == 0:
-        return faces, bary, g, on_b
-    g = g.copy()
-    alive = np.ones(len(g), bool)
-    star = [set() for _ in range(len(faces))]
-    for f, tri in enumerate(g.tolist()):
-        for v in tri:
-            star[v].add(f)
-    for e in short[np.argsort(lengths[short])]:
-        a, b = (int(w) for w in edges[e])
-        if on_b[a] and on_b[b]:
-            continue
-        v, k = (b, a) if not on_b[b] else (a, b)
-        _collapse_if_better(x, up, g, alive, star, v, k)
-    g = g[alive]
-    used, inverse = np.unique(g, return_inverse=True)
-    return faces[used], bary[used], inverse.reshape(-1, 3), on_b[used]
-
-
-def _collapse_if_better(x, up, g, alive, star, v, k) -> bool:
-    shared = [f for f in star[v] if k in g[f]]
-    if len(shared) != 2:
-        return False
-    opposite = {int(w) for f in shared for w in g[f]} - {v, k}
-    ring_v = {int(w) for f in star[v] for w in g[f]} - {v}
-    ring_k = {int(w) for f in star[k] for w in g[f]} - {k}
-    if (ring_v & ring_k) != opposite:
-        return False
-    moved = [f for f in star[v] if f not in shared]
-    new = g[moved].copy()
-    new[new == v] = k
-    old = g[sorted(star[v])]
-    if (facing(x, new, up) <= 0).any():
-        return False
-    if triangle_angles_deg(x[new]).min() <= triangle_angles_deg(x[old]).min():
-        return False
-    g[moved] = new
-    alive[shared] = False
-    for f in shared:
-        for w in g[f]:
-            star[int(w)].discard(f)
-    star[k].update(moved)
-    star[v] = set()
-    return True

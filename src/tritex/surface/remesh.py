@@ -43,7 +43,7 @@ from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
 from ..mesh.topology import boundary_loops, face_components
 from ..metrics.texture_mesh_quality import facing
-from .improve import collapse_short_edges, improve_texture_mesh
+from .improve import improve_texture_mesh
 from .texture_mesh import TextureMesh
 
 
@@ -137,7 +137,6 @@ def _try_length(part: Mesh, length: float, rng, thin: bool):
     on_b = np.zeros(len(u), bool)
     for loop in boundary_loops(g):
         on_b[loop] = True
-    faces, bary, g, on_b = collapse_short_edges(part, faces, bary, g, on_b, length)
     faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b)
     return faces, bary, g, on_b, _problem(part, faces, bary, g)
 
