@@ -88,11 +88,17 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
     conditions, tile_size, seed :
         For generated sets.
     materials : dict of str to str, optional
-        ``{material: preset}``: a generated set with these node materials (``tiles`` unused).
+        ``{material: preset}`` or ``{material: photo}``: a generated set with these node
+        materials, procedural or from one photo each (``tiles`` unused).
     """
     from .tiles import TileSet, generate_tileset, load_tileset
 
     if materials:
+        if all(Path(str(v)).is_file() for v in materials.values()):
+            from .tiles.exemplar_materials import tileset_from_images
+
+            return tileset_from_images(dict(materials), conditions=conditions,
+                                       tile_size=tile_size, seed=seed)
         return generate_tileset(materials=dict(materials), conditions=conditions,
                                 tile_size=tile_size, seed=seed)
     check_tiles_name(tiles, materials)
@@ -180,8 +186,9 @@ def texture(
         Seeds the texture mesh, the tiles and the assignment: the same inputs and seed give
         the same result.
     materials : dict of str to str, optional
-        ``{material: preset}`` (paper section 2.3): a tile set with these node materials,
-        ``conditions`` labels per material, transitions where a tile's corners differ.
+        ``{material: preset}`` or ``{material: photo file}`` (paper section 2.3): a tile set
+        with these node materials, ``conditions`` labels per material, transitions where a
+        tile's corners differ.
     material_map : str, os.PathLike or MaterialRule, optional
         Where each material goes: ``"colors"`` (the mesh file's vertex colours, nearest to
         each material's mean tile colour), a ``.npy`` of weights per file vertex and

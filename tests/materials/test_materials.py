@@ -81,3 +81,16 @@ def test_terrain_end_to_end_agreement_and_seams(terrain_file):
     assert m["agreement"] >= 0.90 and m["area_evaluated"] > 0.1
     assert result.report["seams"]["color_error_mean"] <= 1.0
     assert set(np.unique(result.assignment.vertex_material)) == {0, 1}
+
+
+def test_terrain_with_one_photo_per_material(terrain_file):
+    from tests.conftest import SHARED
+
+    photos = SHARED / "data" / "textures"
+    result = texture(terrain_file, scale=0.05, conditions=1, tile_size=96,
+                     materials={"forest": str(photos / "grass.png"),
+                                "ground": str(photos / "gravel.png")},
+                     material_map="ground: height > 0.5; forest: else")
+    assert len(result.tileset) == 4
+    assert result.report["materials"]["agreement"] >= 0.90
+    assert result.report["seams"]["color_error_mean"] <= 1.0
