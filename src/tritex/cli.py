@@ -96,7 +96,8 @@ def _add_tiles(sub):
                    "marble, lava (perlin)")
     p.add_argument("--conditions", type=int, default=2,
                    help="boundary-condition labels n: n//2 oriented edges, +1 symmetric if odd")
-    p.add_argument("--materials", help="node materials: a count, names, or name=PRESET,...")
+    p.add_argument("--materials", help="node materials: a count, names, name=PRESET,... or "
+                   "name=PHOTO.png,... (a photo per material)")
     p.add_argument("--variants", type=int, default=1, help="tiles per signature (default 1)")
     p.add_argument("--tile-size", type=int, default=256, help="tile edge in pixels (default 256)")
     p.add_argument("--gutter", type=int, default=8, help="gutter width in pixels (default 8)")

@@ -8,9 +8,12 @@ from pathlib import Path
 
 from ..errors import ParameterError
 
+PHOTO_SUFFIXES = (".png", ".jpg", ".jpeg")
+
 
 def run_tiles(args) -> None:
-    """Generate the set (procedural, ``--from-image`` or ``--from-template``), write
+    """Generate the set (procedural, ``--from-image``, a photo per material with
+    ``--materials name=PHOTO.png,...``, or ``--from-template``), write
     ``tileset.json``, ``atlas.png``, ``contact.png`` and ``assembled.png`` into
     ``args.output``, and print one line per file."""
     from ..tiles import generate_tileset
@@ -21,7 +24,20 @@ def run_tiles(args) -> None:
 
         run_from_template(args)
         return
-    if args.from_image:
+    materials = parse_materials(args.materials)
+    if photo_materials(materials):
+        from ..tiles.exemplar_materials import tileset_from_images
+
+        extra = [f"--{n}" for n in ("kind", "preset", "density", "octaves", "frequency",
+                                    "ramp") if getattr(args, n) is not None]
+        if extra:
+            raise ParameterError(f"parameter '{extra[0]}' - does not apply to tiles from a "
+                                 "photo per material")
+
+        tileset = tileset_from_images(materials, conditions=args.conditions,
+                                      variants=args.variants, tile_size=args.tile_size,
+                                      gutter=args.gutter, seed=args.seed)
+    elif args.from_image:
         from ..tiles.exemplar import tileset_from_image
 
         tileset = tileset_from_image(args.from_image, conditions=args.conditions,
@@ -32,7 +48,7 @@ def run_tiles(args) -> None:
             args.kind,
             args.preset,
             conditions=args.conditions,
-            materials=parse_materials(args.materials),
+            materials=materials,
             variants=args.variants,
             tile_size=args.tile_size,
             gutter=args.gutter,
@@ -79,6 +95,25 @@ def _check_sources(args) -> None:
     if procedural and (args.from_image or args.from_template):
         raise ParameterError(f"parameter '{procedural[0]}' - does not apply to tiles from a "
                              "photo or a template")
+
+
+def photo_materials(materials) -> bool:
+    """Whether parsed ``--materials`` name a photo per material (``name=FILE.png,...``).
+
+    Raises
+    ------
+    ParameterError
+        Some values are image files and others are not.
+    """
+    if not isinstance(materials, dict):
+        return False
+    photos = [Path(v).suffix.lower() in PHOTO_SUFFIXES for v in materials.values()]
+    if any(photos) and not all(photos):
+        raise ParameterError(
+            f"parameter '--materials' - values {list(materials.values())} mix photos and "
+            "presets: give an image file for every material, or a preset for every one"
+        )
+    return all(photos)
 
 
 def parse_materials(text):

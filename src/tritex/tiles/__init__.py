@@ -4,6 +4,7 @@
     ts = generate_tileset("worley", "cells", conditions=2, variants=2, seed=0)
     ts.save("cells/")                               # tileset.json + atlas.png
     ts = tileset_from_image("gravel.png", conditions=4, variants=2)   # from a photo
+    ts = tileset_from_images({"forest": "grass.png", "ground": "gravel.png"}, conditions=1)
     a = assign(texture_mesh, ts, seed=0)            # tile and rotation per triangle
     uv = ts.atlas_uv(a.tile[f], a.rotation[f], corners_in_tile_space)
 """
@@ -11,6 +12,7 @@
 from .assign import Assignment, assign, check_complete
 from .conditions import ConditionSet, EdgeType, canonical
 from .exemplar import tileset_from_image
+from .exemplar_materials import tileset_from_images
 from .generate import generate_tileset
 from .presets import PRESETS
 from .ramps import Ramp
@@ -31,4 +33,5 @@ __all__ = [
     "load_tileset",
     "save_tileset",
     "tileset_from_image",
+    "tileset_from_images",
 ]

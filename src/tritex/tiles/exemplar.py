@@ -71,6 +71,7 @@ from ..tolerances import (
     PHOTO_INTERIOR_CANDIDATES,
     PHOTO_INTERIOR_SOURCES,
     PHOTO_MIN_PX,
+    PHOTO_SEAM_FEATHER_PX,
     PHOTO_SEAM_PENALTY,
     PHOTO_SMOOTH_PX,
     PHOTO_SOFT_CORE_PX,
@@ -200,7 +201,7 @@ class Source:
         strip: ``maps[1]`` is ``maps[0]`` turned 180 degrees about the edge's midpoint.
     seam : (s, 2) float64 or None
         For j = 2: the polyline ``y = f(x)`` (frame coordinates, x increasing); points below it
-        take ``maps[1]``.
+        take ``maps[1]``, blended with ``maps[0]`` within ``feather`` of it (:func:`seam_blend`).
     bumps : (e, 2) float64
         Frame points whose colour is moved by ``deltas`` (strip ends).
     deltas : (e, c) float64
@@ -210,6 +211,10 @@ class Source:
     soft : (2,) float64 or None
         For strips: within ``|y| <= soft[0]`` of the edge the photo's soft coefficients are
         used, blending back to the sharp ones at ``|y| = soft[1]`` (frame units).
+    feather : float
+        Half-width (frame units, vertically) of the blend across ``seam``: the two tiles on an
+        edge sample the strip on differently turned pixel grids, which a hard step would set
+        apart.
     """
 
     maps: np.ndarray
@@ -218,6 +223,7 @@ class Source:
     deltas: np.ndarray = field(default_factory=lambda: np.zeros((0, 1)))
     frame: tuple = (np.eye(2), np.zeros(2))
     soft: np.ndarray | None = None
+    feather: float = 0.0
 
     def laid(self, edge: int, flipped: bool) -> Source:
         """This strip laid on tile edge ``edge`` (turned 180 degrees for a ``Ē`` label)."""
@@ -227,25 +233,41 @@ class Source:
         """(n, c) float64 colours at tile-space points (n, 2)."""
         a, b = self.frame
         q = (np.asarray(points, dtype=np.float64) - b) @ a  # A is orthonormal
-        which = np.zeros(len(q), dtype=np.int64)
+        parts = [np.ones(len(q))]
         if self.seam is not None:
-            which[q[:, 1] < np.interp(q[:, 0], self.seam[:, 0], self.seam[:, 1])] = 1
+            below = seam_blend(np.interp(q[:, 0], self.seam[:, 0], self.seam[:, 1]) - q[:, 1],
+                               self.feather)
+            parts = [1.0 - below, below]
         out = np.zeros((len(q), photo.coeffs.shape[0]))
         w = np.zeros(len(q))
         if self.soft is not None:
             w = np.clip((self.soft[1] - np.abs(q[:, 1])) / (self.soft[1] - self.soft[0]),
                         0.0, 1.0)
-        for j in np.unique(which):
-            sel = which == j
-            out[sel] = _apply(photo, self.maps[j], q[sel])
-            near = sel & (w > 0)
+        for j, part in enumerate(parts):
+            sel = part > 0
+            if not sel.any():
+                continue
+            col = _apply(photo, self.maps[j], q[sel])
+            near = w[sel] > 0
             if near.any():
-                soft = _apply(photo, self.maps[j], q[near], soft=True)
-                out[near] += w[near, None] * (soft - out[near])
+                soft = _apply(photo, self.maps[j], q[sel][near], soft=True)
+                col[near] += w[sel][near, None] * (soft - col[near])
+            out[sel] += part[sel, None] * col
         for centre, delta in zip(self.bumps, self.deltas, strict=True):
             r2 = ((q - centre) ** 2).sum(axis=1) / bump_radius**2
             out += (np.clip(1.0 - r2, 0.0, None) ** 2)[:, None] * delta
         return out
+
+
+def seam_blend(s, feather: float) -> np.ndarray:
+    """(n,) float64 weight of the far side of a seam at signed distances ``s`` (n,) from it:
+    0 below ``-feather``, 1 above ``feather``, smooth between, and ``w(-s) = 1 - w(s)`` (a
+    symmetric strip stays its own turn). A hard step for ``feather = 0``."""
+    s = np.asarray(s, dtype=np.float64)
+    if feather <= 0:
+        return (s > 0).astype(np.float64)
+    u = np.clip(0.5 + 0.5 * s / feather, 0.0, 1.0)
+    return u * u * (3.0 - 2.0 * u)
 
 
 def _apply(photo: Photo, m, q, soft: bool = False) -> np.ndarray:
@@ -334,7 +356,7 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
 
     sigs = np.repeat(cs.signatures(), variants, axis=0)
     layout = layout_atlas(len(sigs), tile_size, gutter)
-    cut = _Cutter(prepared, corner, tile_size, gutter)
+    cut = Cutter(tile_size, gutter)
     tiles = []
     for k, sig in enumerate(sigs):
         trng = np.random.default_rng([seed, 1, k])
@@ -343,7 +365,8 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
         interiors = [interior_source(prepared, cost, corner, scale, tile_size, margin, trng)
                      for _ in range(PHOTO_INTERIOR_SOURCES)]
         sources = edges + interiors
-        tiles.append((sources, cut.compose(sources)))
+        colours = [s.colour(prepared, cut.points, PHOTO_CORNER_BUMP) for s in sources]
+        tiles.append((sources, cut.compose(colours, corner)))
 
     labels = np.full(layout.shape, -1, dtype=np.int64)
     owner = np.full(layout.shape, -1, dtype=np.int64)
@@ -475,7 +498,8 @@ def place_strips(photo: Photo, cs, cost, corner, scale: float, tile_size: int, m
             maps = np.stack([maps[0], turned])
             seam = symmetric_seam(photo, maps, tile_size, margin)
         soft = np.array([PHOTO_SOFT_CORE_PX, PHOTO_SOFT_CORE_PX + PHOTO_SOFT_RAMP_PX])
-        strip = Source(maps, seam, soft=soft / tile_size)
+        strip = Source(maps, seam, soft=soft / tile_size,
+                       feather=PHOTO_SEAM_FEATHER_PX / tile_size)
         ends = np.array([[0.0, 0.0], [1.0, 0.0]])
         deltas = corner - strip.colour(photo, ends, PHOTO_CORNER_BUMP)
         strips.append(replace(strip, bumps=ends, deltas=deltas))
@@ -600,11 +624,17 @@ def _cone(points, edge: int, slope: float) -> np.ndarray:
     return np.abs(y) <= slope * np.minimum(x, 1.0 - x)
 
 
-class _Cutter:
-    """Composes tiles on a raster of tile space (one pixel per tile pixel) by graph cuts."""
+class Cutter:
+    """Composes tiles on a raster of tile space (one pixel per tile pixel) by graph cuts.
 
-    def __init__(self, photo: Photo, corner, tile_size: int, gutter: int):
-        self.photo, self.corner, self.t, self.g = photo, corner, tile_size, gutter
+    Attributes
+    ----------
+    points : (p, 2) float64
+        Tile-space centres of the raster's pixels, row by row (``shape`` rows).
+    """
+
+    def __init__(self, tile_size: int, gutter: int):
+        self.t, self.g = tile_size, gutter
         m = gutter + 2
         self.origin = np.array([-m, -m], dtype=np.float64) / tile_size
         nx, ny = tile_size + 2 * m, int(np.ceil(tile_size * SQRT3_2)) + 2 * m
@@ -626,12 +656,22 @@ class _Cutter:
         dist = np.stack([np.abs((pts - CORNERS[i]) @ EDGE_NORMAL[i]) for i in range(3)])
         self.nearest = np.argmin(dist, axis=0)
 
-    def compose(self, sources) -> np.ndarray:
-        """(ny, nx) int64 label raster of one tile (sources 0-2 edges, 3 the centre one)."""
-        n = len(sources)
+    def compose(self, colours, corner, keep=None) -> np.ndarray:
+        """(ny, nx) int64 label raster of one tile (sources 0-2 edges, 3 the centre one).
+
+        Parameters
+        ----------
+        colours : sequence of (p, c) float64
+            Each source's colour at ``points``.
+        corner : (c,) or (p, c) float64
+            The colour the corner cores pull every source to (per point where corners differ).
+        keep : (n, p) bool, optional
+            Where each source may go besides the band and corner rules (the bands and the
+            centre disk are forced regardless).
+        """
+        n = len(colours)
         core = corner_core(self.points, self.t)[:, None]
-        colours = np.stack([c + core * (self.corner - c) for c in (
-            s.colour(self.photo, self.points, PHOTO_CORNER_BUMP) for s in sources)])
+        colours = np.stack([c + core * (corner - c) for c in colours])
         colours = colours.reshape(n, *self.shape, -1)
         allowed = np.ones((n, len(self.points)), dtype=bool)
         for c in range(3):  # corner c: the third edge's source is not pulled to c there, and
@@ -639,14 +679,18 @@ class _Cutter:
             allowed[(c + 1) % 3, disk] = False
             for e in ((c - 1) % 3, c):
                 allowed[e, disk & ~self.reach[e]] = False
+        if keep is not None:
+            allowed &= keep
         allowed[:, self.centre] = False
         allowed[3, self.centre] = True
         for i in range(3):
             allowed[:, self.bands[i]] = False
             allowed[i, self.bands[i]] = True
         allowed[:, ~self.inside.ravel()] = False
+        # Elsewhere the first interior source allowed there (the centre one unless ``keep``).
+        interior = 3 + np.argmax(allowed[3:], axis=0)
         start = np.where(self.centre | ~allowed[self.nearest, np.arange(len(self.nearest))],
-                         3, self.nearest)
+                         interior, self.nearest)
         for i in range(3):
             start[self.bands[i]] = i
         labels, _ = expand_labels(colours, allowed.reshape(n, *self.shape),
