@@ -4,6 +4,7 @@ import pytest
 from tests.tiles.conftest import SMALL, small_tileset
 from tritex.errors import ParameterError
 from tritex.tiles import PRESETS, generate_tileset
+from tritex.tiles.continuity import edge_errors
 from tritex.tiles.frames import CORNERS
 from tritex.tiles.generate import material_weights
 
@@ -67,3 +68,12 @@ def test_parameters_are_checked(kwargs, message):
     kwargs = {"tile_size": 64, "gutter": 4, **kwargs}
     with pytest.raises(ParameterError, match=message.replace("(", r"\(").replace(")", r"\)")):
         generate_tileset(**kwargs)
+
+
+@pytest.mark.parametrize("preset", ["cracks", "lava"])
+def test_worst_presets_are_continuous_at_256_px(preset):
+    # The outside checker's figure (issue 4): edge pairs that may meet, t in [0.1, 0.9], on the
+    # edge and 1-2 px either side, max <= 3/255 (sharp detail next to the edges once reached 3.5).
+    ts = generate_tileset(preset=preset, conditions=4, tile_size=256, seed=0)
+    err = edge_errors(ts, np.linspace(0.1, 0.9, 33), (0.0, 1.0, 2.0, -1.0, -2.0))
+    assert err.max() <= 3.0 and err.mean() <= 0.5
