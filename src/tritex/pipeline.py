@@ -230,7 +230,7 @@ def texture(
             tm = texture_mesh(mesh, **size)
         with stages.stage("tiling", "geodesics, cut, UV"):
             tiling = _tile_or_refine_thin_parts(mesh, tm, uv, size, stages)
-        with stages.stage("tiles_wait", "tile set"):
+        with stages.stage("tiles_wait", "tile set (made meanwhile)"):
             tileset, stages.timings["tiles"] = pending.result()
     with stages.stage("assign", "assigning tiles"):
         probabilities = None

@@ -44,6 +44,11 @@ class Stages:
         if not self.quiet:
             self.stream.write(f"tritex: note: {message}\n")
 
+    def done(self, what: str) -> None:
+        """The closing line of a run on a terminal: what was written, and the total time."""
+        if self.show:
+            self.stream.write(f"  done in {self.total():.2f} s: {what}\n")
+
     def total(self) -> float:
         """Seconds since the stages object was made."""
         return time.perf_counter() - self._start

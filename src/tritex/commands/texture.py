@@ -58,6 +58,7 @@ def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
     )
     if report:
         write_json_atomic(report, result.report)
+    stages.done(", ".join(str(p) for p in (out, render, report) if p))
     return result.report
 
 
