@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..mesh.mesh import vertex_normals
 from ..mesh.topology import unique_rows
 
 
@@ -57,12 +58,7 @@ def textured_mesh(vertices, faces, face_patch, corner_uv, atlas) -> TexturedMesh
     key = np.stack([faces.ravel(), np.repeat(face_patch, 3)], axis=1)
     uniq, first, inverse = unique_rows(key)
     tris = inverse.reshape(-1, 3).astype(np.int64)
-    p = vertices[faces]
-    n_face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 x area
-    n_vert = np.zeros_like(vertices)
-    for k in range(3):
-        np.add.at(n_vert, faces[:, k], n_face)
-    n_vert /= np.maximum(np.linalg.norm(n_vert, axis=1, keepdims=True), 1e-300)
+    n_vert = vertex_normals(vertices, faces)
     return TexturedMesh(
         positions=vertices[uniq[:, 0]],
         normals=n_vert[uniq[:, 0]],

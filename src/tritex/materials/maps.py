@@ -27,10 +27,7 @@ def surface_properties(mesh, up: str = "y") -> dict:
     v, f = mesh.vertices, mesh.faces
     h = v[:, axis]
     height = (h - h.min()) / max(float(np.ptp(h)), 1e-300)
-    normals = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(normals, f[:, k], np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]))
-    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
+    normals = mesh.vertex_normals
     slope = np.degrees(np.arccos(np.clip(normals[:, axis], -1.0, 1.0)))
     lap = igl.cotmatrix(v, f) @ v  # = -2 H n A per vertex
     area = np.asarray(igl.massmatrix(v, f, igl.MASSMATRIX_TYPE_VORONOI).diagonal())

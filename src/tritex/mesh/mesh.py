@@ -45,6 +45,11 @@ class Mesh:
         return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
 
     @cached_property
+    def vertex_normals(self) -> np.ndarray:
+        """(n, 3) float64 area-weighted unit vertex normals."""
+        return vertex_normals(self.vertices, self.faces)
+
+    @cached_property
     def face_areas(self) -> np.ndarray:
         """(m,) float64 face areas."""
         return 0.5 * np.linalg.norm(self._cross, axis=1)
@@ -139,3 +144,14 @@ class Mesh:
             "boundary_loops": len(self.boundary_loops),
             "repairs": {k: int(v) for k, v in self.repairs.items()},
         }
+
+
+def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(n, 3) float64 area-weighted unit normals of ``vertices`` (n, 3) over ``faces`` (m, 3)
+    (zero at unreferenced vertices)."""
+    p = vertices[faces]
+    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 x area
+    n = np.zeros_like(vertices, dtype=np.float64)
+    for k in range(3):
+        np.add.at(n, faces[:, k], face_n)
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)

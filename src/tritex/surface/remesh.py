@@ -40,6 +40,7 @@ from .. import tolerances as tol
 from ..errors import MeshError
 from ..mesh import Mesh
 from ..mesh.closest import closest_surface_points
+from ..mesh.mesh import vertex_normals
 from ..mesh.surface_point import surface_positions
 from ..mesh.topology import boundary_loops, face_components
 from ..metrics.texture_mesh_quality import facing
@@ -156,11 +157,7 @@ def thin_vertices(part: Mesh, length: float) -> np.ndarray:
     surface hit by a ray from the vertex into the solid (libigl's AABB ray cast), the least
     of three rays a little apart, so that a ray slipping through an edge does not count.
     """
-    v, f = part.vertices, part.faces
-    n = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(n, f[:, k], part._cross)
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    v, f, n = part.vertices, part.faces, part.vertex_normals
     side = np.cross(n, np.where(np.abs(n[:, :1]) < 0.9, [[1.0, 0, 0]], [[0, 1.0, 0]]))
     side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), 1e-300)
     start = v - tol.RAY_OFFSET_REL * part.diagonal * n  # just inside, off its own faces
@@ -232,7 +229,7 @@ def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
     """
     u, g = _split_long_boundary_edges(u, g, length)
     u = u.copy()
-    normals = _vertex_normals(u, g)
+    normals = vertex_normals(u, g)
     merges = []
     for loop in boundary_loops(g):
         p = u[loop]
@@ -271,16 +268,6 @@ def _turning(p: np.ndarray, normals: np.ndarray) -> float:
     d_out = np.roll(p, -1, axis=0) - p
     sin = np.einsum("ij,ij->i", normals, np.cross(d_in, d_out))
     return float(np.arctan2(sin, np.einsum("ij,ij->i", d_in, d_out)).sum())
-
-
-def _vertex_normals(u, g):
-    """(n, 3) float64 area-weighted unit vertex normals."""
-    x = u[g]
-    fn = np.cross(x[:, 1] - x[:, 0], x[:, 2] - x[:, 0])
-    n = np.zeros_like(u)
-    for k in range(3):
-        np.add.at(n, g[:, k], fn)
-    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
 
 
 def _collapse_boundary_vertices(u, g, merges):
