@@ -15,6 +15,7 @@ REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
 SHARED_MESHES = SHARED / "data" / "meshes"
 SHARED_TOOLS = SHARED / "tools"
+SHARED_TEXTURES = SHARED / "data" / "textures"
 ALL_MESHES = ("spot", "woody", "alligator", "fandisk", "rocker-arm", "stanford-bunny", "armadillo")
 CLOSED_MESHES = ("spot", "fandisk", "rocker-arm", "armadillo")
 OPEN_MESHES = ("woody", "alligator", "stanford-bunny")
@@ -29,3 +30,11 @@ def shared_mesh(name: str):
     if not path.exists():
         pytest.skip(f"shared data not found at {path}")
     return load_mesh(path)
+
+
+def photo_path(name: str) -> Path:
+    """The shared photo ``name`` (``"brick"``, ``"grass"``, ``"gravel"``); skips if absent."""
+    path = SHARED_TEXTURES / f"{name}.png"
+    if not path.exists():
+        pytest.skip(f"shared photo not found at {path}")
+    return path

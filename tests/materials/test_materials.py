@@ -84,12 +84,11 @@ def test_terrain_end_to_end_agreement_and_seams(terrain_file):
 
 
 def test_terrain_with_one_photo_per_material(terrain_file):
-    from tests.conftest import SHARED
+    from tests.conftest import photo_path
 
-    photos = SHARED / "data" / "textures"
     result = texture(terrain_file, scale=0.05, conditions=1, tile_size=96,
-                     materials={"forest": str(photos / "grass.png"),
-                                "ground": str(photos / "gravel.png")},
+                     materials={"forest": str(photo_path("grass")),
+                                "ground": str(photo_path("gravel"))},
                      material_map="ground: height > 0.5; forest: else")
     assert len(result.tileset) == 4
     assert result.report["materials"]["agreement"] >= 0.90

@@ -11,7 +11,7 @@ from functools import cache
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED, SHARED_TOOLS
+from tests.conftest import SHARED_TOOLS, photo_path
 from tritex.cli import main
 from tritex.errors import ParameterError, TileSetError
 from tritex.tiles.continuity import edge_figures
@@ -24,16 +24,8 @@ from tritex.tiles.exemplar import (
 from tritex.tiles.frames import CORNERS
 from tritex.tiles.graphcut import expand_labels
 
-TEXTURES = SHARED / "data" / "textures"
 # 128 px tiles keep the suite fast; the benchmark measures 256 px.
 SMALL = {"tile_size": 128, "gutter": 6}
-
-
-def photo_path(name: str):
-    path = TEXTURES / f"{name}.png"
-    if not path.exists():
-        pytest.skip(f"shared photo not found at {path}")
-    return path
 
 
 @cache

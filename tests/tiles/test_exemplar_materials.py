@@ -12,22 +12,13 @@ from functools import cache
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED, SHARED_TOOLS
+from tests.conftest import SHARED_TOOLS, photo_path
 from tritex.cli import main
 from tritex.errors import ParameterError, TileSetError
 from tritex.tiles import tileset_from_images
 from tritex.tiles.continuity import edge_figures
 from tritex.tiles.exemplar_materials import JoinedStrip, material_figures, material_tiles
 from tritex.tolerances import TILE_BAND_EXTRA_PX
-
-TEXTURES = SHARED / "data" / "textures"
-
-
-def photo_path(name: str):
-    path = TEXTURES / f"{name}.png"
-    if not path.exists():
-        pytest.skip(f"shared photo not found at {path}")
-    return path
 
 
 @cache

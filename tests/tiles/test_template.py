@@ -8,7 +8,8 @@ import json
 import numpy as np
 from PIL import Image
 
-from tests.tiles.test_exemplar import checker, photo_path
+from tests.conftest import photo_path
+from tests.tiles.test_exemplar import checker
 from tritex.cli import main
 
 
