@@ -4,7 +4,7 @@ import numpy as np
 
 from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
 from tritex.surface.face_triangulation import EDGE
-from tritex.surface.geodesics import geodesic_paths
+from tritex.surface.geodesics import TracedBefore, geodesic_paths
 from tritex.surface.insert_points import insert_points
 
 
@@ -53,3 +53,20 @@ def test_paths_on_a_curved_mesh_lie_on_the_surface():
     assert np.sqrt(d2.max()) < 1e-9 * tm.mesh.diagonal
     chord = np.linalg.norm(tm.positions[tm.edges[:, 0]] - tm.positions[tm.edges[:, 1]], axis=1)
     assert (paths.length >= chord - 1e-12).all()
+
+
+def test_paths_taken_over_from_an_earlier_round_equal_traced_ones():
+    """A repair round keeps the paths of edges whose ends did not move; on the same texture
+    mesh, keeping all of them or retracing those at moved vertices gives the same paths."""
+    tm = make_texture_mesh("spot", 0.05)
+    ins, paths = trace(tm)
+    none = np.zeros(len(tm.edges), bool)
+    moved = np.zeros(len(tm.faces), bool)
+    moved[::7] = True
+    for mask in (np.zeros_like(moved), moved):
+        before = TracedBefore(paths, tm.edges, ins.vertex_of_texture, len(ins.nodes.kind), mask)
+        again = geodesic_paths(tm.mesh, ins, tm.edges, none, none, before)
+        assert np.array_equal(again.ptr, paths.ptr)
+        assert np.array_equal(again.node, paths.node)
+        assert np.array_equal(again.nodes.t, paths.nodes.t)
+        assert np.array_equal(again.length, paths.length)

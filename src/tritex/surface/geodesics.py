@@ -58,8 +58,34 @@ class GeodesicPaths:
         return self.node[self.ptr[i]:self.ptr[i + 1]]
 
 
+@dataclass(frozen=True, eq=False)
+class TracedBefore:
+    """The paths of an earlier round, to take over for texture edges whose ends did not move.
+
+    Attributes
+    ----------
+    paths : GeodesicPaths
+        That round's paths.
+    edges : (e0, 2) int64
+        That round's texture edges (vertex pairs).
+    vertex_of_texture : (k0,) int64
+        That round's refined vertex of each texture vertex (``Insertion.vertex_of_texture``).
+    n_texture_nodes : int
+        That round's number of texture-vertex extra nodes (``len(Insertion.nodes.kind)``).
+    moved : (k0,) bool
+        Texture vertices of that round that have moved since (new ones are appended after).
+    """
+
+    paths: GeodesicPaths
+    edges: np.ndarray
+    vertex_of_texture: np.ndarray
+    n_texture_nodes: int
+    moved: np.ndarray
+
+
 def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
-                   boundary_edges: np.ndarray, left_of_edge: np.ndarray) -> GeodesicPaths:
+                   boundary_edges: np.ndarray, left_of_edge: np.ndarray,
+                   before: TracedBefore | None = None) -> GeodesicPaths:
     """Trace every texture edge on the input.
 
     Parameters
@@ -74,6 +100,8 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
         Texture edges on the boundary of the texture mesh (one triangle).
     left_of_edge : (e,) bool
         For boundary edges: whether their triangle lies on the left of ``edges[i, 0] -> [i, 1]``.
+    before : TracedBefore, optional
+        An earlier round's paths: interior edges with both ends unmoved keep theirs.
 
     Returns
     -------
@@ -83,18 +111,25 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
 
     refined = Mesh(insertion.vertices, insertion.faces)
     ends = insertion.vertex_of_texture[texture_edges]
-    solver = pp3d.EdgeFlipGeodesicSolver(insertion.vertices, insertion.faces)
-    interior = np.flatnonzero(~boundary_edges)
-    traced = [solver.find_geodesic_path(int(a), int(b)) for a, b in ends[interior].tolist()]
+    reused = _reusable(before, texture_edges, boundary_edges)
+    trace = np.flatnonzero(~boundary_edges & (reused < 0))
+    traced = []
+    if len(trace):
+        solver = pp3d.EdgeFlipGeodesicSolver(insertion.vertices, insertion.faces)
+        traced = [solver.find_geodesic_path(int(a), int(b)) for a, b in ends[trace].tolist()]
     counts = np.zeros(len(texture_edges), np.int64)
-    counts[interior] = [len(p) for p in traced]
+    counts[trace] = [len(p) for p in traced]
     points = np.concatenate(traced) if traced else np.zeros((0, 3))
     ptr = np.r_[0, np.cumsum(counts)]
-    kind, elem, s, err = _recover(refined, points, ptr, ends[:, 0], interior)
+    kind, elem, s, err = _recover(refined, points, ptr, ends[:, 0], trace)
     worst = float(err.max()) if len(err) else 0.0
     if worst > tol.PATH_POINT_REL * mesh.diagonal:
         raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
-    node_ptr, node, crossings = _to_input_nodes(mesh, insertion, refined, ptr, kind, elem, s)
+    node_ptr, node, key = _to_input_nodes(mesh, insertion, refined, ptr, kind, elem, s)
+    if before is not None:
+        node_ptr, node, key = _take_over(before, reused, insertion, node_ptr, node, key,
+                                         len(mesh.vertices))
+    node, crossings = _number_crossings(node, key, len(mesh.vertices) + len(insertion.nodes.kind))
     node_ptr, node = _splice_boundary_paths(
         refined, insertion, node_ptr, node, ends, np.flatnonzero(boundary_edges), left_of_edge
     )
@@ -178,9 +213,8 @@ def _recover_kernel(V, F, FE, E, EF, vf_ptr, vf_face, P, ptr, starts, paths, vto
 
 
 def _to_input_nodes(mesh: Mesh, insertion: Insertion, refined: Mesh, ptr, kind, elem, s):
-    """Express recovered points as input nodes; new crossing points become EDGE nodes."""
-    n = len(mesh.vertices)
-    n_old = n + len(insertion.nodes.kind)
+    """Express recovered points as input nodes: ``(node_ptr, node, key)``, crossing points of
+    input edges as placeholders ``-1 - i`` for ``key[i]`` (input edge, parameter)."""
     split = insertion.split
     # Input edge under each refined edge (-1 inside an input face) and its ends' parameters.
     under = np.full(len(refined.edges), -1, np.int64)
@@ -196,18 +230,78 @@ def _to_input_nodes(mesh: Mesh, insertion: Insertion, refined: Mesh, ptr, kind, 
     ta = _param_on_edge(mesh, insertion, refined.edges[e_ref, 0], e_in)
     tb = _param_on_edge(mesh, insertion, refined.edges[e_ref, 1], e_in)
     t = ta + s[is_edge] * (tb - ta)
-    key = np.c_[e_in.astype(np.float64), t]
-    uniq, inverse = np.unique(key, axis=0, return_inverse=True)
     node = elem.copy()
-    node[is_edge] = n_old + inverse.ravel()
+    node[is_edge] = -1 - np.arange(int(is_edge.sum()))
     path_id = np.repeat(np.arange(len(ptr) - 1), np.diff(ptr))
     node, path_id = node[keep], path_id[keep]
     node_ptr = np.r_[0, np.cumsum(np.bincount(path_id, minlength=len(ptr) - 1))]
+    return node_ptr, node, np.c_[e_in.astype(np.float64), t]
+
+
+def _number_crossings(node, key, first):
+    """Number the crossing points (``node == -1 - i`` stands for ``key[i]``, an input edge and
+    its parameter) from ``first`` on, one number per distinct point; ``(node, crossings)``."""
+    uniq, inverse = np.unique(key, axis=0, return_inverse=True)
+    node = node.copy()
+    placeholder = node < 0
+    node[placeholder] = first + inverse.ravel()[-1 - node[placeholder]]
     crossings = ExtraNodes(
         kind=np.full(len(uniq), EDGE, np.int8), element=uniq[:, 0].astype(np.int64),
         t=uniq[:, 1].copy(), bary=np.zeros((len(uniq), 3)),
     )
-    return node_ptr, node, crossings
+    return node, crossings
+
+
+def _reusable(before: TracedBefore | None, texture_edges, boundary_edges) -> np.ndarray:
+    """(e,) int64 the earlier round's index of each interior texture edge whose two ends did
+    not move (its path is taken over), or -1."""
+    out = np.full(len(texture_edges), -1, np.int64)
+    if before is None:
+        return out
+    k0 = len(before.moved)
+    old = np.sort(before.edges, axis=1)
+    new = np.sort(texture_edges, axis=1)
+    span = max(int(new.max(initial=0)), int(old.max(initial=0))) + 1
+    old_key, new_key = old[:, 0] * span + old[:, 1], new[:, 0] * span + new[:, 1]
+    order = np.argsort(old_key)
+    pos = np.minimum(np.searchsorted(old_key[order], new_key), len(old_key) - 1)
+    hit = old_key[order][pos] == new_key
+    hit &= ~boundary_edges & (new < k0).all(axis=1)
+    hit[hit] &= ~before.moved[new[hit]].any(axis=1)
+    out[hit] = order[pos[hit]]
+    return out
+
+
+def _take_over(before: TracedBefore, reused, insertion, node_ptr, node, key, n):
+    """Splice the earlier round's paths of the ``reused`` edges into the traced ones, their
+    texture-vertex nodes renumbered for this round's insertion and their crossing points
+    turned back into keys (placeholders after this round's)."""
+    old = before.paths
+    texture_of_node = np.full(n + before.n_texture_nodes, -1, np.int64)
+    texture_of_node[before.vertex_of_texture] = np.arange(len(before.vertex_of_texture))
+    take = np.flatnonzero(reused >= 0)
+    src = reused[take]
+    lengths = old.ptr[src + 1] - old.ptr[src]
+    at = np.repeat(old.ptr[src] - np.r_[0, np.cumsum(lengths)[:-1]], lengths)
+    old_node = old.node[at + np.arange(int(lengths.sum()))]
+    mapped = old_node.copy()
+    tex = (old_node >= n) & (old_node < n + before.n_texture_nodes)
+    mapped[tex] = insertion.vertex_of_texture[texture_of_node[old_node[tex]]]
+    cross = old_node >= n + before.n_texture_nodes
+    c = old_node[cross] - n
+    mapped[cross] = -1 - len(key) - np.arange(int(cross.sum()))
+    key = np.concatenate([key, np.c_[old.nodes.element[c].astype(np.float64), old.nodes.t[c]]])
+    counts = np.diff(node_ptr)
+    counts[take] = lengths
+    new_ptr = np.r_[0, np.cumsum(counts)]
+    out = np.empty(new_ptr[-1], np.int64)
+    fresh = np.ones(len(counts), bool)
+    fresh[take] = False
+    fresh_at = np.repeat(new_ptr[:-1][fresh] - node_ptr[:-1][fresh], np.diff(node_ptr)[fresh])
+    out[np.arange(len(node)) + fresh_at] = node
+    out[np.repeat(new_ptr[take] - np.r_[0, np.cumsum(lengths)[:-1]], lengths)
+        + np.arange(int(lengths.sum()))] = mapped
+    return new_ptr, out, key
 
 
 def _param_on_edge(mesh: Mesh, insertion: Insertion, vertex, edge):

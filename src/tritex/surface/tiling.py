@@ -134,9 +134,9 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     timings = {"geodesics": 0.0, "cut": 0.0, "repair": 0.0}
     tm = texture_mesh
     found_cross, found_edges, rounds = 0, 0, 0
-    visited = frozenset()
+    visited, before = frozenset(), None
     while True:
-        cut = _cut(mesh, tm, timings)
+        cut = _cut(mesh, tm, timings, before)
         bad_edges = cut.bad_edges
         found_cross += len(cut.overlay.crossing_pairs)
         found_edges += len(bad_edges)
@@ -149,7 +149,9 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
                 f"{0.7 * texture_mesh.edge_length:.4g})"
             )
         t0 = time.perf_counter()
-        tm, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
+        repaired, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
+        before = _traced_before(cut, tm, repaired)
+        tm = repaired
         timings["repair"] += time.perf_counter() - t0
         rounds += 1
     return _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds)
@@ -164,7 +166,20 @@ class _Cut:
     bad_edges: np.ndarray
 
 
-def _cut(mesh, tm: TextureMesh, timings) -> _Cut:
+def _traced_before(cut: _Cut, tm: TextureMesh, repaired: TextureMesh):
+    """What the next round can take over from ``cut``: the paths of the edges of ``tm`` whose
+    ends ``repaired`` leaves in place (repairs append new vertices after the old ones)."""
+    from .geodesics import TracedBefore
+
+    k = len(tm.faces)
+    moved = (repaired.faces[:k] != tm.faces) | (repaired.bary[:k] != tm.bary).any(axis=1)
+    return TracedBefore(
+        paths=cut.paths, edges=tm.edges, vertex_of_texture=cut.insertion.vertex_of_texture,
+        n_texture_nodes=len(cut.insertion.nodes.kind), moved=moved,
+    )
+
+
+def _cut(mesh, tm: TextureMesh, timings, before=None) -> _Cut:
     from .geodesics import geodesic_paths
     from .insert_points import insert_points
     from .overlay import cut_along_paths
@@ -174,7 +189,7 @@ def _cut(mesh, tm: TextureMesh, timings) -> _Cut:
     insertion = insert_points(mesh, tm.faces, tm.bary)
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
     boundary = (left < 0).any(axis=1)
-    paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0)
+    paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0, before)
     overlay = cut_along_paths(mesh, paths, insertion.vertex_of_texture)
     t1 = time.perf_counter()
     patches = label_patches(overlay, tm.triangles, tm.triangle_edges, tm.edges)
