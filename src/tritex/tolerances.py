@@ -19,6 +19,11 @@ REMESH_BOUNDARY_ITERATIONS = 5
 # more than this fraction, by at most this many extra passes on the coarse result.
 REMESH_COUNT_TOLERANCE = 0.07
 REMESH_CALIBRATION_ROUNDS = 3
+# A closed component with more than max(PROXY_MIN_FACES, 2 x PROXY_FACES_PER_TRIANGLE) faces
+# per texture triangle is remeshed from a copy decimated to PROXY_FACES_PER_TRIANGLE faces per
+# texture triangle (surface/proxy.py; armadillo at 400k faces, scale 0.01: 9.8 s -> 3.8 s).
+PROXY_MIN_FACES = 200_000
+PROXY_FACES_PER_TRIANGLE = 3.0
 # A texture triangle whose normal has at most this cosine with the surface normals under its
 # corners is folded flat over the surface (a remeshing fold-over): the texture mesh is invalid.
 # Between this and 0 it is "sideways" (laid across a limb thinner than L): reported.

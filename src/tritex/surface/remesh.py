@@ -45,6 +45,7 @@ from ..mesh.surface_point import surface_positions
 from ..mesh.topology import boundary_loops, face_components
 from ..metrics.texture_mesh_quality import facing
 from .improve import improve_texture_mesh
+from .proxy import remesh_source
 from .texture_mesh import TextureMesh
 
 
@@ -129,7 +130,7 @@ def _try_length(part: Mesh, length: float, rng, thin: bool):
     if thin and not part.boundary_loops:
         u, g = _remesh_denser_on_thin_parts(part, length)
     else:
-        u, g = _remesh(part.vertices, part.faces, length, tol.REMESH_ITERATIONS)
+        u, g = _remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS)
         if part.boundary_loops:
             u, g = resample_boundary_loops(u, g, length, rng)
             u, g = _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS)

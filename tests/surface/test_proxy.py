@@ -1,0 +1,54 @@
+"""Remeshing very fine closed components from a decimated copy."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import shared_mesh
+from tritex import texture_mesh
+from tritex import tolerances as tol
+from tritex.mesh.topology import edge_topology
+from tritex.metrics.texture_mesh_quality import facing
+from tritex.surface.proxy import remesh_source
+
+
+@pytest.fixture
+def proxy_for_small_meshes(monkeypatch):
+    """Let the shared meshes (a few thousand faces) count as very fine."""
+    monkeypatch.setattr(tol, "PROXY_MIN_FACES", 0)
+
+
+def euler(v, f):
+    return len(v) - len(edge_topology(f)[0]) + len(f)
+
+
+def test_small_or_open_components_are_remeshed_from_themselves():
+    spot = shared_mesh("spot")
+    v, f = remesh_source(spot, 0.05 * spot.diagonal)
+    assert v is spot.vertices and f is spot.faces  # 5.8k faces: below PROXY_MIN_FACES
+
+
+def test_open_components_keep_their_own_boundary(proxy_for_small_meshes):
+    bunny = shared_mesh("stanford-bunny")
+    v, f = remesh_source(bunny, 0.05 * bunny.diagonal)
+    assert v is bunny.vertices and f is bunny.faces
+
+
+def test_closed_fine_component_is_decimated_keeping_its_topology(proxy_for_small_meshes):
+    spot = shared_mesh("spot")
+    length = 0.05 * spot.diagonal
+    v, f = remesh_source(spot, length)
+    target = tol.PROXY_FACES_PER_TRIANGLE * spot.area / (np.sqrt(3) / 4 * length**2)
+    assert abs(len(f) - target) <= 2  # decimation stops within a collapse of the count
+    assert euler(v, f) == euler(spot.vertices, spot.faces)
+
+
+def test_texture_mesh_from_a_proxy_lies_on_the_input(proxy_for_small_meshes):
+    spot = shared_mesh("spot")
+    tm = texture_mesh(spot, scale=0.05)
+    q = tm.summary()
+    d2 = spot.aabb.squared_distance(spot.vertices, spot.faces, tm.positions)[0]
+    assert np.sqrt(d2.max()) <= tol.ON_SURFACE_REL * spot.diagonal
+    assert facing(tm.positions, tm.triangles, spot.face_normals[tm.faces]).min() > 0
+    assert tm.as_mesh().component_euler().sum() == spot.component_euler().sum()
+    assert abs(q["count_ratio"] - 1) <= 0.10 and q["edge_length_cv"] <= 0.15
+    assert q["frac_angle_below_30"] <= 0.01
