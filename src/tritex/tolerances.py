@@ -55,6 +55,9 @@ SLIVER_SINE = 1e-12
 POINT_ON_SIDE_BARY = 1e-9
 # Geodesic path points are matched to mesh vertices and edges within this (x diagonal).
 PATH_POINT_REL = 1e-9
+# Repair rounds trace their few new edges on the faces within this many chord lengths of each
+# edge's midpoint (surface/geodesics.py), not on the whole mesh.
+GEODESIC_REGION = 2.0
 # Rounds of local texture-mesh repair (slides, flips, bisections) before tiling gives up: a
 # slit tip in a boundary takes three (slide, slide back, split) and flips after; the bunny at
 # scale 0.05, with two slits, takes nine.

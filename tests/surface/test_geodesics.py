@@ -1,8 +1,10 @@
 """Geodesic edges: paths recovered as input vertices, texture vertices and edge points."""
 
 import numpy as np
+import pytest
 
 from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
+from tritex import tolerances as tol
 from tritex.surface.face_triangulation import EDGE
 from tritex.surface.geodesics import TracedBefore, geodesic_paths
 from tritex.surface.insert_points import insert_points
@@ -55,9 +57,13 @@ def test_paths_on_a_curved_mesh_lie_on_the_surface():
     assert (paths.length >= chord - 1e-12).all()
 
 
-def test_paths_taken_over_from_an_earlier_round_equal_traced_ones():
-    """A repair round keeps the paths of edges whose ends did not move; on the same texture
-    mesh, keeping all of them or retracing those at moved vertices gives the same paths."""
+@pytest.mark.parametrize("region", [2.0, 0.3], ids=["local", "rim-reached"])
+def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkeypatch):
+    """A repair round keeps the paths of edges whose ends did not move and traces the others on
+    the faces around them (falling back to the whole mesh when a path reaches the rim of those
+    faces: a region of 0.3 chord lengths is too small for any); on the same texture mesh,
+    keeping all of them or retracing those at moved vertices gives the same paths."""
+    monkeypatch.setattr(tol, "GEODESIC_REGION", region)
     tm = make_texture_mesh("spot", 0.05)
     ins, paths = trace(tm)
     none = np.zeros(len(tm.edges), bool)

@@ -20,7 +20,7 @@ from numba import njit
 from .. import tolerances as tol
 from ..errors import ParameterError
 from ..mesh import Mesh
-from ..mesh.topology import boundary_loops
+from ..mesh.topology import boundary_loops, edge_topology, face_components
 from .face_triangulation import EDGE, ExtraNodes, edge_faces
 from .insert_points import Insertion
 
@@ -113,18 +113,19 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
     ends = insertion.vertex_of_texture[texture_edges]
     reused = _reusable(before, texture_edges, boundary_edges)
     trace = np.flatnonzero(~boundary_edges & (reused < 0))
-    traced = []
-    if len(trace):
+    traced, rim = _traced_locally(refined, ends[trace]) if before is not None else (None, None)
+    if traced is not None:  # a repair round: its few edges traced on the faces around them
+        kind, elem, s, err = _recover_paths(refined, traced, ends, trace, len(texture_edges))
+        if _touches(kind, elem, rim):
+            traced = None
+    if traced is None:
         solver = pp3d.EdgeFlipGeodesicSolver(insertion.vertices, insertion.faces)
         traced = [solver.find_geodesic_path(int(a), int(b)) for a, b in ends[trace].tolist()]
-    counts = np.zeros(len(texture_edges), np.int64)
-    counts[trace] = [len(p) for p in traced]
-    points = np.concatenate(traced) if traced else np.zeros((0, 3))
-    ptr = np.r_[0, np.cumsum(counts)]
-    kind, elem, s, err = _recover(refined, points, ptr, ends[:, 0], trace)
+        kind, elem, s, err = _recover_paths(refined, traced, ends, trace, len(texture_edges))
     worst = float(err.max()) if len(err) else 0.0
     if worst > tol.PATH_POINT_REL * mesh.diagonal:
         raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
+    ptr = np.r_[0, np.cumsum(_path_counts(traced, trace, len(texture_edges)))]
     node_ptr, node, key = _to_input_nodes(mesh, insertion, refined, ptr, kind, elem, s)
     if before is not None:
         node_ptr, node, key = _take_over(before, reused, insertion, node_ptr, node, key,
@@ -145,6 +146,80 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
         ptr=node_ptr, node=node, nodes=all_nodes, length=length,
         on_boundary=boundary_edges.copy(),
     )
+
+
+def _path_counts(traced, trace, n_edges):
+    counts = np.zeros(n_edges, np.int64)
+    counts[trace] = [len(p) for p in traced]
+    return counts
+
+
+def _recover_paths(refined: Mesh, traced, ends, trace, n_edges):
+    """:func:`_recover` of the paths ``traced`` of the texture edges ``trace``."""
+    points = np.concatenate(traced) if traced else np.zeros((0, 3))
+    ptr = np.r_[0, np.cumsum(_path_counts(traced, trace, n_edges))]
+    return _recover(refined, points, ptr, ends[:, 0], trace)
+
+
+def _traced_locally(refined: Mesh, ends: np.ndarray):
+    """Paths between the refined vertices ``ends`` (``(k, 2) int64``) traced on the faces
+    around them, and the rim of those faces; ``(None, None)`` if geometry-central refuses them.
+
+    A path of length ``l`` between ``a`` and ``b`` stays within ``l / 2`` of their midpoint, so
+    the faces with a corner within ``GEODESIC_REGION x |ab|`` of it hold every path up to twice
+    that long; one that reaches their rim is traced again on the whole mesh.
+
+    Returns
+    -------
+    traced : list of (q, 3) float64
+    rim : ((n',) bool, (e',) bool)
+        Refined vertices and edges on the rim of the faces used (not the input's boundary).
+    """
+    import potpourri3d as pp3d
+    from scipy.spatial import cKDTree
+
+    from ..mesh.topology import split_nonmanifold_vertices
+
+    if len(ends) == 0:
+        return [], None
+    v, f = refined.vertices, refined.faces
+    a, b = v[ends[:, 0]], v[ends[:, 1]]
+    centre, radius = 0.5 * (a + b), tol.GEODESIC_REGION * np.linalg.norm(b - a, axis=1)
+    near = np.zeros(len(v), bool)
+    for idx in cKDTree(v).query_ball_point(centre, radius):
+        near[idx] = True
+    used = np.flatnonzero(near[f].any(axis=1))
+    part = f[used]
+    count = np.bincount(refined.face_edges[used].ravel(), minlength=len(refined.edges))
+    rim_edge = (count > 0) & (count < refined.edge_face_count)
+    rim_vertex = np.zeros(len(v), bool)
+    rim_vertex[refined.edges[rim_edge].ravel()] = True
+    edges, face_edges = edge_topology(part)
+    split, source = split_nonmanifold_vertices(part, face_edges, len(edges))
+    local = np.full(len(v), -1, np.int64)
+    local[source[::-1]] = np.arange(len(source))[::-1]  # the first copy of each vertex
+    pairs = local[ends]
+    split_edges, split_face_edges = edge_topology(split)
+    piece = np.zeros(len(source), np.int64)
+    piece[split.ravel()] = np.repeat(face_components(split, split_face_edges, len(split_edges)), 3)
+    if (piece[pairs[:, 0]] != piece[pairs[:, 1]]).any():  # geometry-central runs out of
+        return None, None  # memory looking for a path between two pieces
+    try:
+        solver = pp3d.EdgeFlipGeodesicSolver(v[source], split)
+        traced = [solver.find_geodesic_path(int(p), int(q)) for p, q in pairs.tolist()]
+    except (RuntimeError, ValueError):
+        return None, None
+    return traced, (rim_vertex, rim_edge)
+
+
+def _touches(kind, elem, rim) -> bool:
+    """Whether a recovered path point lies on a rim vertex (kind 0) or rim edge (kind 1)."""
+    if rim is None:
+        return False
+    rim_vertex, rim_edge = rim
+    on_v = (kind == 0) & rim_vertex[np.where(kind == 0, elem, 0)]
+    on_e = (kind == 1) & rim_edge[np.where(kind == 1, elem, 0)]
+    return bool(on_v.any() or on_e.any())
 
 
 def _concat_nodes(a: ExtraNodes, b: ExtraNodes) -> ExtraNodes:
