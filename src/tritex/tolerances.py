@@ -58,6 +58,14 @@ PATH_POINT_REL = 1e-9
 # Repair rounds trace their few new edges on the faces within this many chord lengths of each
 # edge's midpoint (surface/geodesics.py), not on the whole mesh.
 GEODESIC_REGION = 2.0
+# A refined mesh of GEODESIC_CHUNKED_FACES faces or more is traced box by box, in worker
+# processes, each box holding about GEODESIC_CHUNK_FACES faces (a solver over 100k faces takes
+# 0.27 s to build, over 400k 1.56 s, over 1.6M 9.4 s; armadillo at 400k, scale 0.01: geodesics
+# 6.3 s on the whole mesh, 6.4 s in 3 boxes, 4.5 s in 7, in 2 processes).
+GEODESIC_CHUNKED_FACES = 300_000
+GEODESIC_CHUNK_FACES = 60_000
+# Processes tracing those boxes at once (no more than the machine's cores).
+GEODESIC_WORKERS = 2
 # Rounds of local texture-mesh repair (slides, flips, bisections) before tiling gives up: a
 # slit tip in a boundary takes three (slide, slide back, split) and flips after; the bunny at
 # scale 0.05, with two slits, takes nine.

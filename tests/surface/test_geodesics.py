@@ -76,3 +76,19 @@ def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkey
         assert np.array_equal(again.node, paths.node)
         assert np.array_equal(again.nodes.t, paths.nodes.t)
         assert np.array_equal(again.length, paths.length)
+
+
+@pytest.mark.parametrize("region", [2.0, 0.05], ids=["boxes", "rims-reached"])
+def test_paths_traced_box_by_box_in_workers_equal_one_solver(region, monkeypatch):
+    """A large mesh is traced in boxes by worker processes: the same paths as one solver over
+    all of it, also when paths reach their box's rim (a margin of 0.05 edge lengths) and are
+    traced again around themselves or over the whole mesh."""
+    tm = make_texture_mesh("spot", 0.05)
+    ins, paths = trace(tm)
+    monkeypatch.setattr(tol, "GEODESIC_CHUNKED_FACES", 0)
+    monkeypatch.setattr(tol, "GEODESIC_CHUNK_FACES", 1500)
+    monkeypatch.setattr(tol, "GEODESIC_REGION", region)
+    _, boxed = trace(tm)
+    assert np.array_equal(boxed.ptr, paths.ptr)
+    assert np.array_equal(boxed.node, paths.node)
+    assert np.array_equal(boxed.length, paths.length)

@@ -107,21 +107,13 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
     -------
     GeodesicPaths
     """
-    import potpourri3d as pp3d
 
     refined = Mesh(insertion.vertices, insertion.faces)
     ends = insertion.vertex_of_texture[texture_edges]
     reused = _reusable(before, texture_edges, boundary_edges)
     trace = np.flatnonzero(~boundary_edges & (reused < 0))
-    traced, rim = _traced_locally(refined, ends[trace]) if before is not None else (None, None)
-    if traced is not None:  # a repair round: its few edges traced on the faces around them
-        kind, elem, s, err = _recover_paths(refined, traced, ends, trace, len(texture_edges))
-        if _touches(kind, elem, rim):
-            traced = None
-    if traced is None:
-        solver = pp3d.EdgeFlipGeodesicSolver(insertion.vertices, insertion.faces)
-        traced = [solver.find_geodesic_path(int(a), int(b)) for a, b in ends[trace].tolist()]
-        kind, elem, s, err = _recover_paths(refined, traced, ends, trace, len(texture_edges))
+    traced, kind, elem, s, err = _trace(refined, ends, trace, len(texture_edges),
+                                        repair_round=before is not None)
     worst = float(err.max()) if len(err) else 0.0
     if worst > tol.PATH_POINT_REL * mesh.diagonal:
         raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
@@ -149,77 +141,219 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
 
 
 def _path_counts(traced, trace, n_edges):
+    """(n_edges,) int64 points per path (0 for edges not traced, or not yet: None)."""
     counts = np.zeros(n_edges, np.int64)
-    counts[trace] = [len(p) for p in traced]
+    counts[trace] = [0 if p is None else len(p) for p in traced]
     return counts
 
 
-def _recover_paths(refined: Mesh, traced, ends, trace, n_edges):
-    """:func:`_recover` of the paths ``traced`` of the texture edges ``trace``."""
-    points = np.concatenate(traced) if traced else np.zeros((0, 3))
+def _recover_paths(refined: Mesh, traced, ends, trace, n_edges, skip=None):
+    """:func:`_recover` of the paths ``traced`` of the texture edges ``trace`` (but ``skip``)."""
+    done = [p for p in traced if p is not None]
+    points = np.concatenate(done) if done else np.zeros((0, 3))
     ptr = np.r_[0, np.cumsum(_path_counts(traced, trace, n_edges))]
-    return _recover(refined, points, ptr, ends[:, 0], trace)
+    return _recover(refined, points, ptr, ends[:, 0], trace if skip is None else trace[~skip])
 
 
-def _traced_locally(refined: Mesh, ends: np.ndarray):
-    """Paths between the refined vertices ``ends`` (``(k, 2) int64``) traced on the faces
-    around them, and the rim of those faces; ``(None, None)`` if geometry-central refuses them.
+def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
+    """Geodesic paths of the texture edges ``trace`` on ``refined``, and their recovery.
 
-    A path of length ``l`` between ``a`` and ``b`` stays within ``l / 2`` of their midpoint, so
-    the faces with a corner within ``GEODESIC_REGION x |ab|`` of it hold every path up to twice
-    that long; one that reaches their rim is traced again on the whole mesh.
+    A large mesh is traced region by region (``GEODESIC_CHUNK_FACES`` faces each, plus a
+    margin), a repair round on the faces around its few edges, a small mesh with one solver
+    over all of it; a path that reaches its region's rim, or a region geometry-central
+    refuses, is traced again over the whole mesh.
 
     Returns
     -------
     traced : list of (q, 3) float64
-    rim : ((n',) bool, (e',) bool)
-        Refined vertices and edges on the rim of the faces used (not the input's boundary).
+        Path points of each edge of ``trace``.
+    kind, elem, s, err
+        From :func:`_recover`.
     """
     import potpourri3d as pp3d
+
+    pairs = ends[trace]
+    traced = _traced_in_regions(refined, pairs, _regions(refined, pairs, repair_round))
+    missing = np.flatnonzero([p is None for p in traced])
+    if not repair_round and 0 < len(missing) < len(traced):  # reached a box's rim
+        again = _traced_in_regions(refined, pairs[missing],
+                                   _regions(refined, pairs[missing], repair_round=True))
+        for i, path in zip(missing.tolist(), again, strict=True):
+            traced[i] = path
+        missing = np.flatnonzero([p is None for p in traced])
+    if len(missing):
+        solver = pp3d.EdgeFlipGeodesicSolver(refined.vertices, refined.faces)
+        for i in missing.tolist():
+            traced[i] = solver.find_geodesic_path(int(pairs[i, 0]), int(pairs[i, 1]))
+    return (traced, *_recover_paths(refined, traced, ends, trace, len(ends)))
+
+
+def _traced_in_regions(refined: Mesh, pairs: np.ndarray, regions) -> list:
+    """Path points of each row of ``pairs`` traced in its region; None where there is none, the
+    region was refused or the path reached the region's rim."""
+    traced = [None] * len(pairs)
+    for (sel, _), paths in zip(regions, _map_regions(refined, regions, pairs), strict=True):
+        if paths is not None:
+            for i, path in zip(sel.tolist(), paths, strict=True):
+                traced[i] = path
+    return traced
+
+
+def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool):
+    """``(sel, used)`` per region: rows of ``pairs`` traced there and the refined faces it holds.
+
+    In a repair round, one region: the faces with a corner within ``GEODESIC_REGION x |ab|`` of
+    each edge's midpoint (a path of length ``l`` stays within ``l / 2`` of it, so this holds
+    every path up to twice that long). On a mesh of ``GEODESIC_CHUNKED_FACES`` faces or more,
+    the edges are split into boxes of about ``GEODESIC_CHUNK_FACES`` faces (halving the longest
+    side), each holding the faces with a corner within ``GEODESIC_REGION`` times the box's
+    longest edge of it. Otherwise none.
+    """
     from scipy.spatial import cKDTree
 
+    v, f = refined.vertices, refined.faces
+    if len(pairs) == 0:
+        return []
+    a, b = v[pairs[:, 0]], v[pairs[:, 1]]
+    chord = np.linalg.norm(b - a, axis=1)
+    if repair_round:
+        near = np.zeros(len(v), bool)
+        for idx in cKDTree(v).query_ball_point(0.5 * (a + b), tol.GEODESIC_REGION * chord):
+            near[idx] = True
+        return [(np.arange(len(pairs)), np.flatnonzero(near[f].any(axis=1)))]
+    if len(f) < tol.GEODESIC_CHUNKED_FACES:
+        return []
+    k = -(-len(f) // tol.GEODESIC_CHUNK_FACES)
+    out = []
+    for sel in _boxes(0.5 * (a + b), np.arange(len(pairs)), k):
+        ends = np.concatenate([a[sel], b[sel]])
+        margin = tol.GEODESIC_REGION * chord[sel].max()
+        lo, hi = ends.min(axis=0) - margin, ends.max(axis=0) + margin
+        near = ((v >= lo) & (v <= hi)).all(axis=1)
+        out.append((sel, np.flatnonzero(near[f].any(axis=1))))
+    return out
+
+
+def _boxes(points: np.ndarray, idx: np.ndarray, k: int) -> list[np.ndarray]:
+    """``idx`` split into ``k`` groups of nearby ``points`` (recursive halving of the longest
+    side of their bounding box, in proportion to ``k``)."""
+    if k <= 1 or len(idx) <= 1:
+        return [idx]
+    p = points[idx]
+    axis = int(np.argmax(p.max(axis=0) - p.min(axis=0)))
+    order = idx[np.argsort(p[:, axis], kind="stable")]
+    cut = len(idx) * (k // 2) // k
+    return _boxes(points, order[:cut], k // 2) + _boxes(points, order[cut:], k - k // 2)
+
+
+def _region_mesh(refined: Mesh, used: np.ndarray, pairs: np.ndarray):
+    """The refined faces ``used`` as a mesh geometry-central takes, or None if it cannot hold
+    the paths between the refined vertices ``pairs`` (``(k, 2) int64``): an end missing, or
+    the two ends of a pair in different pieces (geometry-central runs out of memory there).
+
+    Returns
+    -------
+    vertices : (n', 3) float64
+    faces : (m', 3) int64
+        The faces, with a vertex per fan at a bow-tie.
+    ends : (k, 2) int64
+        ``pairs`` in that numbering.
+    source : (n',) int64
+        Refined vertex of each.
+    """
     from ..mesh.topology import split_nonmanifold_vertices
 
-    if len(ends) == 0:
-        return [], None
-    v, f = refined.vertices, refined.faces
-    a, b = v[ends[:, 0]], v[ends[:, 1]]
-    centre, radius = 0.5 * (a + b), tol.GEODESIC_REGION * np.linalg.norm(b - a, axis=1)
-    near = np.zeros(len(v), bool)
-    for idx in cKDTree(v).query_ball_point(centre, radius):
-        near[idx] = True
-    used = np.flatnonzero(near[f].any(axis=1))
-    part = f[used]
-    count = np.bincount(refined.face_edges[used].ravel(), minlength=len(refined.edges))
-    rim_edge = (count > 0) & (count < refined.edge_face_count)
-    rim_vertex = np.zeros(len(v), bool)
-    rim_vertex[refined.edges[rim_edge].ravel()] = True
+    v = refined.vertices
+    part = refined.faces[used]
     edges, face_edges = edge_topology(part)
     split, source = split_nonmanifold_vertices(part, face_edges, len(edges))
     local = np.full(len(v), -1, np.int64)
     local[source[::-1]] = np.arange(len(source))[::-1]  # the first copy of each vertex
-    pairs = local[ends]
+    ends = local[pairs]
     split_edges, split_face_edges = edge_topology(split)
     piece = np.zeros(len(source), np.int64)
     piece[split.ravel()] = np.repeat(face_components(split, split_face_edges, len(split_edges)), 3)
-    if (piece[pairs[:, 0]] != piece[pairs[:, 1]]).any():  # geometry-central runs out of
-        return None, None  # memory looking for a path between two pieces
+    if (ends < 0).any() or (piece[ends[:, 0]] != piece[ends[:, 1]]).any():
+        return None
+    return v[source], split, ends, source
+
+
+def _paths_on(vertices, faces, ends):
+    """Edge-flip geodesics between the vertex pairs ``ends``, or None if geometry-central
+    refuses the mesh."""
+    import potpourri3d as pp3d
+
     try:
-        solver = pp3d.EdgeFlipGeodesicSolver(v[source], split)
-        traced = [solver.find_geodesic_path(int(p), int(q)) for p, q in pairs.tolist()]
+        solver = pp3d.EdgeFlipGeodesicSolver(vertices, faces)
+        return [solver.find_geodesic_path(int(p), int(q)) for p, q in ends.tolist()]
     except (RuntimeError, ValueError):
-        return None, None
-    return traced, (rim_vertex, rim_edge)
+        return None
 
 
-def _touches(kind, elem, rim) -> bool:
-    """Whether a recovered path point lies on a rim vertex (kind 0) or rim edge (kind 1)."""
-    if rim is None:
-        return False
-    rim_vertex, rim_edge = rim
-    on_v = (kind == 0) & rim_vertex[np.where(kind == 0, elem, 0)]
-    on_e = (kind == 1) & rim_edge[np.where(kind == 1, elem, 0)]
-    return bool(on_v.any() or on_e.any())
+_SHARED_REFINED = None  # the refined mesh, for forked workers to read without a copy
+
+
+def _region_paths(job):
+    """The paths of one region ``job = (used, pairs)`` of the refined mesh, None for those that
+    reach its rim (an edge inside the refined mesh on the region's boundary, or its ends); None
+    for all if the region is refused (run in worker processes too)."""
+    used, pairs = job
+    refined = _SHARED_REFINED
+    part = _region_mesh(refined, used, pairs)
+    paths = None if part is None else _paths_on(*part[:3])
+    if paths is None:
+        return None
+    vertices, faces, ends, source = part
+    local = Mesh(vertices, faces)
+    counts = np.array([len(p) for p in paths])
+    ptr = np.r_[0, np.cumsum(counts)]
+    kind, elem, _, _ = _recover(local, np.concatenate(paths), ptr, ends[:, 0],
+                                np.arange(len(paths)))
+    rim_edge = local.edge_face_count == 1
+    rim_edge[rim_edge] = _interior_refined_edges(refined, source[local.edges[rim_edge]])
+    rim_vertex = np.zeros(len(vertices), bool)
+    rim_vertex[local.edges[rim_edge].ravel()] = True
+    hit = ((kind == 0) & rim_vertex[np.where(kind == 0, elem, 0)]) | (
+        (kind == 1) & rim_edge[np.where(kind == 1, elem, 0)])
+    touching = np.zeros(len(paths), bool)
+    touching[np.repeat(np.arange(len(paths)), counts)[hit]] = True
+    return [None if t else p for p, t in zip(paths, touching.tolist(), strict=True)]
+
+
+def _interior_refined_edges(refined: Mesh, pairs: np.ndarray) -> np.ndarray:
+    """(k,) bool: whether each vertex pair is an edge of ``refined`` with two faces."""
+    n = len(refined.vertices)
+    pairs = np.sort(pairs, axis=1)
+    key = refined.edges[:, 0] * n + refined.edges[:, 1]  # sorted: edges are sorted rows
+    want = pairs[:, 0] * n + pairs[:, 1]
+    pos = np.minimum(np.searchsorted(key, want), len(key) - 1)
+    return (key[pos] == want) & (refined.edge_face_count[pos] == 2)
+
+
+def _map_regions(refined: Mesh, regions, pairs):
+    """:func:`_region_paths` of each region: in ``GEODESIC_WORKERS`` processes when there are
+    several (the solver holds the GIL), in order, so the result does not depend on them.
+
+    The workers are forked: spawned ones would run the caller's main module again, which a
+    script without a ``__main__`` guard cannot take; they run numpy and geometry-central only.
+    """
+    import multiprocessing as mp
+    import os
+
+    global _SHARED_REFINED
+    jobs = [(used, pairs[sel]) for sel, used in regions]
+    workers = min(tol.GEODESIC_WORKERS, os.cpu_count() or 1, len(jobs))
+    _ = refined.edge_face_count  # with the face edges: computed once, before any fork
+    _SHARED_REFINED = refined
+    try:
+        if workers <= 1 or mp.parent_process() is not None:  # a batch worker: no nested pool
+            return [_region_paths(job) for job in jobs]
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(workers, mp_context=mp.get_context("fork")) as pool:
+            return list(pool.map(_region_paths, jobs))
+    finally:
+        _SHARED_REFINED = None
 
 
 def _concat_nodes(a: ExtraNodes, b: ExtraNodes) -> ExtraNodes:
