@@ -7,14 +7,27 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 
+def edge_half_edges(face_edges: np.ndarray, n_edges: int) -> np.ndarray:
+    """(e, 2) int64 the half-edges ``3 * face + side`` on each edge of a manifold mesh, in
+    increasing order; -1 in column 1 on the boundary (and in both for an unused edge).
+
+    A minimum and a maximum per edge: half the time of the stable sort they replace.
+    """
+    flat = np.asarray(face_edges).ravel()
+    h = np.arange(len(flat), dtype=np.int64)
+    first = np.full(n_edges, len(flat), np.int64)
+    last = np.full(n_edges, -1, np.int64)
+    np.minimum.at(first, flat, h)
+    np.maximum.at(last, flat, h)
+    return np.stack([np.where(last >= 0, first, -1), np.where(last > first, last, -1)], axis=1)
+
+
 def _edge_incidence(face_edges: np.ndarray, n_edges: int):
     """(2, k) int64 pairs of faces sharing an edge, and the (k,) edge of each pair."""
-    flat = face_edges.ravel()
-    order = np.argsort(flat, kind="stable")
-    e_sorted = flat[order]
-    same = e_sorted[1:] == e_sorted[:-1]
-    first, second = order[:-1][same], order[1:][same]
-    return np.stack([first // 3, second // 3]), e_sorted[1:][same], (first, second)
+    half = edge_half_edges(face_edges, n_edges)
+    edges = np.flatnonzero(half[:, 1] >= 0)
+    first, second = half[edges, 0], half[edges, 1]
+    return np.stack([first // 3, second // 3]), edges, (first, second)
 
 
 def face_components(faces: np.ndarray, face_edges: np.ndarray, n_edges: int) -> np.ndarray:

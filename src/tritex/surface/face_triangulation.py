@@ -88,13 +88,10 @@ class FaceTriangulation:
 
 def edge_faces(mesh) -> np.ndarray:
     """(e, 2) int64 the faces on each edge of ``mesh`` (-1 in column 1 on the boundary)."""
-    out = np.full((len(mesh.edges), 2), -1, np.int64)
-    fe = mesh.face_edges.ravel()
-    o = np.argsort(fe, kind="stable")
-    first = np.r_[True, fe[o][1:] != fe[o][:-1]]
-    out[fe[o][first], 0] = o[first] // 3
-    out[fe[o][~first], 1] = o[~first] // 3
-    return out
+    from ..mesh.topology import edge_half_edges
+
+    half = edge_half_edges(mesh.face_edges, len(mesh.edges))
+    return np.where(half >= 0, half // 3, -1)
 
 
 def face_frames(mesh, faces: np.ndarray) -> np.ndarray:

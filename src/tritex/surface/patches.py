@@ -16,6 +16,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from ..mesh import Mesh
+from ..mesh.topology import edge_half_edges
 from .overlay import Overlay
 
 
@@ -111,11 +112,9 @@ def label_patches(overlay: Overlay, triangles: np.ndarray, triangle_edges: np.nd
 
 def _regions(out: Mesh, is_cut: np.ndarray) -> np.ndarray:
     """(f,) int64 region of each face: faces joined across uncut interior edges."""
-    fe = out.face_edges.ravel()
-    order = np.argsort(fe, kind="stable")
-    e_sorted = fe[order]
-    same = (e_sorted[1:] == e_sorted[:-1]) & ~is_cut[e_sorted[1:]]
-    f1, f2 = order[:-1][same] // 3, order[1:][same] // 3
+    half = edge_half_edges(out.face_edges, len(out.edges))
+    joined = (half[:, 1] >= 0) & ~is_cut
+    f1, f2 = half[joined, 0] // 3, half[joined, 1] // 3
     m = len(out.faces)
     graph = sp.coo_matrix((np.ones(len(f1)), (f1, f2)), shape=(m, m))
     return connected_components(graph, directed=False)[1].astype(np.int64)
@@ -136,15 +135,8 @@ def _euler(out: Mesh, labels, n_regions):
     """(r,) int64 Euler characteristic V - E + F of each region."""
     nf = np.bincount(labels, minlength=n_regions)
     # An edge counts once for each distinct region among its (one or two) faces.
-    fe = out.face_edges
-    edge_region = np.full((len(out.edges), 2), -1, np.int64)
-    flat = fe.ravel()
-    order = np.argsort(flat, kind="stable")
-    e_sorted = flat[order]
-    first = np.r_[True, e_sorted[1:] != e_sorted[:-1]]
-    rl = np.repeat(labels, 3)[order]
-    edge_region[e_sorted[first], 0] = rl[first]
-    edge_region[e_sorted[~first], 1] = rl[~first]
+    half = edge_half_edges(out.face_edges, len(out.edges))
+    edge_region = np.where(half >= 0, labels[half // 3], -1)
     ne = np.bincount(edge_region[:, 0], minlength=n_regions)
     other = (edge_region[:, 1] != edge_region[:, 0]) & (edge_region[:, 1] >= 0)
     ne += np.bincount(edge_region[other, 1], minlength=n_regions)
