@@ -267,8 +267,9 @@ def _region_mesh(refined: Mesh, used: np.ndarray, pairs: np.ndarray):
     part = refined.faces[used]
     edges, face_edges = edge_topology(part)
     split, source = split_nonmanifold_vertices(part, face_edges, len(edges))
-    local = np.full(len(v), -1, np.int64)
-    local[source[::-1]] = np.arange(len(source))[::-1]  # the first copy of each vertex
+    local = np.full(len(v), len(source), np.int64)
+    np.minimum.at(local, source, np.arange(len(source)))  # the first copy of each vertex
+    local[local == len(source)] = -1
     ends = local[pairs]
     split_edges, split_face_edges = edge_topology(split)
     piece = np.zeros(len(source), np.int64)
