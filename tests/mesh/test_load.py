@@ -5,6 +5,7 @@ import pytest
 
 from tests.conftest import ALL_MESHES, shared_mesh
 from tritex import MeshError, load_mesh, mesh_from_arrays
+from tritex.mesh.topology import edge_topology
 
 TETRA_OBJ = """v 0 0 0
 v 1 0 0
@@ -44,6 +45,9 @@ def test_inward_tetrahedron_is_turned_outwards(tmp_path):
     mesh = load_mesh(write(tmp_path, "t.obj", flipped))
     assert signed_volume(mesh) == pytest.approx(1 / 6, abs=1e-15)
     assert mesh.repairs["flipped_faces"] == 4
+    # The edge topology carried over from before the faces were turned is the true one.
+    edges, face_edges = edge_topology(mesh.faces)
+    assert np.array_equal(mesh.edges, edges) and np.array_equal(mesh.face_edges, face_edges)
 
 
 def test_square_with_repairs():

@@ -37,6 +37,23 @@ class Mesh:
         """Length of the bounding-box diagonal (the unit of every ``*_rel`` quantity)."""
         return float(np.linalg.norm(self.vertices.max(0) - self.vertices.min(0)))
 
+    def reoriented(self, flip: np.ndarray, repairs: dict) -> Mesh:
+        """This mesh with the faces ``flip`` ((m,) bool) turned over and ``repairs`` recorded.
+
+        Its edges, and which edge each face side is, are carried over (a turned face
+        ``(a, b, c) -> (c, b, a)`` has sides ``b-c, a-b, c-a``), and so are its components, so
+        that loading a large mesh builds them once.
+        """
+        faces = self.faces.copy()
+        faces[flip] = faces[flip][:, ::-1]
+        out = Mesh(self.vertices, faces, self.name, repairs)
+        face_edges = self.face_edges.copy()
+        face_edges[flip] = face_edges[flip][:, [1, 0, 2]]
+        # cached_property stores in the instance dict, which a frozen dataclass leaves open.
+        out.__dict__["_edge_topology"] = (self.edges, face_edges)
+        out.__dict__["face_components"] = self.face_components
+        return out
+
     @cached_property
     def face_normals(self) -> np.ndarray:
         """(m, 3) float64 unit normals (zero for zero-area faces)."""

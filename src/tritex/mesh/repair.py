@@ -66,9 +66,9 @@ def mesh_from_arrays(vertices, faces, name: str = "<arrays>") -> Mesh:
     _refuse_nonmanifold_edges(mesh)
     v, f = _split_fans(mesh, repairs)
     v, f = _drop_unreferenced(v, f, repairs)
-    mesh = Mesh(v, f, name)
-    f = _orient(mesh, repairs)
-    return Mesh(v, f, name, repairs)
+    if v is not mesh.vertices or f is not mesh.faces:
+        mesh = Mesh(v, f, name)
+    return mesh.reoriented(_orientation(mesh, repairs), repairs)
 
 
 def _weld(v, f, repairs):
@@ -132,7 +132,8 @@ def _drop_unreferenced(v, f, repairs):
     return v, f
 
 
-def _orient(mesh, repairs):
+def _orientation(mesh, repairs) -> np.ndarray:
+    """(m,) bool faces to turn over: consistent winding per component, closed ones outwards."""
     flip, orientable = orientation_flips(mesh.faces, mesh.face_edges, len(mesh.edges))
     if not orientable.all():
         comps = np.unique(mesh.face_components[~orientable])
@@ -152,8 +153,7 @@ def _orient(mesh, repairs):
     open_c[comp[boundary_faces]] = True
     inward = (vol_c < 0) & ~open_c
     turn = inward[comp]
-    f[turn] = f[turn][:, ::-1]
     changed = int((flip ^ turn).sum())
     if changed:
         repairs["flipped_faces"] = changed
-    return f
+    return flip ^ turn
