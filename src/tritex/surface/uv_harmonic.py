@@ -5,6 +5,14 @@ Mean-value weights are positive, so with each patch boundary mapped monotonicall
 convex tile the map of every patch is one-to-one (no flipped face), unlike cotangent weights on
 the obtuse slivers that cutting leaves. All patches are solved together: their interior
 vertices never touch, so the one sparse system is block-diagonal.
+
+Mean-value coordinates reproduce affine maps, and straight sides by arc length are an affine
+map's boundary values, so a flat patch maps affinely, which already minimises every polyconvex
+conformal energy (MIPS among them) with that boundary. A patch's distortion is therefore its
+texture triangle's: the flat triangle with the patch's geodesic side lengths mapped onto the
+tile; measured on the shared meshes at scale 0.03, that figure's area-weighted p95 is within
+0.06 of this map's. Cotangent weights, and MIPS descent from this map, lowered the p95 by at most
+0.04 (bunny at 0.05) and by 0.00-0.03 at 0.02-0.03; cotangent weights flipped faces on fandisk.
 """
 
 from __future__ import annotations
@@ -14,36 +22,41 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
 
-def mean_value_weights(vertices: np.ndarray, faces: np.ndarray):
-    """Mean-value weights of every directed edge of a triangle mesh.
+def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarray):
+    """Mean-value weights of the directed edges out of the ``inner`` vertices, one term per
+    face corner (the weight of edge ``ij`` is the sum of its terms).
 
     Parameters
     ----------
     vertices : (v, 3) float64
     faces : (f, 3) int64
+    inner : (v,) bool
+        Vertices whose rows are wanted (the others' weights are never computed).
 
     Returns
     -------
-    scipy.sparse.csr_matrix
-        (v, v) float64, entry ``(i, j)`` = ``(tan(a/2) + tan(b/2)) / |x_i - x_j|`` with ``a``,
-        ``b`` the angles at ``i`` of the faces on each side of edge ``ij``.
+    row, col : (m,) int64
+        Directed edge ``row -> col``, ``row`` inner.
+    weight : (m,) float64
+        ``tan(a/2) / |x_row - x_col|`` with ``a`` the angle at ``row`` of the face the term
+        comes from; summed over the two faces of the edge, the mean-value weight
+        ``(tan(a/2) + tan(b/2)) / |x_i - x_j|`` (Floater 2003).
     """
     rows, cols, vals = [], [], []
     for k in range(3):
-        i, j, l = faces[:, k], faces[:, (k + 1) % 3], faces[:, (k + 2) % 3]
+        at = inner[faces[:, k]]
+        i, j, l = faces[at, k], faces[at, (k + 1) % 3], faces[at, (k + 2) % 3]
         a = vertices[j] - vertices[i]
         b = vertices[l] - vertices[i]
-        la = np.linalg.norm(a, axis=1)
-        lb = np.linalg.norm(b, axis=1)
+        la = np.sqrt(np.einsum("ij,ij->i", a, a))
+        lb = np.sqrt(np.einsum("ij,ij->i", b, b))
         sin = np.linalg.norm(np.cross(a, b), axis=1)
         # tan(alpha / 2) = sin / (1 + cos), written to stay accurate for any angle.
         half_tan = sin / (la * lb + np.einsum("ij,ij->i", a, b))
         rows += [i, i]
         cols += [j, l]
         vals += [half_tan / la, half_tan / lb]
-    n = len(vertices)
-    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(n, n))
+    return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
 
 
 def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarray:
@@ -69,11 +82,9 @@ def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarr
     nv = len(vertices)
     vertex_patch = np.zeros(nv, np.int64)
     vertex_patch[faces.ravel()] = np.repeat(face_patch, 3)
-    W = mean_value_weights(vertices, faces).tocoo()
     inner = ~is_boundary
+    r, c, w = mean_value_weights(vertices, faces, inner)
     index = np.cumsum(inner) - 1
-    keep = inner[W.row]
-    r, c, w = W.row[keep], W.col[keep], W.data[keep]
     to_inner = inner[c]
     n_in = int(inner.sum())
     diag = np.bincount(index[r], weights=w, minlength=n_in)
