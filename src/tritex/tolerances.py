@@ -64,6 +64,9 @@ GEODESIC_REGION = 2.0
 # 6.3 s on the whole mesh, 6.4 s in 3 boxes, 4.5 s in 7, in 2 processes).
 GEODESIC_CHUNKED_FACES = 300_000
 GEODESIC_CHUNK_FACES = 60_000
+# The harmonic UV system is solved in runs of whole patches of about this many unknowns (one
+# factorisation each: the bunny at 0.02 has 0.13M, the armadillo at 1.6M faces 1.5M).
+UV_BLOCK_UNKNOWNS = 250_000
 # Processes tracing those boxes at once (no more than the machine's cores).
 GEODESIC_WORKERS = 2
 # Rounds of local texture-mesh repair (slides, flips, bisections) before tiling gives up: a

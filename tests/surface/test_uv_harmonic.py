@@ -3,7 +3,9 @@ reproduction on a flat patch (its distortion is its texture triangle's, whatever
 map), bijectivity on a curved one, and patches solved together as if alone."""
 
 import numpy as np
+import pytest
 
+from tritex import tolerances as tol
 from tritex.metrics.distortion import face_distortion
 from tritex.surface.uv_boundary import TILE_CORNERS
 from tritex.surface.uv_harmonic import harmonic_uv, mean_value_weights
@@ -108,7 +110,11 @@ def test_curved_patch_is_one_to_one_inside_the_tile():
     assert np.abs(uv - (bary @ TILE_CORNERS)[faces]).max() > 1e-3
 
 
-def test_patches_solved_together_as_alone():
+@pytest.mark.parametrize("block", [10**9, 1], ids=["one-block", "block-per-patch"])
+def test_patches_solved_together_as_alone(block, monkeypatch):
+    """Patches solved as one system, or one factorisation per patch (UV_BLOCK_UNKNOWNS = 1:
+    every run of whole patches holds a single one), as if each were alone."""
+    monkeypatch.setattr(tol, "UV_BLOCK_UNKNOWNS", block)
     bary, faces, sides = patch_grid(seed=3)
     a, b = bary @ CORNERS, curved(bary)
     n = len(bary)

@@ -21,6 +21,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
+from .. import tolerances as tol
+
 
 def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarray):
     """Mean-value weights of the directed edges out of the ``inner`` vertices, one term per
@@ -84,7 +86,11 @@ def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarr
     vertex_patch[faces.ravel()] = np.repeat(face_patch, 3)
     inner = ~is_boundary
     r, c, w = mean_value_weights(vertices, faces, inner)
-    index = np.cumsum(inner) - 1
+    # Unknowns numbered patch by patch, so that the system's blocks are contiguous.
+    inner_vertices = np.flatnonzero(inner)
+    by_patch = inner_vertices[np.argsort(vertex_patch[inner_vertices], kind="stable")]
+    index = np.full(nv, -1, np.int64)
+    index[by_patch] = np.arange(len(by_patch))
     to_inner = inner[c]
     n_in = int(inner.sum())
     diag = np.bincount(index[r], weights=w, minlength=n_in)
@@ -98,8 +104,25 @@ def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarr
     rhs = np.zeros((n_in, 2))
     for d in range(2):
         rhs[:, d] = np.bincount(index[r[fixed]], weights=w[fixed] * value[:, d], minlength=n_in)
-    solved = spsolve(A, rhs).reshape(n_in, 2) if n_in else np.zeros((0, 2))
-    return corner_uv(faces, face_patch, is_boundary, bkey, buv, solved[index[np.arange(nv)]])
+    solved = _solve_by_blocks(A, rhs, vertex_patch[by_patch])
+    return corner_uv(faces, face_patch, is_boundary, bkey, buv, solved[index])
+
+
+def _solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
+    """(k, 2) float64 solution of the block-diagonal ``A x = rhs``, one factorisation per run of
+    whole patches of about ``UV_BLOCK_UNKNOWNS`` unknowns (rows sorted by ``patch_of_row``), so
+    that a large mesh never needs one factorisation of everything."""
+    n = len(patch_of_row)
+    if n == 0:
+        return np.zeros((0, 2))
+    starts = np.flatnonzero(np.r_[True, patch_of_row[1:] != patch_of_row[:-1]])
+    at = np.searchsorted(starts, np.arange(0, n, tol.UV_BLOCK_UNKNOWNS))
+    cuts = np.unique(starts[np.minimum(at, len(starts) - 1)])  # each at a patch's first row
+    bounds = np.r_[cuts, n]
+    out = np.zeros((n, 2))
+    for a, b in zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True):
+        out[a:b] = spsolve(A[a:b, a:b], rhs[a:b]).reshape(b - a, 2)
+    return out
 
 
 def lookup_boundary(bkey, buv, key):
