@@ -128,7 +128,7 @@ class Mesh:
         """Boundary loops, each a (k,) int64 array of vertex indices in the faces' direction."""
         from .topology import boundary_loops
 
-        return boundary_loops(self.faces)
+        return boundary_loops(self.faces, self.edge_face_count[self.face_edges] == 1)
 
     def component_euler(self) -> np.ndarray:
         """(c,) int64 Euler characteristic V - E + F of each component."""

@@ -49,18 +49,23 @@ def face_components(faces: np.ndarray, face_edges: np.ndarray, n_edges: int) -> 
     return labels.astype(np.int64)
 
 
-def boundary_loops(faces: np.ndarray) -> list[np.ndarray]:
+def boundary_loops(faces: np.ndarray, side_on_boundary: np.ndarray | None = None,
+                   ) -> list[np.ndarray]:
     """Boundary loops of a manifold mesh, each a (k,) int64 array of vertices in face order.
 
     A boundary edge is a directed face edge whose reverse is not a face edge; on a mesh with
     manifold vertices each boundary vertex starts exactly one, so loops are followed by it.
+    ``side_on_boundary`` ((m, 3) bool: face side k, corner k to k+1, has one face), where the
+    caller knows it, saves finding the reverses.
     """
     directed = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2).astype(np.int64)
-    n = int(faces.max()) + 1 if len(faces) else 0
-    key = directed[:, 0] * n + directed[:, 1]
-    rkey = np.sort(directed[:, 1] * n + directed[:, 0])
-    pos = np.minimum(np.searchsorted(rkey, key), len(rkey) - 1)
-    boundary = directed[rkey[pos] != key]  # a sorted lookup: 8x faster than np.isin here
+    if side_on_boundary is None:
+        n = int(faces.max()) + 1 if len(faces) else 0
+        key = directed[:, 0] * n + directed[:, 1]
+        rkey = np.sort(directed[:, 1] * n + directed[:, 0])
+        pos = np.minimum(np.searchsorted(rkey, key), len(rkey) - 1)
+        side_on_boundary = rkey[pos] != key  # a sorted lookup: 8x faster than np.isin here
+    boundary = directed[np.asarray(side_on_boundary).ravel()]
     if len(boundary) == 0:
         return []
     nxt = dict(zip(boundary[:, 0].tolist(), boundary[:, 1].tolist(), strict=True))

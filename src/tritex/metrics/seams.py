@@ -18,9 +18,12 @@ def bilinear(image: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     v = np.clip(y - 0.5, 0, h - 1.000001)
     x0, y0 = np.floor(u).astype(np.int64), np.floor(v).astype(np.int64)
     fx, fy = (u - x0)[:, None], (v - y0)[:, None]
-    img = image.astype(np.float64)
-    top = img[y0, x0] * (1 - fx) + img[y0, x0 + 1] * fx
-    bottom = img[y0 + 1, x0] * (1 - fx) + img[y0 + 1, x0 + 1] * fx
+
+    def at(yy, xx):  # only the texels looked up become float (not the whole atlas)
+        return image[yy, xx].astype(np.float64)
+
+    top = at(y0, x0) * (1 - fx) + at(y0, x0 + 1) * fx
+    bottom = at(y0 + 1, x0) * (1 - fx) + at(y0 + 1, x0 + 1) * fx
     return top * (1 - fy) + bottom * fy
 
 
