@@ -140,9 +140,25 @@ def _euler(out: Mesh, labels, n_regions):
     ne = np.bincount(edge_region[:, 0], minlength=n_regions)
     other = (edge_region[:, 1] != edge_region[:, 0]) & (edge_region[:, 1] >= 0)
     ne += np.bincount(edge_region[other, 1], minlength=n_regions)
-    key = np.unique(np.repeat(labels, 3) * len(out.vertices) + out.faces.ravel())
-    nv = np.bincount(key // len(out.vertices), minlength=n_regions)
+    nv = _vertices_per_region(out.faces, labels, len(out.vertices), n_regions)
     return nv - ne + nf
+
+
+def _vertices_per_region(faces, labels, n_vertices, n_regions):
+    """(r,) int64 distinct vertices of each region's faces: a vertex counts once for each
+    region among its faces (only the few on cuts have more than one, so only they are
+    sorted)."""
+    corner_label = np.repeat(labels, 3)
+    flat = faces.ravel()
+    lo = np.full(n_vertices, np.iinfo(np.int64).max)
+    hi = np.full(n_vertices, -1)
+    np.minimum.at(lo, flat, corner_label)
+    np.maximum.at(hi, flat, corner_label)
+    single = (hi >= 0) & (lo == hi)
+    count = np.bincount(lo[single], minlength=n_regions)
+    shared = ~single[flat]
+    pairs = np.unique(corner_label[shared] * n_vertices + flat[shared])
+    return count + np.bincount(pairs // n_vertices, minlength=n_regions)
 
 
 def _touches_open_boundary(out: Mesh, labels, is_cut, n_regions):
