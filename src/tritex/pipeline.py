@@ -280,6 +280,7 @@ def _report(mesh, tiling, assignment, seams, stages) -> dict:
             "crossing_chords": int(fig.crossing_chords),
             "crossing_chords_found": int(fig.crossing_chords_found),
             "repair_rounds": int(fig.repair_rounds),
+            "relax_rounds": int(fig.relax_rounds),
         },
         "seams": seams,
         "distortion": dict(fig.distortion),

@@ -58,12 +58,30 @@ PATH_POINT_REL = 1e-9
 # Repair rounds trace their few new edges on the faces within this many chord lengths of each
 # edge's midpoint (surface/geodesics.py), not on the whole mesh.
 GEODESIC_REGION = 2.0
+# More edges than this in a round are traced by boxes or one solver instead (finding the faces
+# around each costs more than a solver over a mesh of 100k faces).
+GEODESIC_LOCAL_MAX_EDGES = 500
 # A refined mesh of GEODESIC_CHUNKED_FACES faces or more is traced box by box, in worker
 # processes, each box holding about GEODESIC_CHUNK_FACES faces (a solver over 100k faces takes
 # 0.27 s to build, over 400k 1.56 s, over 1.6M 9.4 s; armadillo at 400k, scale 0.01: geodesics
 # 6.3 s on the whole mesh, 6.4 s in 3 boxes, 4.5 s in 7, in 2 processes).
 GEODESIC_CHUNKED_FACES = 300_000
 GEODESIC_CHUNK_FACES = 60_000
+# Geodesic relaxation of the texture mesh after tiling (surface/relax.py): when the geodesic
+# shape p95 of its triangles (within 0.06 of the final conformal p95) is above RELAX_ABOVE_P95,
+# the interior vertices of triangles distorted past RELAX_DISTORTION move RELAX_STEP of the way
+# to their neighbours' geodesic centroid, for up to RELAX_ROUNDS rounds that each lower it by
+# RELAX_MIN_GAIN; a vertex whose edges then cross is put back, up to RELAX_SETTLE_TRIES cuts a
+# round. Scale 0.03, p95 before -> 1 round -> 2 rounds: bunny 1.71 -> 1.52 -> 1.51, fandisk
+# 1.54 -> 1.45 -> 1.44, alligator 2.61 -> 2.52 -> 2.55 (kept at 1), woody 1.65 -> 1.63 (its
+# patches are whole input faces: their chords set the shape). Below 1.5 it is not worth its
+# time: the bunny at 0.02 would go 1.46 -> 1.43 for one more cut (1.1 s here).
+RELAX_ABOVE_P95 = 1.5
+RELAX_DISTORTION = 1.2
+RELAX_STEP = 0.8
+RELAX_ROUNDS = 2
+RELAX_MIN_GAIN = 0.003
+RELAX_SETTLE_TRIES = 3
 # The harmonic UV system is solved in runs of whole patches of about this many unknowns (one
 # factorisation each: the bunny at 0.02 has 0.13M, the armadillo at 1.6M faces 1.5M).
 UV_BLOCK_UNKNOWNS = 250_000

@@ -202,12 +202,12 @@ def _traced_in_regions(refined: Mesh, pairs: np.ndarray, regions) -> list:
 def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool):
     """``(sel, used)`` per region: rows of ``pairs`` traced there and the refined faces it holds.
 
-    In a repair round, one region: the faces with a corner within ``GEODESIC_REGION x |ab|`` of
-    each edge's midpoint (a path of length ``l`` stays within ``l / 2`` of it, so this holds
-    every path up to twice that long). On a mesh of ``GEODESIC_CHUNKED_FACES`` faces or more,
-    the edges are split into boxes of about ``GEODESIC_CHUNK_FACES`` faces (halving the longest
-    side), each holding the faces with a corner within ``GEODESIC_REGION`` times the box's
-    longest edge of it. Otherwise none.
+    In a repair round of at most ``GEODESIC_LOCAL_MAX_EDGES`` edges, one region: the faces
+    with a corner within ``GEODESIC_REGION x |ab|`` of each edge's midpoint (a path of length
+    ``l`` stays within ``l / 2`` of it, so this holds every path up to twice that long). Else,
+    on a mesh of ``GEODESIC_CHUNKED_FACES`` faces or more, the edges are split into boxes of
+    about ``GEODESIC_CHUNK_FACES`` faces (halving the longest side), each holding the faces with
+    a corner within ``GEODESIC_REGION`` times the box's longest edge of it. Otherwise none.
     """
     from scipy.spatial import cKDTree
 
@@ -216,7 +216,7 @@ def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool):
         return []
     a, b = v[pairs[:, 0]], v[pairs[:, 1]]
     chord = np.linalg.norm(b - a, axis=1)
-    if repair_round:
+    if repair_round and len(pairs) <= tol.GEODESIC_LOCAL_MAX_EDGES:
         near = np.zeros(len(v), bool)
         for idx in cKDTree(v).query_ball_point(0.5 * (a + b), tol.GEODESIC_REGION * chord):
             near[idx] = True

@@ -38,13 +38,15 @@ class TilingFigures:
         a patch that is not a disk bounded by its three sides), over all rounds.
     repair_rounds : int
         Rounds of texture-mesh repair needed (0: the texture mesh tiled as given).
+    relax_rounds : int
+        Rounds of geodesic relaxation kept (:mod:`~tritex.surface.relax`).
     uv_method : str
         ``"harmonic"`` or ``"geodesic"``.
     distortion : dict
         The report's ``distortion`` block (shared/DESIGN.md sections 4, 5).
     timings_s : dict
         Seconds per stage: ``geodesics`` (insertion + paths), ``cut`` (overlay + labels),
-        ``parameterize``, ``repair``.
+        ``parameterize``, ``repair``, ``relax`` (its rounds, their geodesics and cuts too).
     """
 
     face_ratio: float
@@ -52,6 +54,7 @@ class TilingFigures:
     crossing_chords: int
     defective_edges_found: int
     repair_rounds: int
+    relax_rounds: int
     uv_method: str
     distortion: dict = field(default_factory=dict)
     timings_s: dict = field(default_factory=dict)
@@ -154,7 +157,9 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
         tm = repaired
         timings["repair"] += time.perf_counter() - t0
         rounds += 1
-    return _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds)
+    tm, cut, relaxed = _relax(mesh, tm, cut, timings)
+    return _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
+                         relaxed)
 
 
 @dataclass(frozen=True, eq=False)
@@ -166,13 +171,48 @@ class _Cut:
     bad_edges: np.ndarray
 
 
+def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
+    """Rounds of :func:`~tritex.surface.relax.relaxed_texture_mesh` on a valid tiling whose
+    geodesic shape p95 is above ``RELAX_ABOVE_P95``, while they lower it by
+    ``RELAX_MIN_GAIN``; a moved vertex whose edges then cross or touch is put back (and the
+    round given up if that does not settle it).
+
+    Returns ``(tm, cut, rounds)``: the relaxed texture mesh, its valid cut, rounds kept.
+    """
+    from .relax import moved_vertices, relaxed_texture_mesh, shape_distortion_p95, with_vertices_of
+
+    t0 = time.perf_counter()
+    score, kept = shape_distortion_p95(tm, cut.paths), 0
+    for _ in range(tol.RELAX_ROUNDS if score > tol.RELAX_ABOVE_P95 else 0):
+        trial = relaxed_texture_mesh(tm, cut.paths)
+        if trial is None:
+            break
+        trial_cut, last_tm, last_cut = None, tm, cut
+        for _ in range(tol.RELAX_SETTLE_TRIES):
+            trial_cut = _cut(mesh, trial, timings, _traced_before(last_cut, last_tm, trial))
+            bad = np.unique(trial.edges[trial_cut.bad_edges])
+            back = bad[moved_vertices(tm, trial)[bad]]
+            if len(trial_cut.bad_edges) == 0 or len(back) == 0:
+                break
+            last_tm, last_cut = trial, trial_cut
+            trial = with_vertices_of(trial, tm, back)
+        if len(trial_cut.bad_edges):
+            break
+        new_score = shape_distortion_p95(trial, trial_cut.paths)
+        if new_score > score - tol.RELAX_MIN_GAIN:
+            break
+        tm, cut, score, kept = trial, trial_cut, new_score, kept + 1
+    timings["relax"] = time.perf_counter() - t0
+    return tm, cut, kept
+
+
 def _traced_before(cut: _Cut, tm: TextureMesh, repaired: TextureMesh):
     """What the next round can take over from ``cut``: the paths of the edges of ``tm`` whose
     ends ``repaired`` leaves in place (repairs append new vertices after the old ones)."""
     from .geodesics import TracedBefore
+    from .relax import moved_vertices
 
-    k = len(tm.faces)
-    moved = (repaired.faces[:k] != tm.faces) | (repaired.bary[:k] != tm.bary).any(axis=1)
+    moved = moved_vertices(tm, repaired)
     return TracedBefore(
         paths=cut.paths, edges=tm.edges, vertex_of_texture=cut.insertion.vertex_of_texture,
         n_texture_nodes=len(cut.insertion.nodes.kind), moved=moved,
@@ -229,7 +269,8 @@ def _open_flat_faces(ov, face_patch, sides, tm):
     return vertices, faces, face_source, face_patch
 
 
-def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds):
+def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
+                  relaxed):
     from ..metrics.distortion import distortion_summary, face_distortion
     from .uv_boundary import boundary_uv, side_parameters
     from .uv_harmonic import harmonic_uv
@@ -257,6 +298,7 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
         crossing_chords=len(ov.crossing_pairs),
         defective_edges_found=found_edges,
         repair_rounds=rounds,
+        relax_rounds=relaxed,
         uv_method=uv_method,
         distortion=distortion_summary(dist),
         timings_s={k: round(v, 4) for k, v in timings.items()},
