@@ -48,6 +48,15 @@ def test_folded_texture_mesh_is_repaired_or_refused():
     assert t.figures.crossing_chords == 0 and (t.face_patch >= 0).all()
 
 
+def test_a_repaired_texture_mesh_keeps_what_it_says_of_its_refinement():
+    from dataclasses import replace
+
+    tm = replace(make_texture_mesh("woody", 0.02), thin_parts_refined=True)
+    t = tritex.tile_surface(tm.mesh, tm)
+    assert t.figures.repair_rounds >= 1  # woody at 0.02 needs one round
+    assert t.texture_mesh.thin_parts_refined
+
+
 @pytest.mark.parametrize("method", ["harmonic", "geodesic"])
 def test_repaired_tiling_is_complete(method):
     tm = make_texture_mesh("spot", 0.03)

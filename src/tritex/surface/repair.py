@@ -18,6 +18,8 @@ geodesic, running through a texture vertex, or bounding a patch that is not a di
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from .. import tolerances as tol
@@ -174,10 +176,8 @@ def _node_surface_points(mesh, nodes, node: np.ndarray):
 
 
 def _with(tm, faces, bary, triangles, on_boundary):
-    return TextureMesh(
-        mesh=tm.mesh, faces=faces, bary=bary, triangles=triangles,
-        edge_length=tm.edge_length, on_boundary=on_boundary,
-    )
+    """``tm`` with new vertices and triangles (what it says of refinements kept)."""
+    return replace(tm, faces=faces, bary=bary, triangles=triangles, on_boundary=on_boundary)
 
 
 def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray,
