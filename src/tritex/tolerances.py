@@ -184,3 +184,36 @@ PHOTO_SEAM_FEATHER_PX = 4.0
 PHOTO_TRANSITION_WINDOW = 0.15
 PHOTO_TRANSITION_REACH = 0.3
 PHOTO_MATERIAL_DISK = 0.3
+
+# Regular texture triangles (surface/remesh.py, conformal_relax.py, valence_flips.py,
+# boundary_slide.py). Flip + relax rounds of the clean-up of poor triangles before the conformal
+# relaxation, which does the rest (4 rounds left the same figures; 1 left a fold on a thin torus).
+IMPROVE_ROUNDS = 2
+# Conformal relaxation of the texture mesh (surface/conformal_relax.py): Gauss-Seidel sweeps of
+# Newton steps on each free vertex's star (MIPS energy of the map onto the equilateral tile),
+# each step halved at most RELAX_BACKTRACKS times; no star triangle's area may fall below
+# RELAX_AREA_FLOOR of what it was at the start of the sweep.
+RELAX_SWEEPS = 2
+RELAX_NEWTON_STEPS = 3
+RELAX_BACKTRACKS = 8
+RELAX_AREA_FLOOR = 0.2
+# Rounds of RELAX_SWEEPS sweeps and a boundary slide (3 x 3 sweeps: bunny 0.03 p95 1.61 for
+# 1.63, 0.02 s more; 3 x 1 or 2 x 3: 0.01-0.03 worse).
+REGULARISE_ROUNDS = 3
+# Valence flips (at most FLIP_ROUNDS rounds) may not raise the pair's largest MIPS energy
+# beyond FLIP_VALENCE_MAX_MIPS (K = 2); boundary vertices weigh FLIP_BOUNDARY_WEIGHT.
+FLIP_ROUNDS = 10
+FLIP_VALENCE_MAX_MIPS = 2.5
+FLIP_BOUNDARY_WEIGHT = 2.0
+# Boundary vertices slide along the input's boundary to the best of 2 SLIDE_CANDIDATES + 1
+# positions SLIDE_STEP x L apart (located among the segments at the SLIDE_NEAREST nearest input
+# boundary vertices; a slide walks over at most SLIDE_MAX_SEGMENTS input segments).
+SLIDE_STEP = 0.04
+SLIDE_CANDIDATES = 4
+SLIDE_NEAREST = 8
+SLIDE_MAX_SEGMENTS = 64
+# A slide keeps each boundary edge within this range x L (or no further out than it was).
+SLIDE_EDGE_RANGE = (0.8, 1.2)
+# Where a hole's arcs bulge (surface/remesh.py), points are added only while the boundary
+# edges stay longer than this x L.
+BOUNDARY_EDGE_MIN = 0.5

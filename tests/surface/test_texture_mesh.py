@@ -6,7 +6,7 @@ import pytest
 from tests.conftest import ALL_MESHES, CLOSED_MESHES, shared_mesh
 from tritex import ParameterError, mesh_from_arrays, texture_mesh
 from tritex.metrics.texture_mesh_quality import facing, triangle_angles_deg
-from tritex.tolerances import FOLDED_FACING
+from tritex.tolerances import FOLDED_FACING, SLIDE_EDGE_RANGE
 
 ON_SURFACE_TOL = 1e-9  # x diagonal
 # Sideways triangles (laid across a limb thinner than L) measured at scale 0.05; none elsewhere.
@@ -40,8 +40,11 @@ def test_unit_square_hand_computed():
     # equal chords near L take 15 or 16 edges (the corners need not be vertices).
     loops = tm.as_mesh().boundary_loops
     assert len(loops) == 1 and len(loops[0]) in (15, 16)
+    # Resampled at chords within [0.9, 1.15] L, then slid along the sides to better triangles
+    # within SLIDE_EDGE_RANGE x L.
     chords = np.linalg.norm(x[np.roll(loops[0], -1)] - x[loops[0]], axis=1)
-    assert chords.min() >= 0.9 * 0.25 and chords.max() <= 1.15 * 0.25
+    lo, hi = SLIDE_EDGE_RANGE
+    assert chords.min() >= lo * 0.25 and chords.max() <= hi * 0.25
     # Euler characteristic of a disk; area / (sqrt(3)/4 L^2) = 36.95 triangles, within 10%.
     assert tm.as_mesh().component_euler().tolist() == [1]
     assert abs(len(tm.triangles) / (1 / (np.sqrt(3) / 4 * 0.25**2)) - 1) <= 0.10
@@ -117,12 +120,13 @@ def test_invariants_on_shared_meshes(name, scale):
     q = tm.summary()
     assert q["sideways_triangles"] == int((cos <= 0).sum())
     assert q["sideways_triangles"] <= SIDEWAYS_KNOWN.get((name, scale), 0)
-    # The bunny's smallest holes are 2.4-5 L round: they take more, shorter boundary edges so
-    # that no arc bulges into the surface (tolerances.BOUNDARY_BULGE_MAX), which costs angles.
+    # The bunny's smallest holes are 2.4-5 L round: they take more, shorter boundary edges (down
+    # to BOUNDARY_EDGE_MIN x L) so that no arc bulges into the surface; at 0.05 the smallest is
+    # 1.4 L round, a triangle of 0.45 L sides.
     small_holes = name == "stanford-bunny"
-    assert q["min_angle_deg"] >= (10.0 if small_holes else 15.0)
+    assert q["min_angle_deg"] >= 15.0
     assert q["boundary_edge_min_over_L"] is None or q["boundary_edge_min_over_L"] >= (
-        0.35 if small_holes else 0.5
+        0.44 if small_holes and scale == 0.05 else 0.5
     )
     assert abs(q["count_ratio"] - 1) <= 0.10
     if name in CLOSED_MESHES:
@@ -131,7 +135,7 @@ def test_invariants_on_shared_meshes(name, scale):
     elif name != "alligator" or scale == 0.02:
         assert q["frac_angle_below_30"] <= 0.03
         # At 0.05 the bunny's small holes' short edges are a large share of all edges.
-        assert q["edge_length_cv"] <= (0.21 if small_holes and scale == 0.05 else 0.155)
+        assert q["edge_length_cv"] <= (0.18 if small_holes and scale == 0.05 else 0.155)
 
 
 def test_boundary_vertices_lie_on_input_boundary():

@@ -18,6 +18,18 @@ bunny in <= 2 s):
   cheap remeshing pass on the now coarse mesh re-settles the interior next to the loops.
 - Every vertex is finally projected exactly onto the input (libigl closest points) and stored
   as a surface point; triangles facing against the surface under them are relaxed away.
+- Then the triangles are made closer to equilateral, since each patch is mapped onto the
+  equilateral tile: valence flips (6 edges inside, one triangle per 60 degrees of corner on
+  the boundary), Newton steps on each interior vertex's star minimising the conformal (MIPS)
+  energy of its triangles' maps onto the equilateral triangle (conformal_relax.py), and
+  boundary vertices slid along the input boundary to the best of a few positions
+  (boundary_slide.py). Harmonic-UV conformal p95 at scale 0.03: bunny 1.71 -> 1.63, fandisk
+  1.54 -> 1.50, woody 1.65 -> 1.54, alligator 2.61 -> 2.26. Tried and dropped: flips lowering
+  the pair's MIPS energy (bunny tiling failed: crossing geodesics), a size term in the energy
+  (raised p95 by 0.1 for little less edge spread), skipping stars that wrap round a ridge.
+  Should regularising fold a star wrapped round a limb thinner than L, the mesh from before it
+  is kept.
+- Where a hole's arcs bulge, points are added only while boundary edges stay over L/2.
 - A component whose texture mesh is invalid at the requested length (the scale is too coarse
   for a thin limb or a handle, so its topology breaks or triangles fold flat against the
   surface) is remeshed alone at a finer length, and the report says which components were
@@ -44,8 +56,11 @@ from ..mesh.mesh import vertex_normals
 from ..mesh.surface_point import surface_positions
 from ..mesh.topology import boundary_loops, face_components
 from ..metrics.texture_mesh_quality import facing
+from .boundary_slide import BoundaryPath, slide_boundary
+from .conformal_relax import relax_conformal
 from .improve import improve_texture_mesh
 from .texture_mesh import TextureMesh
+from .valence_flips import flip_valence
 
 
 @dataclass(frozen=True)
@@ -138,8 +153,45 @@ def _try_length(part: Mesh, length: float, rng, thin: bool):
     on_b = np.zeros(len(u), bool)
     for loop in boundary_loops(g):
         on_b[loop] = True
-    faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b)
-    return faces, bary, g, on_b, _problem(part, faces, bary, g)
+    faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b, tol.IMPROVE_ROUNDS)
+    regular = _regularise(part, (faces, bary), g, on_b, length)
+    problem = _problem(part, *regular)
+    if problem is None:
+        return *regular, on_b, None
+    # Relaxing a star wrapped round a limb thinner than L can fold it: judge the texture mesh
+    # as it was before, and keep that one if it is valid.
+    problem = _problem(part, faces, bary, g)
+    return faces, bary, g, on_b, problem
+
+
+def _regularise(part: Mesh, points, g, on_b, length: float):
+    """Valence flips, then ``REGULARISE_ROUNDS`` rounds of conformal relaxation of the interior
+    vertices and slides of the boundary ones.
+
+    Parameters
+    ----------
+    part : Mesh
+    points : tuple
+        ``(faces, bary)``: the texture vertices as surface points, (k,) int64 and (k, 3).
+    g : (t, 3) int64
+    on_b : (k,) bool
+    length : float
+        Target edge length ``L``.
+
+    Returns
+    -------
+    faces, bary, g
+        The vertices moved on the surface, and the triangles after the flips.
+    """
+    faces, bary = points
+    g = flip_valence(surface_positions(part, faces, bary), g, part.face_normals[faces], on_b)
+    loops = boundary_loops(g)
+    path = BoundaryPath(part) if loops else None
+    for _ in range(tol.REGULARISE_ROUNDS):
+        faces, bary = relax_conformal(part, faces, bary, g, on_b, tol.RELAX_SWEEPS)
+        if loops:
+            faces, bary = slide_boundary(part, (faces, bary), g, (loops, path), length)
+    return faces, bary, g
 
 
 def _remesh(u, g, length, iterations, feature=None):
@@ -361,12 +413,15 @@ def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: f
     # Where a hole's loop bulges into the surface (a hole only a few L round), an interior texture
     # vertex next to an edge is hidden behind the arc, and its geodesic to the edge's end would
     # hug the hole: add points until no arc bulges more than BOUNDARY_BULGE_MAX x its chord.
-    # Jagged loops (a scan's torn edge) bulge at every scale: stop at twice the count.
+    # Jagged loops (a scan's torn edge) bulge at every scale: stop at twice the count, or
+    # before the chord falls under BOUNDARY_EDGE_MIN x L.
     m, most = len(best), min(2 * len(best) + 6, len(p))
     while (normals is not None and m < most
            and _max_bulge(p, s, normals, best % total) > tol.BOUNDARY_BULGE_MAX):
-        m += 1
-        best, _ = _chord_walk(p, s, m, start)
+        params, chord = _chord_walk(p, s, m + 1, start)
+        if chord < tol.BOUNDARY_EDGE_MIN * length:
+            break
+        m, best = m + 1, params
     return best % total
 
 
@@ -394,18 +449,15 @@ def _max_bulge(p, s, normals, params) -> float:
 def _chord_walk(p, s, n, start):
     """Bisect the chord ``D`` of an ``n``-point equal-chord walk from arc length ``start``."""
     total = s[-1]
+    ext_p, ext_s = _extended_loop(p, s)
     lo, hi = 0.0, total / n
     best = None
     for _ in range(30):
         d = 0.5 * (lo + hi)
-        params = _walk(p, s, n, start, d)
+        params, closing = _walk(ext_p, ext_s, n, start, d, total)
         if params is None:
             hi = d
             continue
-        closing = np.linalg.norm(
-            _polyline_point(p, s, np.array([params[-1] % total]))[0]
-            - _polyline_point(p, s, np.array([start % total]))[0]
-        )
         best = (params, d)
         if closing > d:
             lo = d
@@ -416,16 +468,20 @@ def _chord_walk(p, s, n, start):
     return best
 
 
-def _walk(p, s, n, start, d):
-    """Parameters of ``n`` points, each the first at chord ``d`` after the previous, or None
-    when the loop runs out first."""
+def _extended_loop(p, s):
+    """The closed polyline ``p`` (k, 3) run twice, (2k + 1, 3), with its arc lengths."""
+    total = s[-1]
+    return np.vstack([p, p, p[:1]]), np.r_[s[:-1], s[:-1] + total, 2 * total]
+
+
+def _walk(ext_p, ext_s, n, start, d, total):
+    """Parameters of ``n`` points, each the first at chord ``d`` after the previous, and the
+    closing chord from the last back to the first; ``(None, nan)`` when the loop (run twice:
+    :func:`_extended_loop`) runs out first."""
     from .._numba import njit
 
-    total = s[-1]
-    ext_p = np.vstack([p, p, p[:1]])
-    ext_s = np.r_[s[:-1], s[:-1] + total, 2 * total]
-    params, ok = njit(_walk_kernel)(ext_p, ext_s, n, start, d, total)
-    return params if ok else None
+    params, ok, closing = njit(_walk_kernel)(ext_p, ext_s, n, start, d, total)
+    return (params, closing) if ok else (None, np.nan)
 
 
 def _walk_kernel(ext_p, ext_s, n, start, d, total):
@@ -434,6 +490,8 @@ def _walk_kernel(ext_p, ext_s, n, start, d, total):
     params[0] = start
     t = start
     i = np.searchsorted(ext_s, t, side="right") - 1  # segment holding t
+    first = ext_p[i] + (t - ext_s[i]) / max(ext_s[i + 1] - ext_s[i], 1e-300) * (
+        ext_p[i + 1] - ext_p[i])
     for step in range(1, n):
         w = (t - ext_s[i]) / max(ext_s[i + 1] - ext_s[i], 1e-300)
         x = ext_p[i] + w * (ext_p[i + 1] - ext_p[i])
@@ -441,7 +499,7 @@ def _walk_kernel(ext_p, ext_s, n, start, d, total):
         while j < m and np.sqrt(((ext_p[j] - x) ** 2).sum()) < d:
             j += 1
         if j >= m:
-            return params, False
+            return params, False, 0.0
         # Solve |a + w (b - a) - x| = d on the segment ending at vertex j, from t if it is
         # the segment holding t.
         a, sa = (ext_p[j - 1], ext_s[j - 1]) if j - 1 > i else (x, t)
@@ -450,10 +508,12 @@ def _walk_kernel(ext_p, ext_s, n, start, d, total):
         w = (-qb + np.sqrt(max(qb * qb - 4 * qa * qc, 0.0))) / (2 * qa) if qa > 0 else 0.0
         t = sa + min(max(w, 0.0), 1.0) * (ext_s[j] - sa)
         if t >= start + total:
-            return params, False
+            return params, False, 0.0
         params[step] = t
         i = j - 1
-    return params, True
+    w = (t - ext_s[i]) / max(ext_s[i + 1] - ext_s[i], 1e-300)
+    last = ext_p[i] + w * (ext_p[i + 1] - ext_p[i])
+    return params, True, np.sqrt(((last - first) ** 2).sum())
 
 
 def _circular(d: np.ndarray, total: float) -> np.ndarray:
