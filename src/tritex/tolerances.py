@@ -67,21 +67,21 @@ GEODESIC_LOCAL_MAX_EDGES = 500
 # 6.3 s on the whole mesh, 6.4 s in 3 boxes, 4.5 s in 7, in 2 processes).
 GEODESIC_CHUNKED_FACES = 300_000
 GEODESIC_CHUNK_FACES = 60_000
-# Geodesic relaxation of the texture mesh after tiling (surface/relax.py): when the geodesic
-# shape p95 of its triangles (within 0.06 of the final conformal p95) is above RELAX_ABOVE_P95,
-# the interior vertices of triangles distorted past RELAX_DISTORTION move RELAX_STEP of the way
-# to their neighbours' geodesic centroid, for up to RELAX_ROUNDS rounds that each lower it by
-# RELAX_MIN_GAIN; a vertex whose edges then cross is put back, up to RELAX_SETTLE_TRIES cuts a
-# round. Scale 0.03, p95 before -> 1 round -> 2 rounds: bunny 1.71 -> 1.52 -> 1.51, fandisk
-# 1.54 -> 1.45 -> 1.44, alligator 2.61 -> 2.52 -> 2.55 (kept at 1), woody 1.65 -> 1.63 (its
-# patches are whole input faces: their chords set the shape). Below 1.5 it is not worth its
-# time: the bunny at 0.02 would go 1.46 -> 1.43 for one more cut (1.1 s here).
-RELAX_ABOVE_P95 = 1.5
-RELAX_DISTORTION = 1.2
-RELAX_STEP = 0.8
-RELAX_ROUNDS = 2
-RELAX_MIN_GAIN = 0.003
-RELAX_SETTLE_TRIES = 3
+# Geodesic relaxation of the texture mesh after tiling (surface/geodesic_relax.py): when the
+# geodesic shape p95 of its triangles (within 0.06 of the final conformal p95) is above
+# GEODESIC_RELAX_ABOVE_P95, the interior vertices of triangles distorted past
+# GEODESIC_RELAX_DISTORTION move GEODESIC_RELAX_STEP of the way to their neighbours' geodesic
+# centroid, for up to GEODESIC_RELAX_ROUNDS rounds that each lower it by GEODESIC_RELAX_MIN_GAIN;
+# a vertex whose edges then cross is put back, up to GEODESIC_RELAX_SETTLE_TRIES cuts a round.
+# Conformal p95 at 0.03 after the regularised remesh -> relaxed: bunny 1.63 -> 1.50, fandisk
+# 1.50 -> 1.44 (on the plain remesh: bunny 1.71 -> 1.51, fandisk 1.54 -> 1.45). Below 1.45 a
+# round is not worth its time (a cut of the whole mesh, 1.1 s on the bunny at 0.02, p95 1.44).
+GEODESIC_RELAX_ABOVE_P95 = 1.45
+GEODESIC_RELAX_DISTORTION = 1.2
+GEODESIC_RELAX_STEP = 0.8
+GEODESIC_RELAX_ROUNDS = 2
+GEODESIC_RELAX_MIN_GAIN = 0.003
+GEODESIC_RELAX_SETTLE_TRIES = 3
 # The harmonic UV system is solved in runs of whole patches of about this many unknowns (one
 # factorisation each: the bunny at 0.02 has 0.13M, the armadillo at 1.6M faces 1.5M).
 UV_BLOCK_UNKNOWNS = 250_000

@@ -39,7 +39,7 @@ class TilingFigures:
     repair_rounds : int
         Rounds of texture-mesh repair needed (0: the texture mesh tiled as given).
     relax_rounds : int
-        Rounds of geodesic relaxation kept (:mod:`~tritex.surface.relax`).
+        Rounds of geodesic relaxation kept (:mod:`~tritex.surface.geodesic_relax`).
     uv_method : str
         ``"harmonic"`` or ``"geodesic"``.
     distortion : dict
@@ -172,23 +172,28 @@ class _Cut:
 
 
 def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
-    """Rounds of :func:`~tritex.surface.relax.relaxed_texture_mesh` on a valid tiling whose
-    geodesic shape p95 is above ``RELAX_ABOVE_P95``, while they lower it by
-    ``RELAX_MIN_GAIN``; a moved vertex whose edges then cross or touch is put back (and the
+    """Rounds of :func:`~tritex.surface.geodesic_relax.relaxed_texture_mesh` on a valid tiling whose
+    geodesic shape p95 is above ``GEODESIC_RELAX_ABOVE_P95``, while they lower it by
+    ``GEODESIC_RELAX_MIN_GAIN``; a moved vertex whose edges then cross or touch is put back (and the
     round given up if that does not settle it).
 
     Returns ``(tm, cut, rounds)``: the relaxed texture mesh, its valid cut, rounds kept.
     """
-    from .relax import moved_vertices, relaxed_texture_mesh, shape_distortion_p95, with_vertices_of
+    from .geodesic_relax import (
+        moved_vertices,
+        relaxed_texture_mesh,
+        shape_distortion_p95,
+        with_vertices_of,
+    )
 
     t0 = time.perf_counter()
     score, kept = shape_distortion_p95(tm, cut.paths), 0
-    for _ in range(tol.RELAX_ROUNDS if score > tol.RELAX_ABOVE_P95 else 0):
+    for _ in range(tol.GEODESIC_RELAX_ROUNDS if score > tol.GEODESIC_RELAX_ABOVE_P95 else 0):
         trial = relaxed_texture_mesh(tm, cut.paths)
         if trial is None:
             break
         trial_cut, last_tm, last_cut = None, tm, cut
-        for _ in range(tol.RELAX_SETTLE_TRIES):
+        for _ in range(tol.GEODESIC_RELAX_SETTLE_TRIES):
             trial_cut = _cut(mesh, trial, timings, _traced_before(last_cut, last_tm, trial))
             bad = np.unique(trial.edges[trial_cut.bad_edges])
             back = bad[moved_vertices(tm, trial)[bad]]
@@ -199,7 +204,7 @@ def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
         if len(trial_cut.bad_edges):
             break
         new_score = shape_distortion_p95(trial, trial_cut.paths)
-        if new_score > score - tol.RELAX_MIN_GAIN:
+        if new_score > score - tol.GEODESIC_RELAX_MIN_GAIN:
             break
         tm, cut, score, kept = trial, trial_cut, new_score, kept + 1
     timings["relax"] = time.perf_counter() - t0
@@ -209,8 +214,8 @@ def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
 def _traced_before(cut: _Cut, tm: TextureMesh, repaired: TextureMesh):
     """What the next round can take over from ``cut``: the paths of the edges of ``tm`` whose
     ends ``repaired`` leaves in place (repairs append new vertices after the old ones)."""
+    from .geodesic_relax import moved_vertices
     from .geodesics import TracedBefore
-    from .relax import moved_vertices
 
     moved = moved_vertices(tm, repaired)
     return TracedBefore(

@@ -6,9 +6,11 @@ triangle with the patch's three *geodesic* side lengths mapped onto the tile (se
 geodesic runs longer than its chord where the surface bends between its ends (bunny at scale
 0.03: 5% of the edges over 11% longer, 1% over 43%), and those triangles hold the tail of the
 distortion. Each round therefore moves the interior vertices of the triangles whose geodesic
-shape is distorted past ``RELAX_DISTORTION`` towards the geodesic centroid of their neighbours:
-by ``RELAX_STEP`` times the mean over its edges of the log-map vector (the path's length along
-its first direction, in the tangent plane), then onto the surface at the closest point.
+shape is distorted past ``GEODESIC_RELAX_DISTORTION`` towards the geodesic centroid of their
+neighbours: by ``GEODESIC_RELAX_STEP`` times the mean over its edges of the log-map vector (the
+path's length along its first direction, in the tangent plane), then onto the surface at the
+closest point. (``conformal_relax`` evens out the chords before tiling; this evens out the
+geodesics after.)
 
 Measured (harmonic p95, scale 0.03): bunny 1.71 -> 1.51 and fandisk 1.54 -> 1.45 after 3 to
 5 rounds; flipping edges by geodesic lengths instead would have improved 9 of the bunny's 1199
@@ -83,7 +85,7 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths) -> TextureMesh |
     """
     d, _ = triangle_shape_distortion(paths.length[tm.triangle_edges])
     move = np.zeros(len(tm.faces), bool)
-    move[tm.triangles[d > tol.RELAX_DISTORTION].ravel()] = True
+    move[tm.triangles[d > tol.GEODESIC_RELAX_DISTORTION].ravel()] = True
     move &= ~tm.on_boundary
     if not move.any():
         return None
@@ -104,7 +106,7 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths) -> TextureMesh |
     np.add.at(total, ends[ok], log)
     count = np.bincount(ends[ok], minlength=len(tm.faces))
     move &= count > 0
-    target = tm.positions[move] + tol.RELAX_STEP * total[move] / count[move, None]
+    target = tm.positions[move] + tol.GEODESIC_RELAX_STEP * total[move] / count[move, None]
     faces, bary, _ = closest_surface_points(mesh, target)
     new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
     new_faces[move], new_bary[move] = faces, bary

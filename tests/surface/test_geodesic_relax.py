@@ -8,7 +8,7 @@ from tests.conftest import shared_mesh
 from tests.surface.conftest import make_texture_mesh
 from tritex import tile_surface
 from tritex import tolerances as tol
-from tritex.surface.relax import (
+from tritex.surface.geodesic_relax import (
     moved_vertices,
     relaxed_texture_mesh,
     shape_distortion_p95,
@@ -39,7 +39,7 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only():
     moved = moved_vertices(tm, relaxed)
     d, _ = triangle_shape_distortion(cut.paths.length[tm.triangle_edges])
     candidates = np.zeros(len(moved), bool)
-    candidates[tm.triangles[d > tol.RELAX_DISTORTION].ravel()] = True
+    candidates[tm.triangles[d > tol.GEODESIC_RELAX_DISTORTION].ravel()] = True
     assert moved.any() and not (moved & ~candidates).any()
     assert not (moved & tm.on_boundary).any()
     d2, _, _ = igl.point_mesh_squared_distance(relaxed.positions, tm.mesh.vertices,
@@ -56,7 +56,7 @@ def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)
     tm = make_texture_mesh(name, 0.03)
     relaxed = tile_surface(mesh, tm)
-    monkeypatch.setattr(tol, "RELAX_ROUNDS", 0)
+    monkeypatch.setattr(tol, "GEODESIC_RELAX_ROUNDS", 0)
     plain = tile_surface(mesh, tm)
     assert plain.figures.relax_rounds == 0 and relaxed.figures.relax_rounds >= 1
     assert plain.figures.distortion["conformal_p95"] >= before
@@ -69,5 +69,5 @@ def test_meshes_below_the_bar_are_not_relaxed():
     tm = make_texture_mesh("spot", 0.03)
     tiling = tile_surface(tm.mesh, tm)
     cut = _cut(tm.mesh, tiling.texture_mesh, {"geodesics": 0.0, "cut": 0.0, "repair": 0.0})
-    assert shape_distortion_p95(tiling.texture_mesh, cut.paths) <= tol.RELAX_ABOVE_P95
+    assert shape_distortion_p95(tiling.texture_mesh, cut.paths) <= tol.GEODESIC_RELAX_ABOVE_P95
     assert tiling.figures.relax_rounds == 0
