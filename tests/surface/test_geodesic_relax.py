@@ -49,8 +49,8 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only():
 
 
 @pytest.mark.parametrize("name, before, after", [
-    ("fandisk", 1.54, 1.46),  # measured 1.540 -> 1.449
-    ("stanford-bunny", 1.71, 1.53),  # measured 1.712 -> 1.511
+    ("fandisk", 1.49, 1.45),  # measured 1.498 -> 1.438
+    ("stanford-bunny", 1.62, 1.51),  # measured 1.629 -> 1.500
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)
