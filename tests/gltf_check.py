@@ -1,4 +1,5 @@
-"""Run the Khronos glTF validator (npm ``gltf-validator``, installed in viewer/ by ``make``)."""
+"""Run the Khronos glTF validator (npm ``gltf-validator``, installed in viewer/ by ``make``) and
+the outside checker ``shared/tools/check_glb.py`` on a written .glb."""
 
 from __future__ import annotations
 
@@ -6,10 +7,11 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 
 import pytest
 
-from tests.conftest import REPO
+from tests.conftest import REPO, SHARED_TOOLS
 
 VALIDATOR = REPO / "viewer" / "scripts" / "validate-gltf.mjs"
 MODULE = REPO / "viewer" / "node_modules" / "gltf-validator"
@@ -26,4 +28,11 @@ def validate_gltf(path) -> dict:
             pytest.fail("the glTF validator is not installed: run `make test`")
         pytest.skip("glTF validator not installed (run `make test` to install viewer/ packages)")
     proc = subprocess.run(["node", str(VALIDATOR), str(path)], capture_output=True, text=True)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def check_glb(path) -> dict:
+    """The outside checker's figures of ``path`` (seam errors, distortion, flipped faces)."""
+    proc = subprocess.run([sys.executable, str(SHARED_TOOLS / "check_glb.py"), str(path)],
+                          capture_output=True, text=True)
     return json.loads(proc.stdout.strip().splitlines()[-1])

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tests.conftest import REPO, SHARED_TOOLS
-from tests.gltf_check import validate_gltf
+from tests.gltf_check import check_glb, validate_gltf
 from tritex import ParameterError
 from tritex.pipeline import texture
 
@@ -53,9 +53,7 @@ def test_glb_passes_validator_checker_and_reloads(spot_result, tmp_path):
     spot_result.save(path)
     v = validate_gltf(path)
     assert v["errors"] == 0 and v["warnings"] == 0, v["messages"]
-    proc = subprocess.run([sys.executable, str(SHARED_TOOLS / "check_glb.py"), str(path)],
-                          capture_output=True, text=True)
-    check = json.loads(proc.stdout)
+    check = check_glb(path)
     assert check["seam_error_mean"] <= SEAM_MEAN_MAX and check["seam_error_max"] <= SEAM_MAX_MAX
     assert check["flipped_faces"] == 0 and check["degenerate_faces"] == 0
     loaded = trimesh.load(path, force="mesh", process=False)

@@ -1,19 +1,20 @@
 """Issue 5's figures on every shared mesh: textured end to end at scale 0.03, default tiles.
 
-Coverage, seams and flips are the issue's limits; distortion is held to what was measured
-(issue 5 asks conformal p95 <= 1.5: reached on spot, rocker-arm and the bunny at 0.02, not yet
-on the others, whose figures are guarded here so that they do not get worse).
+Coverage, seams and flips are the issue's limits, in the report and by the outside checker on
+the .glb; distortion is held to what was measured (issue 5 asks conformal p95 <= 1.5: reached
+on spot, fandisk, rocker-arm and the bunny, not yet on woody, the alligator and the armadillo,
+whose figures are guarded here so that they do not get worse).
 """
 
 import pytest
 
 from tests.conftest import ALL_MESHES, SHARED_MESHES
-from tests.gltf_check import validate_gltf
+from tests.gltf_check import check_glb, validate_gltf
 from tritex import texture
 
-CONFORMAL_P95_MEASURED = {  # at 0.03, harmonic UV, +0.05
-    "spot": 1.50, "woody": 1.70, "alligator": 2.66, "fandisk": 1.59, "rocker-arm": 1.51,
-    "stanford-bunny": 1.77, "armadillo": 2.13,
+CONFORMAL_P95_MEASURED = {  # at 0.03, harmonic UV, +0.03
+    "spot": 1.45, "woody": 1.56, "alligator": 2.29, "fandisk": 1.47, "rocker-arm": 1.46,
+    "stanford-bunny": 1.53, "armadillo": 1.87,
 }
 
 
@@ -31,3 +32,5 @@ def test_shared_mesh_textures_at_the_default_scale(name, tmp_path):
     result.save(tmp_path / "out.glb")
     v = validate_gltf(tmp_path / "out.glb")
     assert v["errors"] == 0 and v["warnings"] == 0, v["messages"]
+    check = check_glb(tmp_path / "out.glb")  # float32 UVs: a face flat in UV reads as flipped
+    assert check["flipped_faces"] == 0 and check["seam_error_mean"] <= 1.0

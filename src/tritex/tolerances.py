@@ -98,6 +98,9 @@ REPAIR_FLIP_MAX_CORNER_DEG = 175.0
 # Passes that split faces with all three corners on one patch side (flat in UV); each pass
 # splits every such face whose edge is not shared with another one being split.
 FLAT_FACE_PASSES = 4
+# A face whose corners all lie on its patch's boundary and whose tile-space area (x2) is below
+# this (tile area 0.43) lies along one side: it is split open like an exactly collinear one.
+FLAT_FACE_UV_AREA = 1e-12
 
 # Tiles (tiles/): tile-set limits, the bands that must match across edges, and synthesis knobs.
 TILE_SIZE_RANGE = (16, 4096)  # tile edge length in atlas pixels

@@ -262,7 +262,9 @@ def _open_flat_faces(ov, face_patch, sides, tm):
         a, b = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
         area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
         flat = np.zeros(len(faces), bool)
-        flat[np.flatnonzero(all_fixed)[area <= 0]] = True
+        # Collinear on one side, or nearly: rounding leaves some at +1e-18, which float32 UVs
+        # in a .glb turn into zero or mirrored faces.
+        flat[np.flatnonzero(all_fixed)[area <= tol.FLAT_FACE_UV_AREA]] = True
         if not flat.any():
             break
         cut = np.sort(ov.cut, axis=1)
