@@ -67,6 +67,9 @@ GEODESIC_LOCAL_MAX_EDGES = 500
 # 6.3 s on the whole mesh, 6.4 s in 3 boxes, 4.5 s in 7, in 2 processes).
 GEODESIC_CHUNKED_FACES = 300_000
 GEODESIC_CHUNK_FACES = 60_000
+# A region holds the cells (faces nearest a texture vertex) of its texture vertices and of those
+# this many texture edges away.
+GEODESIC_CELL_RINGS = 2
 # Geodesic relaxation of the texture mesh after tiling (surface/geodesic_relax.py): when the
 # geodesic shape p95 of its triangles (within 0.06 of the final conformal p95) is above
 # GEODESIC_RELAX_ABOVE_P95, the interior vertices of triangles distorted past

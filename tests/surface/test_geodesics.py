@@ -78,16 +78,18 @@ def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkey
         assert np.array_equal(again.length, paths.length)
 
 
-@pytest.mark.parametrize("region", [2.0, 0.05], ids=["boxes", "rims-reached"])
-def test_paths_traced_box_by_box_in_workers_equal_one_solver(region, monkeypatch):
-    """A large mesh is traced in boxes by worker processes: the same paths as one solver over
-    all of it, also when paths reach their box's rim (a margin of 0.05 edge lengths) and are
-    traced again around themselves or over the whole mesh."""
+@pytest.mark.parametrize("region, rings", [(2.0, 2), (0.05, 0)], ids=["cells", "rims-reached"])
+def test_paths_traced_region_by_region_in_workers_equal_one_solver(region, rings, monkeypatch):
+    """A large mesh is traced region by region (the cells of groups of texture vertices) by
+    worker processes: the same paths as one solver over all of it, also when paths reach their
+    region's rim (no ring of cells round a group) and are traced again around themselves (a
+    region of 0.05 chords, too small) and then over the whole mesh."""
     tm = make_texture_mesh("spot", 0.05)
     ins, paths = trace(tm)
     monkeypatch.setattr(tol, "GEODESIC_CHUNKED_FACES", 0)
     monkeypatch.setattr(tol, "GEODESIC_CHUNK_FACES", 1500)
     monkeypatch.setattr(tol, "GEODESIC_REGION", region)
+    monkeypatch.setattr(tol, "GEODESIC_CELL_RINGS", rings)
     _, boxed = trace(tm)
     assert np.array_equal(boxed.ptr, paths.ptr)
     assert np.array_equal(boxed.node, paths.node)

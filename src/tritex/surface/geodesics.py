@@ -205,9 +205,8 @@ def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool):
     In a repair round of at most ``GEODESIC_LOCAL_MAX_EDGES`` edges, one region: the faces
     with a corner within ``GEODESIC_REGION x |ab|`` of each edge's midpoint (a path of length
     ``l`` stays within ``l / 2`` of it, so this holds every path up to twice that long). Else,
-    on a mesh of ``GEODESIC_CHUNKED_FACES`` faces or more, the edges are split into boxes of
-    about ``GEODESIC_CHUNK_FACES`` faces (halving the longest side), each holding the faces with
-    a corner within ``GEODESIC_REGION`` times the box's longest edge of it. Otherwise none.
+    on a mesh of ``GEODESIC_CHUNKED_FACES`` faces or more, about one region per
+    ``GEODESIC_CHUNK_FACES`` faces (:func:`_cell_regions`). Otherwise none.
     """
     from scipy.spatial import cKDTree
 
@@ -223,15 +222,36 @@ def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool):
         return [(np.arange(len(pairs)), np.flatnonzero(near[f].any(axis=1)))]
     if len(f) < tol.GEODESIC_CHUNKED_FACES:
         return []
-    k = -(-len(f) // tol.GEODESIC_CHUNK_FACES)
+    return _cell_regions(refined, pairs, -(-len(f) // tol.GEODESIC_CHUNK_FACES))
+
+
+def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
+    """``k`` regions of the edges ``pairs`` of a large mesh: the texture vertices split into
+    ``k`` groups of nearby ones, each edge traced with its first end's group, on the faces with
+    a corner closer to the group's vertices, or to those ``GEODESIC_CELL_RINGS`` texture edges
+    from them, than to any other texture vertex (a box round the group would also hold every
+    limb passing through it: twice the faces on the armadillo)."""
+    import scipy.sparse as sp
+    from scipy.spatial import cKDTree
+
+    v, f = refined.vertices, refined.faces
+    texture = np.unique(pairs)
+    cell = cKDTree(v[texture]).query(v)[1]  # nearest texture vertex of every refined vertex
+    a, b = np.searchsorted(texture, pairs[:, 0]), np.searchsorted(texture, pairs[:, 1])
+    n = len(texture)
+    ring = sp.coo_matrix((np.ones(2 * len(a) + n), (np.r_[a, b, np.arange(n)],
+                                                    np.r_[b, a, np.arange(n)])), shape=(n, n))
+    ring = ring.tocsr()
     out = []
-    for sel in _boxes(0.5 * (a + b), np.arange(len(pairs)), k):
-        ends = np.concatenate([a[sel], b[sel]])
-        margin = tol.GEODESIC_REGION * chord[sel].max()
-        lo, hi = ends.min(axis=0) - margin, ends.max(axis=0) + margin
-        near = ((v >= lo) & (v <= hi)).all(axis=1)
-        out.append((sel, np.flatnonzero(near[f].any(axis=1))))
-    return out
+    for group in _boxes(v[texture], np.arange(n), k):
+        mine = np.zeros(n, bool)
+        mine[group] = True
+        sel = np.flatnonzero(mine[a])
+        reach = mine.astype(np.float64)
+        for _ in range(tol.GEODESIC_CELL_RINGS):
+            reach = ring @ reach
+        out.append((sel, np.flatnonzero((reach > 0)[cell[f]].any(axis=1))))
+    return [(sel, used) for sel, used in out if len(sel)]
 
 
 def _boxes(points: np.ndarray, idx: np.ndarray, k: int) -> list[np.ndarray]:
@@ -247,9 +267,9 @@ def _boxes(points: np.ndarray, idx: np.ndarray, k: int) -> list[np.ndarray]:
 
 
 def _region_mesh(refined: Mesh, used: np.ndarray, pairs: np.ndarray):
-    """The refined faces ``used`` as a mesh geometry-central takes, or None if it cannot hold
-    the paths between the refined vertices ``pairs`` (``(k, 2) int64``): an end missing, or
-    the two ends of a pair in different pieces (geometry-central runs out of memory there).
+    """The refined faces ``used`` as a mesh geometry-central takes, with the refined vertex
+    pairs ``pairs`` (``(k, 2) int64``) in its numbering: -1 for a pair it cannot hold (an end
+    missing, or the two ends in different pieces: geometry-central runs out of memory there).
 
     Returns
     -------
@@ -257,7 +277,7 @@ def _region_mesh(refined: Mesh, used: np.ndarray, pairs: np.ndarray):
     faces : (m', 3) int64
         The faces, with a vertex per fan at a bow-tie.
     ends : (k, 2) int64
-        ``pairs`` in that numbering.
+        ``pairs`` in that numbering, or -1.
     source : (n',) int64
         Refined vertex of each.
     """
@@ -274,19 +294,20 @@ def _region_mesh(refined: Mesh, used: np.ndarray, pairs: np.ndarray):
     split_edges, split_face_edges = edge_topology(split)
     piece = np.zeros(len(source), np.int64)
     piece[split.ravel()] = np.repeat(face_components(split, split_face_edges, len(split_edges)), 3)
-    if (ends < 0).any() or (piece[ends[:, 0]] != piece[ends[:, 1]]).any():
-        return None
-    return v[source], split, ends, source
+    ok = (ends >= 0).all(axis=1)
+    ok[ok] = piece[ends[ok, 0]] == piece[ends[ok, 1]]
+    return v[source], split, np.where(ok[:, None], ends, -1), source
 
 
 def _paths_on(vertices, faces, ends):
-    """Edge-flip geodesics between the vertex pairs ``ends``, or None if geometry-central
-    refuses the mesh."""
+    """Edge-flip geodesics between the vertex pairs ``ends`` (None for a pair of -1), or None
+    if geometry-central refuses the mesh."""
     import potpourri3d as pp3d
 
     try:
         solver = pp3d.EdgeFlipGeodesicSolver(vertices, faces)
-        return [solver.find_geodesic_path(int(p), int(q)) for p, q in ends.tolist()]
+        return [solver.find_geodesic_path(int(p), int(q)) if p >= 0 else None
+                for p, q in ends.tolist()]
     except (RuntimeError, ValueError):
         return None
 
@@ -295,21 +316,21 @@ _SHARED_REFINED = None  # the refined mesh, for forked workers to read without a
 
 
 def _region_paths(job):
-    """The paths of one region ``job = (used, pairs)`` of the refined mesh, None for those that
-    reach its rim (an edge inside the refined mesh on the region's boundary, or its ends); None
-    for all if the region is refused (run in worker processes too)."""
+    """The paths of one region ``job = (used, pairs)`` of the refined mesh, None for those it
+    cannot hold or that reach its rim (an edge inside the refined mesh on the region's boundary,
+    or its ends); None for all if geometry-central refuses it (run in worker processes too)."""
     used, pairs = job
     refined = _SHARED_REFINED
-    part = _region_mesh(refined, used, pairs)
-    paths = None if part is None else _paths_on(*part[:3])
+    vertices, faces, ends, source = _region_mesh(refined, used, pairs)
+    paths = _paths_on(vertices, faces, ends)
     if paths is None:
         return None
-    vertices, faces, ends, source = part
     local = Mesh(vertices, faces)
-    counts = np.array([len(p) for p in paths])
+    counts = np.array([0 if p is None else len(p) for p in paths], np.int64)
+    done = [p for p in paths if p is not None]
     ptr = np.r_[0, np.cumsum(counts)]
-    kind, elem, _, _ = _recover(local, np.concatenate(paths), ptr, ends[:, 0],
-                                np.arange(len(paths)))
+    kind, elem, _, _ = _recover(local, np.concatenate(done) if done else np.zeros((0, 3)), ptr,
+                                ends[:, 0], np.flatnonzero(counts))
     rim_edge = local.edge_face_count == 1
     rim_edge[rim_edge] = _interior_refined_edges(refined, source[local.edges[rim_edge]])
     rim_vertex = np.zeros(len(vertices), bool)
