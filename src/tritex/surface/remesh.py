@@ -196,10 +196,23 @@ def _regularise(part: Mesh, points, g, on_b, length: float):
 
 
 def _remesh(u, g, length, iterations, feature=None):
-    import gpytoolbox
+    """gpytoolbox's Botsch-Kobbelt remesher at ``length``, ``feature`` and boundary vertices
+    kept. It calls the C++ binding as gpytoolbox's ``remesh_botsch`` does, without the
+    wrapper's manifoldness check and its own boundary search (0.24 s of 1.16 s on the bunny):
+    the mesh here is validated, and its boundary is known from the sorted edge keys."""
+    from gpytoolbox_bindings import _remesh_botsch_cpp_impl
 
-    extra = {} if feature is None else {"feature": feature.astype(np.int32)}
-    u, g = gpytoolbox.remesh_botsch(u, g.astype(np.int32), i=iterations, h=length, **extra)
+    loops = boundary_loops(g)
+    keep = np.concatenate([np.zeros(0, np.int64) if feature is None else feature,
+                           np.unique(np.concatenate(loops)) if loops else np.zeros(0, np.int64)])
+    uniq, first = np.unique(keep, return_index=True)
+    keep = uniq[np.argsort(first)]  # features first, then boundary vertices, as the wrapper
+    order = np.r_[keep, np.setdiff1d(np.arange(len(u)), keep, assume_unique=True)]
+    rank = np.empty(len(u), np.int64)
+    rank[order] = np.arange(len(u))
+    u, g = _remesh_botsch_cpp_impl(
+        np.ascontiguousarray(u[order], np.float64), rank[g].astype(np.int32), iterations,
+        length, np.arange(len(keep), dtype=np.int32), np.zeros((0, 2), np.int32), True)
     return np.asarray(u, np.float64), np.asarray(g, np.int64)
 
 
