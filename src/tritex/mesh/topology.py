@@ -84,6 +84,34 @@ def boundary_loops(faces: np.ndarray, side_on_boundary: np.ndarray | None = None
     return loops
 
 
+def _several_fans(flat, rows, cols) -> bool:
+    """Whether any vertex's corners (``flat``: the vertex of each) fall in two or more fans,
+    corners ``rows[i]`` and ``cols[i]`` being joined (union-find: a tenth of the time of the
+    sparse components that number the fans when there are)."""
+    parent = np.arange(len(flat))
+    for i in range(len(rows)):
+        a, b = rows[i], cols[i]
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    first = np.full(flat.max() + 1 if len(flat) else 0, -1)
+    for c in range(len(flat)):
+        r = c
+        while parent[r] != r:
+            r = parent[r]
+        v = flat[c]
+        if first[v] < 0:
+            first[v] = r
+        elif first[v] != r:
+            return True
+    return False
+
+
 def orientation_flips(faces: np.ndarray, face_edges: np.ndarray, n_edges: int):
     """Which faces to flip so that every component is consistently oriented.
 
@@ -166,6 +194,12 @@ def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edge
     ib = np.where(same, b2, a2)
     rows = np.r_[a1, b1]
     cols = np.r_[ia, ib]
+    from .._numba import njit
+
+    if not njit(_several_fans)(flat, rows, cols):  # the usual case: number the used vertices
+        used = np.zeros(int(flat.max(initial=-1)) + 1, bool)
+        used[flat] = True
+        return (np.cumsum(used) - 1)[faces].astype(np.int64), np.flatnonzero(used)
     graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * m, 3 * m))
     _, fan = connected_components(graph, directed=False)
     key = np.stack([flat, fan], axis=1)
