@@ -44,7 +44,11 @@ def load_mesh(path) -> Mesh:
             f"{name}: unknown mesh format '{p.suffix}'; give one of {', '.join(FORMATS)}."
         )
     try:
-        loaded = trimesh.load(str(p), force="mesh", process=False)
+        # A single mesh comes back as it is; only a scene (glTF, multi-object files) is merged
+        # into one, as force="mesh" does for both, copying a 1.6M-face PLY for 0.65 s.
+        loaded = trimesh.load(str(p), process=False)
+        if isinstance(loaded, trimesh.Scene):
+            loaded = loaded.to_mesh()
     except Exception as exc:  # trimesh raises many types for corrupt files
         raise MeshError(
             f"{name}: the file could not be read ({type(exc).__name__}: {exc}); "
