@@ -152,3 +152,21 @@ def test_shared_meshes_load_manifold_and_oriented(name):
     assert len(mesh.boundary_loops) == expected_loops
     if expected_loops == 0:
         assert signed_volume(mesh) > 0
+
+
+def test_glb_scene_is_merged_into_one_mesh(tmp_path):
+    import trimesh
+
+    # Two tetrahedra in one glTF scene, the second moved by its node's transform.
+    a = trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                        [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]], process=False)
+    scene = trimesh.Scene()
+    scene.add_geometry(a, node_name="a")
+    moved = trimesh.transformations.translation_matrix([3, 0, 0])
+    scene.add_geometry(a.copy(), node_name="b", transform=moved)
+    path = tmp_path / "two.glb"
+    scene.export(path)
+    mesh = load_mesh(path)
+    assert len(mesh.faces) == 8 and mesh.n_components == 2
+    assert mesh.vertices[:, 0].max() == pytest.approx(4.0)
+    assert mesh.component_euler().tolist() == [2, 2]
