@@ -258,5 +258,7 @@ SLIDE_MAX_SEGMENTS = 64
 # A slide keeps each boundary edge within this range x L (or no further out than it was).
 SLIDE_EDGE_RANGE = (0.8, 1.2)
 # Where a hole's arcs bulge (surface/remesh.py), points are added only while the boundary
-# edges stay longer than this x L.
-BOUNDARY_EDGE_MIN = 0.5
+# edges stay longer than this x L (bunny edge CV at 0.02 / 0.05: 0.5 -> 0.139 / 0.170, 0.7 ->
+# 0.127 / 0.148, and p95 at 0.03 1.500 -> 1.496; the flipped UV face once seen at 0.7 was a
+# face flat along a patch side, split open since).
+BOUNDARY_EDGE_MIN = 0.7
