@@ -1,5 +1,4 @@
-"""Run the Khronos glTF validator (npm ``gltf-validator``, installed in viewer/ by ``make``) and
-the outside checker ``shared/tools/check_glb.py`` on a written .glb."""
+"""Run the Khronos glTF validator (npm ``gltf-validator``, installed in viewer/ by ``make``)."""
 
 from __future__ import annotations
 
@@ -7,11 +6,10 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 
 import pytest
 
-from tests.conftest import REPO, SHARED_TOOLS
+from tests.conftest import REPO
 
 VALIDATOR = REPO / "viewer" / "scripts" / "validate-gltf.mjs"
 MODULE = REPO / "viewer" / "node_modules" / "gltf-validator"
@@ -30,9 +28,3 @@ def validate_gltf(path) -> dict:
     proc = subprocess.run(["node", str(VALIDATOR), str(path)], capture_output=True, text=True)
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
-
-def check_glb(path) -> dict:
-    """The outside checker's figures of ``path`` (seam errors, distortion, flipped faces)."""
-    proc = subprocess.run([sys.executable, str(SHARED_TOOLS / "check_glb.py"), str(path)],
-                          capture_output=True, text=True)
-    return json.loads(proc.stdout.strip().splitlines()[-1])

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from tests.conftest import REPO, SHARED_TOOLS
-from tests.gltf_check import check_glb, validate_gltf
+from tests.gltf_check import validate_gltf
+from tests.outside_checkers import check_glb, outside_check
 from tritex import ParameterError
 from tritex.pipeline import texture
 
@@ -174,7 +175,5 @@ def test_no_visible_repetition_on_a_flat_square(tmp_path):
     plane, out = tmp_path / "plane.obj", tmp_path / "plane.glb"
     subprocess.run([sys.executable, tool, "--make-plane", str(plane), "64"], check=True)
     texture(plane, edge_length=0.1).save(out)
-    proc = subprocess.run([sys.executable, tool, str(out), "0.05"], capture_output=True,
-                          text=True)
-    figures = json.loads(proc.stdout)
+    figures = outside_check("check_periodicity.py", out, 0.05)
     assert figures["uncovered"] == 0.0 and figures["peak"] <= 0.25

@@ -9,7 +9,8 @@ whose figures are guarded here so that they do not get worse).
 import pytest
 
 from tests.conftest import ALL_MESHES, SHARED_MESHES
-from tests.gltf_check import check_glb, validate_gltf
+from tests.gltf_check import validate_gltf
+from tests.outside_checkers import check_glb
 from tritex import texture
 
 CONFORMAL_P95_MEASURED = {  # at 0.03, harmonic UV, +0.03

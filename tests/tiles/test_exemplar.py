@@ -4,14 +4,13 @@ variants, symmetric strips, parameter and file checks, the CLI."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from functools import cache
 
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED_TOOLS, photo_path
+from tests.conftest import photo_path
+from tests.outside_checkers import check_tileset
 from tritex.cli import main
 from tritex.errors import ParameterError, TileSetError
 from tritex.tiles.continuity import edge_figures
@@ -36,15 +35,6 @@ def photo_set(name: str, conditions: int = 2, variants: int = 1, seed: int = 0,
                           tile_size=tile_size, gutter=gutter)
 
 
-def checker(folder) -> dict:
-    tool = SHARED_TOOLS / "check_tileset.py"
-    if not tool.exists():
-        pytest.skip(f"{tool} not found")
-    out = subprocess.run([sys.executable, str(tool), str(folder)], capture_output=True,
-                         text=True, check=True)
-    return json.loads(out.stdout)
-
-
 @pytest.mark.parametrize("name", ["gravel", "grass", "brick"])
 def test_outside_checker_and_look(tmp_path, name):
     # Issue 6 limits: continuity mean <= 0.5, max <= 3 (of 255); mean within 5% and std
@@ -52,7 +42,7 @@ def test_outside_checker_and_look(tmp_path, name):
     # 256 px (soft bands are a larger share of smaller tiles).
     result = photo_set(name, tile_size=256)
     result.tileset.save(tmp_path)
-    fig = checker(tmp_path)
+    fig = check_tileset(tmp_path)
     assert fig["signatures_missing"] == 0
     assert fig["edge_error_mean"] <= 0.5 and fig["band_error_mean"] <= 0.5
     assert fig["edge_error_max"] <= 3.0
@@ -109,7 +99,7 @@ def test_symmetric_strip_is_its_own_turn(tmp_path):
     # n = 1: one symmetric edge type, every edge meets a turned copy of itself.
     result = exemplar_tiles(photo_path("gravel"), conditions=1, seed=0, **SMALL)
     result.tileset.save(tmp_path)
-    fig = checker(tmp_path)
+    fig = check_tileset(tmp_path)
     assert fig["signatures_missing"] == 0 and fig["edge_error_max"] <= 3.0
 
 

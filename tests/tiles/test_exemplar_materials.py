@@ -5,14 +5,13 @@ tile, transitions showing both photos, parameter checks, the CLI."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from functools import cache
 
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED_TOOLS, photo_path
+from tests.conftest import photo_path
+from tests.outside_checkers import check_tileset
 from tritex.cli import main
 from tritex.errors import ParameterError, TileSetError
 from tritex.tiles import tileset_from_images
@@ -26,15 +25,6 @@ def forest_ground(tile_size: int = 256, gutter: int = 8):
     # 256 px tiles, as the photo look limits of issue 6 (one tile is a small sample at 128).
     return material_tiles({"forest": photo_path("grass"), "ground": photo_path("gravel")},
                           conditions=1, tile_size=tile_size, gutter=gutter, seed=0)
-
-
-def checker(folder) -> dict:
-    tool = SHARED_TOOLS / "check_tileset.py"
-    if not tool.exists():
-        pytest.skip(f"{tool} not found")
-    out = subprocess.run([sys.executable, str(tool), str(folder)], capture_output=True,
-                         text=True, check=True)
-    return json.loads(out.stdout)
 
 
 def test_counts_and_corner_materials():
@@ -51,7 +41,7 @@ def test_outside_checker_continuity(tmp_path):
     # The checker knows no materials (it reports the missing material-free signatures); its
     # continuity figures hold the issue's limits.
     forest_ground().tileset.save(tmp_path)
-    fig = checker(tmp_path)
+    fig = check_tileset(tmp_path)
     assert fig["tiles"] == 4
     assert fig["edge_error_mean"] <= 0.5 and fig["band_error_mean"] <= 0.5
     assert fig["edge_error_max"] <= 3.0

@@ -9,7 +9,7 @@ import numpy as np
 from PIL import Image
 
 from tests.conftest import photo_path
-from tests.tiles.test_exemplar import checker
+from tests.outside_checkers import check_tileset
 from tritex.cli import main
 
 
@@ -55,7 +55,7 @@ def test_painting_refused_then_fixed(tmp_path, capsys):
     assert "disagrees on" in err and "tile " in err and "edge " in err and "--fix" in err
     assert main(["tiles", "--from-template", str(painted), "--manifest",
                  str(tpl / "tileset.json"), "--fix", "-o", str(tmp_path / "fixed"), "-q"]) == 0
-    fig = checker(tmp_path / "fixed")
+    fig = check_tileset(tmp_path / "fixed")
     assert fig["edge_error_mean"] <= 0.5 and fig["edge_error_max"] <= 3.0
     report = json.loads((tmp_path / "fixed" / "template_report.json").read_text())
     assert not report["before"]["ok"] and report["after"]["ok"]

@@ -1,11 +1,9 @@
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from tests.conftest import SHARED_TOOLS
+from tests.outside_checkers import check_tileset
 from tests.tiles.conftest import small_tileset
 from tritex.errors import TileSetError
 from tritex.tiles import generate_tileset, load_tileset
@@ -39,13 +37,8 @@ def test_missing_and_malformed(tmp_path):
 def test_outside_checker_passes(tmp_path, kind, preset):
     # The consumer's own tool (shared/tools/check_tileset.py), at a realistic tile size; the
     # issue's limits: mean <= 0.5, max <= 3 (of 255).
-    tool = SHARED_TOOLS / "check_tileset.py"
-    if not tool.exists():
-        pytest.skip(f"{tool} not found")
     generate_tileset(kind, preset, conditions=2, tile_size=160, gutter=6, seed=1).save(tmp_path)
-    out = subprocess.run([sys.executable, str(tool), str(tmp_path)], capture_output=True,
-                         text=True, check=True)
-    fig = json.loads(out.stdout)
+    fig = check_tileset(tmp_path)
     assert fig["signatures_missing"] == 0
     assert fig["edge_error_mean"] <= 0.5 and fig["band_error_mean"] <= 0.5
     assert fig["edge_error_max"] <= 3.0
