@@ -28,3 +28,14 @@ def test_manifold_mesh_keeps_its_vertices_but_drops_unused_ones():
     faces, source = split(TETRA + 1)  # vertex 0 unused
     assert source.tolist() == [1, 2, 3, 4]
     assert np.array_equal(faces, TETRA)
+
+
+def test_index_of_finds_keys_or_gives_minus_one():
+    from tritex.mesh.topology import index_of, match_rows
+
+    keys = np.array([40, 10, 30])
+    assert index_of(keys, np.array([[30, 5], [40, 10]])).tolist() == [[2, -1], [0, 1]]
+    assert index_of(np.sort(keys), np.array([10, 99]), presorted=True).tolist() == [0, -1]
+    assert index_of(keys[:0], np.array([1])).tolist() == [-1]
+    assert match_rows(np.array([[1, 2], [0, 5]]), np.array([[0, 5], [1, 2], [2, 3]])).tolist() \
+        == [1, 0]

@@ -59,12 +59,10 @@ def boundary_loops(faces: np.ndarray, side_on_boundary: np.ndarray | None = None
     caller knows it, saves finding the reverses.
     """
     directed = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2).astype(np.int64)
-    if side_on_boundary is None:
+    if side_on_boundary is None:  # a sorted lookup: 8x faster than np.isin here
         n = int(faces.max()) + 1 if len(faces) else 0
-        key = directed[:, 0] * n + directed[:, 1]
-        rkey = np.sort(directed[:, 1] * n + directed[:, 0])
-        pos = np.minimum(np.searchsorted(rkey, key), len(rkey) - 1)
-        side_on_boundary = rkey[pos] != key  # a sorted lookup: 8x faster than np.isin here
+        side_on_boundary = index_of(directed[:, 1] * n + directed[:, 0],
+                                    directed[:, 0] * n + directed[:, 1]) < 0
     boundary = directed[np.asarray(side_on_boundary).ravel()]
     if len(boundary) == 0:
         return []
@@ -224,6 +222,40 @@ def edge_topology(faces: np.ndarray):
     directed = np.asarray(faces)[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     edges, _, inverse = unique_rows(np.sort(directed, axis=1))
     return edges.astype(np.int64), inverse.reshape(-1, 3)
+
+
+def index_of(keys: np.ndarray, queries: np.ndarray, *, presorted: bool = False) -> np.ndarray:
+    """Position in ``keys`` of each of ``queries``, or -1 where it is not there.
+
+    Parameters
+    ----------
+    keys : (k,) int
+        Distinct keys.
+    queries : (...) int
+        Keys to look up, any shape.
+    presorted : bool
+        ``keys`` are sorted already (no sort is made).
+
+    Returns
+    -------
+    (...) int64
+        Shaped like ``queries``.
+    """
+    queries = np.asarray(queries)
+    if len(keys) == 0:
+        return np.full(queries.shape, -1, np.int64)
+    order = None if presorted else np.argsort(keys)
+    ordered = keys if order is None else keys[order]
+    pos = np.minimum(np.searchsorted(ordered, queries), len(ordered) - 1)
+    at = pos if order is None else order[pos]
+    return np.where(ordered[pos] == queries, at, -1).astype(np.int64)
+
+
+def match_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(len(a),) int64 index of each row of ``a`` in ``b`` (both (., 2) int, rows of ``b``
+    distinct), or -1."""
+    n = int(max(a.max(initial=0), b.max(initial=0))) + 1
+    return index_of(b[:, 0] * n + b[:, 1], a[:, 0] * n + a[:, 1])
 
 
 def unique_rows(a: np.ndarray):

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..mesh.topology import index_of
+
 # Parameters along each boundary edge at which both sides are sampled.
 _SAMPLES = np.array([0.1, 0.3, 0.5, 0.7, 0.9])
 
@@ -47,13 +49,8 @@ def boundary_half_edges(faces: np.ndarray, face_patch: np.ndarray):
     directed = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     candidate = np.flatnonzero(shared[directed].all(axis=1))
     directed = directed[candidate]
-    key = directed[:, 0] * n + directed[:, 1]
-    rkey = directed[:, 1] * n + directed[:, 0]
-    order = np.argsort(key)
-    pos = np.searchsorted(key[order], rkey)
-    pos = np.minimum(pos, len(key) - 1)
-    twin = np.where(key[order][pos] == rkey, order[pos], -1)
-    h = np.flatnonzero((twin > np.arange(len(key))) & (twin >= 0))
+    twin = index_of(directed[:, 0] * n + directed[:, 1], directed[:, 1] * n + directed[:, 0])
+    h = np.flatnonzero((twin > np.arange(len(twin))) & (twin >= 0))
     h, t = candidate[h], candidate[twin[h]]
     across = face_patch[h // 3] != face_patch[t // 3]
     return np.stack([h[across], t[across]])

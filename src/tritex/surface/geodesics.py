@@ -20,7 +20,7 @@ from numba import njit
 from .. import tolerances as tol
 from ..errors import ParameterError
 from ..mesh import Mesh
-from ..mesh.topology import boundary_loops, edge_topology, face_components
+from ..mesh.topology import boundary_loops, edge_topology, face_components, index_of, match_rows
 from .face_triangulation import EDGE, ExtraNodes, edge_faces
 from .insert_points import Insertion
 
@@ -346,10 +346,9 @@ def _interior_refined_edges(refined: Mesh, pairs: np.ndarray) -> np.ndarray:
     """(k,) bool: whether each vertex pair is an edge of ``refined`` with two faces."""
     n = len(refined.vertices)
     pairs = np.sort(pairs, axis=1)
-    key = refined.edges[:, 0] * n + refined.edges[:, 1]  # sorted: edges are sorted rows
-    want = pairs[:, 0] * n + pairs[:, 1]
-    pos = np.minimum(np.searchsorted(key, want), len(key) - 1)
-    return (key[pos] == want) & (refined.edge_face_count[pos] == 2)
+    at = index_of(refined.edges[:, 0] * n + refined.edges[:, 1], pairs[:, 0] * n + pairs[:, 1],
+                  presorted=True)  # edges are sorted rows
+    return (at >= 0) & (refined.edge_face_count[np.maximum(at, 0)] == 2)
 
 
 def _map_regions(refined: Mesh, regions, pairs):
@@ -489,17 +488,11 @@ def _reusable(before: TracedBefore | None, texture_edges, boundary_edges) -> np.
     out = np.full(len(texture_edges), -1, np.int64)
     if before is None:
         return out
-    k0 = len(before.moved)
-    old = np.sort(before.edges, axis=1)
     new = np.sort(texture_edges, axis=1)
-    span = max(int(new.max(initial=0)), int(old.max(initial=0))) + 1
-    old_key, new_key = old[:, 0] * span + old[:, 1], new[:, 0] * span + new[:, 1]
-    order = np.argsort(old_key)
-    pos = np.minimum(np.searchsorted(old_key[order], new_key), len(old_key) - 1)
-    hit = old_key[order][pos] == new_key
-    hit &= ~boundary_edges & (new < k0).all(axis=1)
+    at = match_rows(new, np.sort(before.edges, axis=1))
+    hit = (at >= 0) & ~boundary_edges & (new < len(before.moved)).all(axis=1)
     hit[hit] &= ~before.moved[new[hit]].any(axis=1)
-    out[hit] = order[pos[hit]]
+    out[hit] = at[hit]
     return out
 
 

@@ -16,7 +16,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from ..mesh import Mesh
-from ..mesh.topology import edge_half_edges
+from ..mesh.topology import edge_half_edges, index_of
 from .overlay import Overlay
 
 
@@ -72,8 +72,8 @@ def label_patches(overlay: Overlay, triangles: np.ndarray, triangle_edges: np.nd
     ekey = out.edges[:, 0] * nv + out.edges[:, 1]
     cut = overlay.cut
     ckey = np.minimum(cut[:, 0], cut[:, 1]) * nv + np.maximum(cut[:, 0], cut[:, 1])
-    pos = np.minimum(np.searchsorted(ekey, ckey), len(ekey) - 1)
-    found = ekey[pos] == ckey
+    pos = index_of(ekey, ckey, presorted=True)  # edges are sorted rows
+    found = pos >= 0
     is_cut = np.zeros(len(out.edges), bool)
     is_cut[pos[found]] = True
     cut_of_edge = np.full(len(out.edges), -1, np.int64)

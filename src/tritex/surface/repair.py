@@ -23,6 +23,7 @@ from dataclasses import replace
 import numpy as np
 
 from .. import tolerances as tol
+from ..mesh.topology import match_rows
 from .face_triangulation import EDGE, edge_faces
 from .geodesics import GeodesicPaths
 from .patches import left_triangles
@@ -268,7 +269,7 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     directed = triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
     tri_edges = inverse.reshape(-1, 3)
-    old_index = _match_rows(edges, tm.edges)
+    old_index = match_rows(edges, tm.edges)
     marked = np.zeros(len(edges), bool)
     marked[np.isin(old_index, edges_to_split)] = True
     while True:
@@ -300,16 +301,6 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
         tm, np.r_[tm.faces, face], np.concatenate([tm.bary, bary]),
         new_triangles, np.r_[tm.on_boundary, boundary_edge[split]],
     ), edges[split]
-
-
-def _match_rows(a, b):
-    """(len(a),) index of each sorted row of ``a`` in sorted-row array ``b``, or -1."""
-    n = int(max(a.max(initial=0), b.max(initial=0))) + 1
-    ka, kb = a[:, 0] * n + a[:, 1], b[:, 0] * n + b[:, 1]
-    order = np.argsort(kb)
-    pos = np.minimum(np.searchsorted(kb[order], ka), len(kb) - 1)
-    hit = kb[order][pos] == ka
-    return np.where(hit, order[pos], -1)
 
 
 def _node_positions(mesh, paths: GeodesicPaths):

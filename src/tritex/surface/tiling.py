@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import tolerances as tol
 from ..errors import ParameterError, TritexError
+from ..mesh.topology import index_of
 from .texture_mesh import TextureMesh
 
 UV_METHODS = ("harmonic", "geodesic")
@@ -255,8 +256,8 @@ def _open_flat_faces(ov, face_patch, sides, tm):
         nv = len(vertices)
         bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
         key = face_patch[:, None] * nv + faces
-        pos = np.minimum(np.searchsorted(bkey, key), len(bkey) - 1)
-        fixed = bkey[pos] == key
+        pos = index_of(bkey, key, presorted=True)
+        fixed = pos >= 0
         all_fixed = fixed.all(axis=1)
         q = buv[pos[all_fixed]]
         a, b = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]

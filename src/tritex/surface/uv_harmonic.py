@@ -22,6 +22,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
 from .. import tolerances as tol
+from ..mesh.topology import index_of
 
 
 def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarray):
@@ -127,8 +128,8 @@ def _solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
 
 def lookup_boundary(bkey, buv, key):
     """(q, 2) float64 boundary UV of each ``patch * n_vertices + vertex`` key."""
-    pos = np.searchsorted(bkey, key)
-    if len(key) and (pos.max(initial=0) >= len(bkey) or not np.array_equal(bkey[pos], key)):
+    pos = index_of(bkey, key, presorted=True)
+    if (pos < 0).any():
         raise RuntimeError("a patch boundary vertex has no tile-space position")
     return buv[pos]
 

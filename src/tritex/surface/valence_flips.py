@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import tolerances as tol
+from ..mesh.topology import index_of
 from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import mips_energy
 
@@ -64,12 +65,8 @@ def _interior_quads(g: np.ndarray, n: int):
     tri = np.repeat(np.arange(len(g)), 3)
     k = np.tile(np.arange(3), len(g))
     a, b, c = g[tri, k], g[tri, (k + 1) % 3], g[tri, (k + 2) % 3]
-    key, rev = a * n + b, b * n + a
-    order = np.argsort(key, kind="stable")
-    pos = np.searchsorted(key[order], rev)
-    pos = np.minimum(pos, len(key) - 1)
-    twin = order[pos]
-    has = (key[twin] == rev) & (a < b)
+    twin = index_of(a * n + b, b * n + a)
+    has = (twin >= 0) & (a < b)
     i, j = np.flatnonzero(has), twin[has]
     return tri[i], tri[j], a[i], b[i], c[i], c[j]
 
