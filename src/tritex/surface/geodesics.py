@@ -158,10 +158,10 @@ def _recover_paths(refined: Mesh, traced, ends, trace, n_edges, skip=None):
 def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
     """Geodesic paths of the texture edges ``trace`` on ``refined``, and their recovery.
 
-    A large mesh is traced region by region (``GEODESIC_CHUNK_FACES`` faces each, plus a
-    margin), a repair round on the faces around its few edges, a small mesh with one solver
-    over all of it; a path that reaches its region's rim, or a region geometry-central
-    refuses, is traced again over the whole mesh.
+    A large mesh is traced region by region, a repair round on the faces around its few edges,
+    a small mesh with one solver over all of it (:func:`_regions`); a path its region cannot
+    hold or that reaches the region's rim is traced again around itself, then over the whole
+    mesh.
 
     Returns
     -------
@@ -175,7 +175,7 @@ def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
     pairs = ends[trace]
     traced = _traced_in_regions(refined, pairs, _regions(refined, pairs, repair_round))
     missing = np.flatnonzero([p is None for p in traced])
-    if not repair_round and 0 < len(missing) < len(traced):  # reached a box's rim
+    if not repair_round and 0 < len(missing) < len(traced):  # reached a region's rim
         again = _traced_in_regions(refined, pairs[missing],
                                    _regions(refined, pairs[missing], repair_round=True))
         for i, path in zip(missing.tolist(), again, strict=True):
@@ -213,9 +213,9 @@ def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool):
     v, f = refined.vertices, refined.faces
     if len(pairs) == 0:
         return []
-    a, b = v[pairs[:, 0]], v[pairs[:, 1]]
-    chord = np.linalg.norm(b - a, axis=1)
     if repair_round and len(pairs) <= tol.GEODESIC_LOCAL_MAX_EDGES:
+        a, b = v[pairs[:, 0]], v[pairs[:, 1]]
+        chord = np.linalg.norm(b - a, axis=1)
         near = np.zeros(len(v), bool)
         for idx in cKDTree(v).query_ball_point(0.5 * (a + b), tol.GEODESIC_REGION * chord):
             near[idx] = True
@@ -326,11 +326,10 @@ def _region_paths(job):
     if paths is None:
         return None
     local = Mesh(vertices, faces)
-    counts = np.array([0 if p is None else len(p) for p in paths], np.int64)
-    done = [p for p in paths if p is not None]
-    ptr = np.r_[0, np.cumsum(counts)]
-    kind, elem, _, _ = _recover(local, np.concatenate(done) if done else np.zeros((0, 3)), ptr,
-                                ends[:, 0], np.flatnonzero(counts))
+    every = np.arange(len(paths))
+    kind, elem, _, _ = _recover_paths(local, paths, ends, every, len(paths),
+                                      skip=np.array([p is None for p in paths], bool))
+    counts = _path_counts(paths, every, len(paths))
     rim_edge = local.edge_face_count == 1
     rim_edge[rim_edge] = _interior_refined_edges(refined, source[local.edges[rim_edge]])
     rim_vertex = np.zeros(len(vertices), bool)
@@ -338,7 +337,7 @@ def _region_paths(job):
     hit = ((kind == 0) & rim_vertex[np.where(kind == 0, elem, 0)]) | (
         (kind == 1) & rim_edge[np.where(kind == 1, elem, 0)])
     touching = np.zeros(len(paths), bool)
-    touching[np.repeat(np.arange(len(paths)), counts)[hit]] = True
+    touching[np.repeat(every, counts)[hit]] = True
     return [None if t else p for p, t in zip(paths, touching.tolist(), strict=True)]
 
 
