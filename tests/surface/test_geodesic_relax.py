@@ -9,7 +9,6 @@ from tests.surface.conftest import make_texture_mesh
 from tritex import tile_surface
 from tritex import tolerances as tol
 from tritex.surface.geodesic_relax import (
-    moved_vertices,
     relaxed_texture_mesh,
     shape_distortion_p95,
     triangle_shape_distortion,
@@ -36,7 +35,7 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only():
     tm = tiling.texture_mesh
     cut = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0, "repair": 0.0})
     relaxed = relaxed_texture_mesh(tm, cut.paths)
-    moved = moved_vertices(tm, relaxed)
+    moved = tm.moved_in(relaxed)
     d, _ = triangle_shape_distortion(cut.paths.length[tm.triangle_edges])
     candidates = np.zeros(len(moved), bool)
     candidates[tm.triangles[d > tol.GEODESIC_RELAX_DISTORTION].ravel()] = True

@@ -113,13 +113,6 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths) -> TextureMesh |
     return replace(tm, faces=new_faces, bary=new_bary)
 
 
-def moved_vertices(tm: TextureMesh, other: TextureMesh) -> np.ndarray:
-    """(k,) bool: vertices of ``tm`` that ``other`` (the same vertices first, maybe more
-    appended) has on another surface point."""
-    k = len(tm.faces)
-    return (other.faces[:k] != tm.faces) | (other.bary[:k] != tm.bary).any(axis=1)
-
-
 def with_vertices_of(tm: TextureMesh, source: TextureMesh, vertices: np.ndarray) -> TextureMesh:
     """``tm`` with ``vertices`` put back where ``source`` has them."""
     faces, bary = tm.faces.copy(), tm.bary.copy()

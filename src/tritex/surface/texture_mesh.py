@@ -53,6 +53,12 @@ class TextureMesh:
         """(k, 3) float64 positions of the texture vertices on the input surface."""
         return surface_positions(self.mesh, self.faces, self.bary)
 
+    def moved_in(self, other: TextureMesh) -> np.ndarray:
+        """(k,) bool: vertices that ``other`` (these vertices first, maybe more appended, as
+        repairs and relaxation leave them) has on another surface point."""
+        k = len(self.faces)
+        return (other.faces[:k] != self.faces) | (other.bary[:k] != self.bary).any(axis=1)
+
     def surface_point(self, i: int) -> SurfacePoint:
         """Texture vertex ``i`` as a :class:`SurfacePoint` on :attr:`mesh`."""
         return SurfacePoint(int(self.faces[i]), self.bary[i].copy())

@@ -180,12 +180,7 @@ def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
 
     Returns ``(tm, cut, rounds)``: the relaxed texture mesh, its valid cut, rounds kept.
     """
-    from .geodesic_relax import (
-        moved_vertices,
-        relaxed_texture_mesh,
-        shape_distortion_p95,
-        with_vertices_of,
-    )
+    from .geodesic_relax import relaxed_texture_mesh, shape_distortion_p95, with_vertices_of
 
     t0 = time.perf_counter()
     score, kept = shape_distortion_p95(tm, cut.paths), 0
@@ -197,7 +192,7 @@ def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
         for _ in range(tol.GEODESIC_RELAX_SETTLE_TRIES):
             trial_cut = _cut(mesh, trial, timings, _traced_before(last_cut, last_tm, trial))
             bad = np.unique(trial.edges[trial_cut.bad_edges])
-            back = bad[moved_vertices(tm, trial)[bad]]
+            back = bad[tm.moved_in(trial)[bad]]
             if len(trial_cut.bad_edges) == 0 or len(back) == 0:
                 break
             last_tm, last_cut = trial, trial_cut
@@ -215,13 +210,11 @@ def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
 def _traced_before(cut: _Cut, tm: TextureMesh, repaired: TextureMesh):
     """What the next round can take over from ``cut``: the paths of the edges of ``tm`` whose
     ends ``repaired`` leaves in place (repairs append new vertices after the old ones)."""
-    from .geodesic_relax import moved_vertices
     from .geodesics import TracedBefore
 
-    moved = moved_vertices(tm, repaired)
     return TracedBefore(
         paths=cut.paths, edges=tm.edges, vertex_of_texture=cut.insertion.vertex_of_texture,
-        n_texture_nodes=len(cut.insertion.nodes.kind), moved=moved,
+        n_texture_nodes=len(cut.insertion.nodes.kind), moved=tm.moved_in(repaired),
     )
 
 
