@@ -108,13 +108,16 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths) -> TextureMesh |
     move &= count > 0
     target = tm.positions[move] + tol.GEODESIC_RELAX_STEP * total[move] / count[move, None]
     faces, bary, _ = closest_surface_points(mesh, target)
-    new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
-    new_faces[move], new_bary[move] = faces, bary
-    return replace(tm, faces=new_faces, bary=new_bary)
+    return _with_points(tm, move, faces, bary)
 
 
 def with_vertices_of(tm: TextureMesh, source: TextureMesh, vertices: np.ndarray) -> TextureMesh:
     """``tm`` with ``vertices`` put back where ``source`` has them."""
-    faces, bary = tm.faces.copy(), tm.bary.copy()
-    faces[vertices], bary[vertices] = source.faces[vertices], source.bary[vertices]
-    return replace(tm, faces=faces, bary=bary)
+    return _with_points(tm, vertices, source.faces[vertices], source.bary[vertices])
+
+
+def _with_points(tm: TextureMesh, vertices, faces, bary) -> TextureMesh:
+    """``tm`` with ``vertices`` (an index or mask) on the surface points ``faces, bary``."""
+    new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
+    new_faces[vertices], new_bary[vertices] = faces, bary
+    return replace(tm, faces=new_faces, bary=new_bary)
