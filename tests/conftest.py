@@ -6,6 +6,7 @@ the repository, never by an absolute path.
 
 from __future__ import annotations
 
+import os
 from functools import cache
 from pathlib import Path
 
@@ -21,20 +22,29 @@ CLOSED_MESHES = ("spot", "fandisk", "rocker-arm", "armadillo")
 OPEN_MESHES = ("woody", "alligator", "stanford-bunny")
 
 
+def shared_file(path: Path) -> Path:
+    """``path`` under ``shared/``: skips the test when it is missing outside CI; in CI (which
+    has ``shared/`` beside the clone) its absence is a failure."""
+    if not path.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"shared data not found at {path}")
+        pytest.skip(f"shared data not found at {path}")
+    return path
+
+
+def shared_mesh_path(name: str) -> Path:
+    """The shared mesh file ``name`` (e.g. ``"spot"``)."""
+    return shared_file(SHARED_MESHES / f"{name}.obj")
+
+
 @cache
 def shared_mesh(name: str):
     """The shared mesh ``name`` (e.g. ``"spot"``) loaded with :func:`tritex.load_mesh`, once."""
     from tritex import load_mesh
 
-    path = SHARED_MESHES / f"{name}.obj"
-    if not path.exists():
-        pytest.skip(f"shared data not found at {path}")
-    return load_mesh(path)
+    return load_mesh(shared_mesh_path(name))
 
 
 def photo_path(name: str) -> Path:
-    """The shared photo ``name`` (``"brick"``, ``"grass"``, ``"gravel"``); skips if absent."""
-    path = SHARED_TEXTURES / f"{name}.png"
-    if not path.exists():
-        pytest.skip(f"shared photo not found at {path}")
-    return path
+    """The shared photo ``name`` (``"brick"``, ``"grass"``, ``"gravel"``)."""
+    return shared_file(SHARED_TEXTURES / f"{name}.png")

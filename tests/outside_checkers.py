@@ -4,27 +4,21 @@ with no project code) and read the JSON line each prints."""
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 
-import pytest
+from tests.conftest import SHARED_TOOLS, shared_file
 
-from tests.conftest import SHARED_TOOLS
+
+def outside_tool(tool: str):
+    """Path of ``shared/tools/<tool>`` (:func:`tests.conftest.shared_file`)."""
+    return shared_file(SHARED_TOOLS / tool)
 
 
 def outside_check(tool: str, *args) -> dict:
-    """The figures ``shared/tools/<tool>`` prints for ``args``.
-
-    Skips the test when the tool is missing outside CI; in CI its absence is a failure.
-    """
-    path = SHARED_TOOLS / tool
-    if not path.exists():
-        if os.environ.get("CI"):
-            pytest.fail(f"{path} not found: the shared tools come with the shared data")
-        pytest.skip(f"{path} not found")
-    proc = subprocess.run([sys.executable, str(path), *map(str, args)], capture_output=True,
-                          text=True, check=True)
+    """The figures ``shared/tools/<tool>`` prints for ``args``."""
+    proc = subprocess.run([sys.executable, str(outside_tool(tool)), *map(str, args)],
+                          capture_output=True, text=True, check=True)
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 

@@ -7,9 +7,9 @@ import sys
 import numpy as np
 import pytest
 
-from tests.conftest import REPO, SHARED_TOOLS
+from tests.conftest import REPO
 from tests.gltf_check import validate_gltf
-from tests.outside_checkers import check_glb, outside_check
+from tests.outside_checkers import check_glb, outside_check, outside_tool
 from tritex import ParameterError
 from tritex.pipeline import texture
 
@@ -171,7 +171,7 @@ def test_a_written_glb_loads_back_as_input(spot_result, tmp_path):
 def test_no_visible_repetition_on_a_flat_square(tmp_path):
     """Issue 5: the outside checker's autocorrelation peak beyond lag 0.05 stays <= 0.25 (one
     image repeated with period 0.1 scores 0.83, an unrepeated image 0.07)."""
-    tool = str(SHARED_TOOLS / "check_periodicity.py")
+    tool = str(outside_tool("check_periodicity.py"))
     plane, out = tmp_path / "plane.obj", tmp_path / "plane.glb"
     subprocess.run([sys.executable, tool, "--make-plane", str(plane), "64"], check=True)
     texture(plane, edge_length=0.1).save(out)

@@ -8,7 +8,7 @@ whose figures are guarded here so that they do not get worse).
 
 import pytest
 
-from tests.conftest import ALL_MESHES, SHARED_MESHES
+from tests.conftest import ALL_MESHES, shared_mesh_path
 from tests.gltf_check import validate_gltf
 from tests.outside_checkers import check_glb
 from tritex import texture
@@ -21,7 +21,7 @@ CONFORMAL_P95_MEASURED = {  # at 0.03, harmonic UV, +0.03
 
 @pytest.mark.parametrize("name", ALL_MESHES)
 def test_shared_mesh_textures_at_the_default_scale(name, tmp_path):
-    result = texture(SHARED_MESHES / f"{name}.obj", "cells", scale=0.03, tile_size=128)
+    result = texture(shared_mesh_path(name), "cells", scale=0.03, tile_size=128)
     r = result.report
     assert r["coverage"]["faces_without_patch"] == 0
     assert r["coverage"]["patches_without_tile"] == 0
