@@ -52,3 +52,34 @@ def test_texture_mesh_from_a_proxy_lies_on_the_input(proxy_for_small_meshes):
     assert tm.as_mesh().component_euler().sum() == spot.component_euler().sum()
     assert abs(q["count_ratio"] - 1) <= 0.10 and q["edge_length_cv"] <= 0.15
     assert q["frac_angle_below_30"] <= 0.01
+
+
+def test_a_quadric_copy_that_breaks_the_topology_is_replaced_by_libigls(
+        proxy_for_small_meshes, monkeypatch):
+    import fast_simplification
+
+    spot = shared_mesh("spot")
+    length = 0.05 * spot.diagonal
+
+    def one_face_turned(vertices, faces, **kwargs):  # the orientation broken on one face
+        f = np.array(faces, np.int64)
+        f[0] = f[0, ::-1]
+        return vertices, f
+
+    monkeypatch.setattr(fast_simplification, "simplify", one_face_turned)
+    v, f = remesh_source(spot, length)
+    target = tol.PROXY_FACES_PER_TRIANGLE * spot.area / (np.sqrt(3) / 4 * length**2)
+    assert abs(len(f) - target) <= 2  # libigl's decimation, not the turned copy of spot
+    assert euler(v, f) == euler(spot.vertices, spot.faces)
+
+
+def test_closed_manifold_check_on_a_tetrahedron():
+    from tritex.surface.proxy import _is_closed_manifold
+
+    v = np.eye(4, 3)
+    f = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    assert _is_closed_manifold(v, f, 2)
+    assert not _is_closed_manifold(v, f, 0)  # another Euler characteristic
+    assert not _is_closed_manifold(v, f[:3], 1)  # open: a hole where face 3 was
+    assert not _is_closed_manifold(v, np.vstack([f[:3], f[3, ::-1]]), 2)  # one face turned
+    assert not _is_closed_manifold(np.eye(5, 3), f, 2)  # an unused vertex

@@ -3,9 +3,14 @@
 Botsch-Kobbelt remeshing spends almost all of its time in its first pass over the input: on
 the armadillo subdivided to 400k faces, one pass at scale 0.01 takes 8.9 s of the 9.8 s of
 three. A texture mesh needs the input only to within a fraction of ``L``, so a component with
-many more faces than ``PROXY_FACES_PER_TRIANGLE`` per texture triangle is first decimated
-(libigl shortest-edge collapses, which keep the topology) to that many; the remesh runs on the
-copy and its vertices are then projected onto the input itself, like every texture vertex.
+many more faces than ``PROXY_FACES_PER_TRIANGLE`` per texture triangle is first decimated to
+that many; the remesh runs on the copy and its vertices are then projected onto the input
+itself, like every texture vertex.
+
+Decimation is by quadric edge collapses (``fast_simplification``): 4.8 s on the armadillo at
+1.6M faces, against 15.5 s for libigl's shortest-edge collapses. Quadric collapses do not
+promise to keep the topology, so a copy that is not a closed, consistently oriented manifold
+of the input's Euler characteristic is discarded for libigl's, which does keep it.
 Components with boundary keep the input: their loops are resampled on the input's own
 boundary polyline.
 """
@@ -37,15 +42,42 @@ def remesh_source(part: Mesh, length: float) -> tuple[np.ndarray, np.ndarray]:
         triangle when ``part`` is closed, has at least ``PROXY_MIN_FACES`` faces and at least
         twice that many, and the copy keeps its Euler characteristic.
     """
-    import gpytoolbox
-
     triangles = part.area / (np.sqrt(3) / 4 * length * length)
     n_faces = int(tol.PROXY_FACES_PER_TRIANGLE * triangles)
     if part.boundary_loops or len(part.faces) < max(tol.PROXY_MIN_FACES, 2 * n_faces):
         return part.vertices, part.faces
-    u, g, _, _ = gpytoolbox.decimate(part.vertices, part.faces, num_faces=n_faces)
-    g = np.asarray(g, np.int64)
+    import fast_simplification
+    import gpytoolbox
+
     euler = len(part.vertices) - len(part.edges) + len(part.faces)
-    if len(u) - len(edge_topology(g)[0]) + len(g) != euler:
-        return part.vertices, part.faces
-    return np.asarray(u, np.float64), g
+    u, g = fast_simplification.simplify(part.vertices, part.faces,
+                                        target_reduction=1.0 - n_faces / len(part.faces))
+    if _is_closed_manifold(u, g, euler):
+        return np.asarray(u, np.float64), np.asarray(g, np.int64)
+    u, g, _, _ = gpytoolbox.decimate(part.vertices, part.faces, num_faces=n_faces)
+    if _is_closed_manifold(u, g, euler):
+        return np.asarray(u, np.float64), np.asarray(g, np.int64)
+    return part.vertices, part.faces
+
+
+def _is_closed_manifold(vertices: np.ndarray, faces: np.ndarray, euler: int) -> bool:
+    """Whether ``faces`` ((m, 3) int) is closed and consistently oriented, with every vertex
+    used and non-degenerate faces, of Euler characteristic ``euler``.
+
+    Closed and oriented: each directed side appears once and its reverse once, so each edge
+    has exactly two faces, one either way.
+    """
+    faces = np.asarray(faces, np.int64)
+    if len(faces) == 0 or (faces[:, [0, 1, 2]] == faces[:, [1, 2, 0]]).any():
+        return False
+    if len(np.unique(faces)) != len(vertices):
+        return False
+    edges, face_edges = edge_topology(faces)
+    if len(vertices) - len(edges) + len(faces) != euler:
+        return False
+    sides = np.stack([faces, np.roll(faces, -1, axis=1)], axis=-1).reshape(-1, 2)
+    forward = sides[:, 0] < sides[:, 1]
+    flat = face_edges.ravel()
+    ahead = np.bincount(flat[forward], minlength=len(edges))
+    back = np.bincount(flat[~forward], minlength=len(edges))
+    return bool((ahead == 1).all() and (back == 1).all())
