@@ -115,7 +115,7 @@ def _refuse_nonmanifold_edges(mesh):
 
 def _split_fans(mesh, repairs):
     new_faces, source = split_nonmanifold_vertices(mesh.faces, mesh.face_edges, len(mesh.edges))
-    extra = len(source) - len(np.unique(source))
+    extra = len(source) - np.count_nonzero(np.bincount(source))
     if extra == 0:
         return mesh.vertices, mesh.faces
     repairs["split_nonmanifold_vertices"] = extra
@@ -134,7 +134,8 @@ def _drop_unreferenced(v, f, repairs):
 
 def _orientation(mesh, repairs) -> np.ndarray:
     """(m,) bool faces to turn over: consistent winding per component, closed ones outwards."""
-    flip, orientable = orientation_flips(mesh.faces, mesh.face_edges, len(mesh.edges))
+    flip, orientable = orientation_flips(mesh.faces, mesh.face_edges, len(mesh.edges),
+                                          mesh.face_components)
     if not orientable.all():
         comps = np.unique(mesh.face_components[~orientable])
         raise MeshError(

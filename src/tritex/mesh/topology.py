@@ -6,6 +6,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
+from .._numba import njit
+
 
 def edge_half_edges(face_edges: np.ndarray, n_edges: int) -> np.ndarray:
     """(e, 2) int64 the half-edges ``3 * face + side`` on each edge of a manifold mesh, in
@@ -110,8 +112,11 @@ def _several_fans(flat, rows, cols) -> bool:
     return False
 
 
-def orientation_flips(faces: np.ndarray, face_edges: np.ndarray, n_edges: int):
+def orientation_flips(faces: np.ndarray, face_edges: np.ndarray, n_edges: int,
+                      labels: np.ndarray):
     """Which faces to flip so that every component is consistently oriented.
+
+    ``labels`` ((m,) int) is each face's component (:func:`face_components`).
 
     Returns
     -------
@@ -132,14 +137,12 @@ def orientation_flips(faces: np.ndarray, face_edges: np.ndarray, n_edges: int):
     )
     flip = _propagate_parity(graph.indptr, graph.indices, graph.data.astype(np.int8) - 1, m)
     bad = (flip[pairs[0]] ^ flip[pairs[1]]) != disagree.astype(bool)
-    labels = face_components(faces, face_edges, n_edges)
-    bad_comp = np.unique(labels[pairs[0][bad]])
-    return flip, ~np.isin(labels, bad_comp)
+    orientable = np.ones(int(labels.max(initial=-1)) + 1, bool)
+    orientable[labels[pairs[0][bad]]] = False
+    return flip, orientable[labels]
 
 
 def _propagate_parity(indptr, indices, parity, m):
-    from .._numba import njit
-
     return njit(_propagate_parity_kernel)(indptr, indices, parity, m)
 
 
@@ -192,8 +195,6 @@ def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edge
     ib = np.where(same, b2, a2)
     rows = np.r_[a1, b1]
     cols = np.r_[ia, ib]
-    from .._numba import njit
-
     if not njit(_several_fans)(flat, rows, cols):  # the usual case: number the used vertices
         used = np.zeros(int(flat.max(initial=-1)) + 1, bool)
         used[flat] = True
@@ -219,9 +220,52 @@ def edge_topology(faces: np.ndarray):
     face_edges : (m, 3) int64
         Index into ``edges`` of face side ``k`` (corner k to corner k+1).
     """
-    directed = np.asarray(faces)[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-    edges, _, inverse = unique_rows(np.sort(directed, axis=1))
-    return edges.astype(np.int64), inverse.reshape(-1, 3)
+    f = np.asarray(faces, np.int64)
+    if len(f) == 0:
+        return np.zeros((0, 2), np.int64), np.zeros((0, 3), np.int64)
+    a, b = f.ravel(), f[:, [1, 2, 0]].ravel()
+    edges, inverse = njit(_sorted_edges)(np.minimum(a, b), np.maximum(a, b), int(f.max()) + 1)
+    return edges, inverse.reshape(-1, 3)
+
+
+def _sorted_edges(lo, hi, n):
+    """Unique ``(lo, hi)`` pairs in lexicographic order and the pair of each input: a counting
+    sort by ``lo``, then a sort of each vertex's few ``hi`` (a fifth of the time of one
+    argsort of the 3m half-edges, which was a tenth of texturing a 400k-face mesh)."""
+    h = len(lo)
+    start = np.zeros(n + 1, np.int64)
+    for i in range(h):
+        start[lo[i] + 1] += 1
+    for v in range(n):
+        start[v + 1] += start[v]
+    fill = start[:-1].copy()
+    slot = np.empty(h, np.int64)
+    for i in range(h):
+        slot[fill[lo[i]]] = i
+        fill[lo[i]] += 1
+    edges = np.empty((h, 2), np.int64)
+    inverse = np.empty(h, np.int64)
+    e = -1
+    for v in range(n):
+        s, t = start[v], start[v + 1]
+        if t - s > 16:
+            part = slot[s:t]
+            slot[s:t] = part[np.argsort(hi[part], kind="mergesort")]
+        else:  # insertion sort: a vertex is the lower end of about three edges
+            for j in range(s + 1, t):
+                x = slot[j]
+                k = j - 1
+                while k >= s and hi[slot[k]] > hi[x]:
+                    slot[k + 1] = slot[k]
+                    k -= 1
+                slot[k + 1] = x
+        for j in range(s, t):
+            if j == s or hi[slot[j]] != hi[slot[j - 1]]:
+                e += 1
+                edges[e, 0] = v
+                edges[e, 1] = hi[slot[j]]
+            inverse[slot[j]] = e
+    return edges[: e + 1].copy(), inverse
 
 
 def index_of(keys: np.ndarray, queries: np.ndarray, *, presorted: bool = False) -> np.ndarray:

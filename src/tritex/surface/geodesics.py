@@ -242,6 +242,12 @@ def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
     ring = sp.coo_matrix((np.ones(2 * len(a) + n), (np.r_[a, b, np.arange(n)],
                                                     np.r_[b, a, np.arange(n)])), shape=(n, n))
     ring = ring.tocsr()
+    # The faces with a corner in each cell, as rows of a CSR (each region gathers its cells'
+    # rows instead of testing every face: 27 tests of 1.6M faces took 2.7 s).
+    corner_cell = cell[f].ravel()
+    order = np.argsort(corner_cell, kind="stable")
+    face_of = order // 3
+    ptr = np.r_[0, np.cumsum(np.bincount(corner_cell, minlength=n))]
     out = []
     for group in _boxes(v[texture], np.arange(n), k):
         mine = np.zeros(n, bool)
@@ -250,8 +256,18 @@ def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
         reach = mine.astype(np.float64)
         for _ in range(tol.GEODESIC_CELL_RINGS):
             reach = ring @ reach
-        out.append((sel, np.flatnonzero((reach > 0)[cell[f]].any(axis=1))))
+        used = np.zeros(len(f), bool)
+        used[face_of[_csr_rows(ptr, np.flatnonzero(reach > 0))]] = True
+        out.append((sel, np.flatnonzero(used)))
     return [(sel, used) for sel, used in out if len(sel)]
+
+
+def _csr_rows(ptr: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """(k,) int64 positions ``ptr[r]:ptr[r + 1]`` of every row ``r`` of ``rows``, one after
+    another."""
+    start, count = ptr[rows], ptr[rows + 1] - ptr[rows]
+    offset = np.repeat(start - np.r_[0, np.cumsum(count)[:-1]], count)
+    return offset + np.arange(int(count.sum()))
 
 
 def _boxes(points: np.ndarray, idx: np.ndarray, k: int) -> list[np.ndarray]:
@@ -505,8 +521,7 @@ def _take_over(before: TracedBefore, reused, insertion, node_ptr, node, key, n):
     take = np.flatnonzero(reused >= 0)
     src = reused[take]
     lengths = old.ptr[src + 1] - old.ptr[src]
-    at = np.repeat(old.ptr[src] - np.r_[0, np.cumsum(lengths)[:-1]], lengths)
-    old_node = old.node[at + np.arange(int(lengths.sum()))]
+    old_node = old.node[_csr_rows(old.ptr, src)]
     mapped = old_node.copy()
     tex = (old_node >= n) & (old_node < n + before.n_texture_nodes)
     mapped[tex] = insertion.vertex_of_texture[texture_of_node[old_node[tex]]]
@@ -522,8 +537,7 @@ def _take_over(before: TracedBefore, reused, insertion, node_ptr, node, key, n):
     fresh[take] = False
     fresh_at = np.repeat(new_ptr[:-1][fresh] - node_ptr[:-1][fresh], np.diff(node_ptr)[fresh])
     out[np.arange(len(node)) + fresh_at] = node
-    out[np.repeat(new_ptr[take] - np.r_[0, np.cumsum(lengths)[:-1]], lengths)
-        + np.arange(int(lengths.sum()))] = mapped
+    out[_csr_rows(new_ptr, take)] = mapped
     return new_ptr, out, key
 
 

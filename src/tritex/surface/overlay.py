@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ..mesh.topology import index_of
 from .face_triangulation import EDGE, FACE, edge_faces, triangulate_faces
 from .geodesics import GeodesicPaths
 
@@ -125,7 +126,8 @@ def _segment_faces(mesh, kind, elem, a, b):
     both = out == -3
     n = len(mesh.vertices)
     key = np.minimum(a[both], b[both]) * n + np.maximum(a[both], b[both])
-    out[both] = np.where(np.isin(key, mesh.edges[:, 0] * n + mesh.edges[:, 1]), -1, -2)
+    on_edge = index_of(mesh.edges[:, 0] * n + mesh.edges[:, 1], key, presorted=True) >= 0
+    out[both] = np.where(on_edge, -1, -2)  # a lookup in the sorted edges: np.isin sorted them
     return out
 
 

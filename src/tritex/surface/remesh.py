@@ -118,6 +118,14 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
 
 
 def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
+    """The faces ``face_ids`` of ``mesh`` as a mesh of their own vertices: ``mesh`` itself
+    when that is all of it (keeping its edges and search tree, 2.3 s to build again at 1.6M
+    faces)."""
+    if len(face_ids) == len(mesh.faces):
+        used = np.zeros(len(mesh.vertices), bool)
+        used[mesh.faces.ravel()] = True
+        if used.all():
+            return mesh
     sub = mesh.faces[face_ids]
     used, inverse = np.unique(sub, return_inverse=True)
     return Mesh(mesh.vertices[used], inverse.reshape(-1, 3), mesh.name)
