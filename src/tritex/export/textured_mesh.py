@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..mesh.mesh import vertex_normals
-from ..mesh.topology import unique_rows
+from ..mesh.topology import unique_pairs
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,8 +55,7 @@ def textured_mesh(vertices, faces, face_patch, corner_uv, atlas) -> TexturedMesh
     -------
     TexturedMesh
     """
-    key = np.stack([faces.ravel(), np.repeat(face_patch, 3)], axis=1)
-    uniq, first, inverse = unique_rows(key)
+    uniq, first, inverse = unique_pairs(faces.ravel(), np.repeat(face_patch, 3))
     tris = inverse.reshape(-1, 3).astype(np.int64)
     n_vert = vertex_normals(vertices, faces)
     return TexturedMesh(

@@ -224,14 +224,37 @@ def edge_topology(faces: np.ndarray):
     if len(f) == 0:
         return np.zeros((0, 2), np.int64), np.zeros((0, 3), np.int64)
     a, b = f.ravel(), f[:, [1, 2, 0]].ravel()
-    edges, inverse = njit(_sorted_edges)(np.minimum(a, b), np.maximum(a, b), int(f.max()) + 1)
+    edges, _, inverse = unique_pairs(np.minimum(a, b), np.maximum(a, b))
     return edges, inverse.reshape(-1, 3)
 
 
-def _sorted_edges(lo, hi, n):
-    """Unique ``(lo, hi)`` pairs in lexicographic order and the pair of each input: a counting
-    sort by ``lo``, then a sort of each vertex's few ``hi`` (a fifth of the time of one
-    argsort of the 3m half-edges, which was a tenth of texturing a 400k-face mesh)."""
+def unique_pairs(lo: np.ndarray, hi: np.ndarray):
+    """Unique pairs ``(lo[i], hi[i])`` of a vertex and a few values each (its edges' other
+    ends, its patches), like :func:`unique_rows` but by a counting sort on ``lo``, then a sort
+    of each vertex's few ``hi``: a fifth of the time of one argsort of the pairs, which was a
+    tenth of texturing a 400k-face mesh.
+
+    Parameters
+    ----------
+    lo, hi : (h,) int
+        ``lo`` non-negative.
+
+    Returns
+    -------
+    pairs : (u, 2) int64
+        Sorted unique pairs.
+    first : (u,) int64
+        Index of the first occurrence of each.
+    inverse : (h,) int64
+        Row of ``pairs`` for each input.
+    """
+    lo, hi = np.asarray(lo, np.int64), np.asarray(hi, np.int64)
+    if len(lo) == 0:
+        return np.zeros((0, 2), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64)
+    return njit(_unique_pairs_kernel)(lo, hi, int(lo.max()) + 1)
+
+
+def _unique_pairs_kernel(lo, hi, n):
     h = len(lo)
     start = np.zeros(n + 1, np.int64)
     for i in range(h):
@@ -243,7 +266,8 @@ def _sorted_edges(lo, hi, n):
     for i in range(h):
         slot[fill[lo[i]]] = i
         fill[lo[i]] += 1
-    edges = np.empty((h, 2), np.int64)
+    pairs = np.empty((h, 2), np.int64)
+    first = np.empty(h, np.int64)
     inverse = np.empty(h, np.int64)
     e = -1
     for v in range(n):
@@ -262,10 +286,11 @@ def _sorted_edges(lo, hi, n):
         for j in range(s, t):
             if j == s or hi[slot[j]] != hi[slot[j - 1]]:
                 e += 1
-                edges[e, 0] = v
-                edges[e, 1] = hi[slot[j]]
+                pairs[e, 0] = v
+                pairs[e, 1] = hi[slot[j]]
+                first[e] = slot[j]  # the sorts are stable: the group's lowest index
             inverse[slot[j]] = e
-    return edges[: e + 1].copy(), inverse
+    return pairs[: e + 1].copy(), first[: e + 1].copy(), inverse
 
 
 def index_of(keys: np.ndarray, queries: np.ndarray, *, presorted: bool = False) -> np.ndarray:
@@ -293,6 +318,14 @@ def index_of(keys: np.ndarray, queries: np.ndarray, *, presorted: bool = False) 
     pos = np.minimum(np.searchsorted(ordered, queries), len(ordered) - 1)
     at = pos if order is None else order[pos]
     return np.where(ordered[pos] == queries, at, -1).astype(np.int64)
+
+
+def csr_rows(ptr: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """(k,) int64 positions ``ptr[r]:ptr[r + 1]`` of every row ``r`` of ``rows`` ((q,) int),
+    one row after another: the entries of those rows of a CSR layout with offsets ``ptr``."""
+    start, count = ptr[rows], ptr[rows + 1] - ptr[rows]
+    offset = np.repeat(start - np.r_[0, np.cumsum(count)[:-1]], count)
+    return offset + np.arange(int(count.sum()))
 
 
 def match_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:

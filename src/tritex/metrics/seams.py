@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._numba import njit
 from ..mesh.topology import index_of
 
 # Parameters along each boundary edge at which both sides are sampled.
@@ -16,17 +17,22 @@ def bilinear(image: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """(k, c) float64 bilinear lookup of ``image`` (h, w, c) at pixel coordinates ``x, y`` (k,)
     (pixel centres at +0.5, clamped at the border like a CLAMP_TO_EDGE sampler)."""
     h, w = image.shape[:2]
-    u = np.clip(x - 0.5, 0, w - 1.000001)
-    v = np.clip(y - 0.5, 0, h - 1.000001)
-    x0, y0 = np.floor(u).astype(np.int64), np.floor(v).astype(np.int64)
-    fx, fy = (u - x0)[:, None], (v - y0)[:, None]
+    u = np.clip(np.asarray(x, np.float64) - 0.5, 0, w - 1.000001)
+    v = np.clip(np.asarray(y, np.float64) - 0.5, 0, h - 1.000001)
+    return njit(_bilinear_kernel)(np.ascontiguousarray(image), u, v)
 
-    def at(yy, xx):  # only the texels looked up become float (not the whole atlas)
-        return image[yy, xx].astype(np.float64)
 
-    top = at(y0, x0) * (1 - fx) + at(y0, x0 + 1) * fx
-    bottom = at(y0 + 1, x0) * (1 - fx) + at(y0 + 1, x0 + 1) * fx
-    return top * (1 - fy) + bottom * fy
+def _bilinear_kernel(image, u, v):
+    """Texel by texel: the vectorised lookup made eight (k, c) temporaries."""
+    out = np.empty((len(u), image.shape[2]))
+    for i in range(len(u)):
+        x0, y0 = int(np.floor(u[i])), int(np.floor(v[i]))
+        fx, fy = u[i] - x0, v[i] - y0
+        for c in range(image.shape[2]):
+            top = image[y0, x0, c] * (1 - fx) + image[y0, x0 + 1, c] * fx
+            bottom = image[y0 + 1, x0, c] * (1 - fx) + image[y0 + 1, x0 + 1, c] * fx
+            out[i, c] = top * (1 - fy) + bottom * fy
+    return out
 
 
 def boundary_half_edges(faces: np.ndarray, face_patch: np.ndarray):

@@ -20,7 +20,14 @@ from numba import njit
 from .. import tolerances as tol
 from ..errors import ParameterError
 from ..mesh import Mesh
-from ..mesh.topology import boundary_loops, edge_topology, face_components, index_of, match_rows
+from ..mesh.topology import (
+    boundary_loops,
+    csr_rows,
+    edge_topology,
+    face_components,
+    index_of,
+    match_rows,
+)
 from .face_triangulation import EDGE, ExtraNodes, edge_faces
 from .insert_points import Insertion
 
@@ -257,17 +264,9 @@ def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
         for _ in range(tol.GEODESIC_CELL_RINGS):
             reach = ring @ reach
         used = np.zeros(len(f), bool)
-        used[face_of[_csr_rows(ptr, np.flatnonzero(reach > 0))]] = True
+        used[face_of[csr_rows(ptr, np.flatnonzero(reach > 0))]] = True
         out.append((sel, np.flatnonzero(used)))
     return [(sel, used) for sel, used in out if len(sel)]
-
-
-def _csr_rows(ptr: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """(k,) int64 positions ``ptr[r]:ptr[r + 1]`` of every row ``r`` of ``rows``, one after
-    another."""
-    start, count = ptr[rows], ptr[rows + 1] - ptr[rows]
-    offset = np.repeat(start - np.r_[0, np.cumsum(count)[:-1]], count)
-    return offset + np.arange(int(count.sum()))
 
 
 def _boxes(points: np.ndarray, idx: np.ndarray, k: int) -> list[np.ndarray]:
@@ -521,7 +520,7 @@ def _take_over(before: TracedBefore, reused, insertion, node_ptr, node, key, n):
     take = np.flatnonzero(reused >= 0)
     src = reused[take]
     lengths = old.ptr[src + 1] - old.ptr[src]
-    old_node = old.node[_csr_rows(old.ptr, src)]
+    old_node = old.node[csr_rows(old.ptr, src)]
     mapped = old_node.copy()
     tex = (old_node >= n) & (old_node < n + before.n_texture_nodes)
     mapped[tex] = insertion.vertex_of_texture[texture_of_node[old_node[tex]]]
@@ -537,7 +536,7 @@ def _take_over(before: TracedBefore, reused, insertion, node_ptr, node, key, n):
     fresh[take] = False
     fresh_at = np.repeat(new_ptr[:-1][fresh] - node_ptr[:-1][fresh], np.diff(node_ptr)[fresh])
     out[np.arange(len(node)) + fresh_at] = node
-    out[_csr_rows(new_ptr, take)] = mapped
+    out[csr_rows(new_ptr, take)] = mapped
     return new_ptr, out, key
 
 

@@ -252,17 +252,19 @@ def _open_flat_faces(ov, face_patch, sides, tm):
     for _ in range(tol.FLAT_FACE_PASSES):
         nv = len(vertices)
         bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
-        key = face_patch[:, None] * nv + faces
-        pos = index_of(bkey, key, presorted=True)
-        fixed = pos >= 0
-        all_fixed = fixed.all(axis=1)
-        q = buv[pos[all_fixed]]
+        on_side = np.zeros(nv, bool)
+        on_side[bkey % nv] = True
+        # Faces with every corner on a patch side (of any patch, first: a cheap test).
+        maybe = np.flatnonzero(on_side[faces].all(axis=1))
+        pos = index_of(bkey, face_patch[maybe, None] * nv + faces[maybe], presorted=True)
+        fixed = (pos >= 0).all(axis=1)
+        all_fixed, q = maybe[fixed], buv[pos[fixed]]
         a, b = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
         area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
         flat = np.zeros(len(faces), bool)
         # Collinear on one side, or nearly: rounding leaves some at +1e-18, which float32 UVs
         # in a .glb turn into zero or mirrored faces.
-        flat[np.flatnonzero(all_fixed)[area <= tol.FLAT_FACE_UV_AREA]] = True
+        flat[all_fixed[area <= tol.FLAT_FACE_UV_AREA]] = True
         if not flat.any():
             break
         cut = np.sort(ov.cut, axis=1)

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..mesh.topology import csr_rows
+
 #: (3, 2) float64 tile corners c0, c1, c2 (shared/DESIGN.md section 2).
 TILE_CORNERS = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(3.0) / 2.0]])
 
@@ -81,10 +83,8 @@ def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_verti
     """
     e = triangle_edges.ravel()
     forward = triangles.ravel() == edges[e, 0]
-    count = np.diff(sides.ptr)[e]
-    row = np.repeat(np.arange(len(e)), count)
-    start = np.r_[0, np.cumsum(count)][:-1]
-    idx = sides.ptr[e][row] + np.arange(len(row)) - start[row]
+    row = np.repeat(np.arange(len(e)), np.diff(sides.ptr)[e])
+    idx = csr_rows(sides.ptr, e)
     s = sides.s[idx]
     p = np.where(forward[row], s, 1.0 - s)
     j = row % 3

@@ -22,7 +22,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
 from .. import tolerances as tol
-from ..mesh.topology import index_of
+from .._numba import njit
 
 
 def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarray):
@@ -101,7 +101,7 @@ def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarr
         shape=(n_in, n_in),
     )
     fixed = ~to_inner
-    value = lookup_boundary(bkey, buv, vertex_patch[r[fixed]] * nv + c[fixed])
+    value = lookup_boundary(bkey, buv, vertex_patch[r[fixed]] * nv + c[fixed], nv)
     rhs = np.zeros((n_in, 2))
     for d in range(2):
         rhs[:, d] = np.bincount(index[r[fixed]], weights=w[fixed] * value[:, d], minlength=n_in)
@@ -126,12 +126,31 @@ def _solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
     return out
 
 
-def lookup_boundary(bkey, buv, key):
-    """(q, 2) float64 boundary UV of each ``patch * n_vertices + vertex`` key."""
-    pos = index_of(bkey, key, presorted=True)
+def lookup_boundary(bkey, buv, key, n_vertices: int):
+    """(q, 2) float64 boundary UV of each ``patch * n_vertices + vertex`` key.
+
+    Each query scans its vertex's few entries (a vertex lies on a handful of patches): a fifth
+    of the time of a binary search through every key, for the millions of corners of a large
+    mesh.
+    """
+    vertex = bkey % n_vertices
+    entry = np.argsort(vertex, kind="stable")
+    ptr = np.r_[0, np.cumsum(np.bincount(vertex, minlength=n_vertices))]
+    pos = njit(_lookup_kernel)(ptr, entry, bkey, np.asarray(key, np.int64), n_vertices)
     if (pos < 0).any():
         raise RuntimeError("a patch boundary vertex has no tile-space position")
     return buv[pos]
+
+
+def _lookup_kernel(ptr, entry, bkey, key, n_vertices):
+    out = np.full(len(key), -1, np.int64)
+    for i in range(len(key)):
+        v = key[i] % n_vertices
+        for j in range(ptr[v], ptr[v + 1]):
+            if bkey[entry[j]] == key[i]:
+                out[i] = entry[j]
+                break
+    return out
 
 
 def corner_uv(faces, face_patch, is_boundary, bkey, buv, vertex_uv):
@@ -140,5 +159,5 @@ def corner_uv(faces, face_patch, is_boundary, bkey, buv, vertex_uv):
     uv = vertex_uv[faces].copy()
     on = is_boundary[faces]
     key = (face_patch[:, None] * nv + faces)[on]
-    uv[on] = lookup_boundary(bkey, buv, key)
+    uv[on] = lookup_boundary(bkey, buv, key, nv)
     return uv

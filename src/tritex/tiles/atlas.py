@@ -84,10 +84,16 @@ def tile_to_px(corners_px, points) -> np.ndarray:
     -------
     (n, 2) float64
     """
-    c = np.asarray(corners_px, dtype=np.float64)
-    ex = c[1] - c[0]
-    ey = (c[2] - c[0] - 0.5 * ex) / SQRT3_2
-    return np.asarray(points, dtype=np.float64) @ np.stack([ex, ey]) + c[0]
+    origin, ex, ey = tile_frame(np.asarray(corners_px, dtype=np.float64))
+    return np.asarray(points, dtype=np.float64) @ np.stack([ex, ey]) + origin
+
+
+def tile_frame(corners: np.ndarray) -> np.ndarray:
+    """(..., 3, 2) float64 ``[origin, x axis, y axis]`` of the affine map of tile space taking
+    the tile corners ``(0, 0), (1, 0), (1/2, sqrt(3)/2)`` to ``corners`` (..., 3, 2)."""
+    ex = corners[..., 1, :] - corners[..., 0, :]
+    ey = (corners[..., 2, :] - corners[..., 0, :] - 0.5 * ex) / SQRT3_2
+    return np.stack([corners[..., 0, :], ex, ey], axis=-2)
 
 
 def gutter_pixels(corners_px, tile_size: int, gutter: int, shape):

@@ -6,9 +6,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._numba import njit
 from ..errors import ParameterError
-from .atlas import tile_to_px
-from .frames import CORNERS
+from .atlas import tile_frame, tile_to_px
 
 
 @dataclass(frozen=True)
@@ -84,14 +84,13 @@ class TileSet:
                 f"parameter 'rotation' - values {rot.min()}-{rot.max()} are outside the range "
                 "of 0-2"
             )
-        bary = _barycentric(pts)  # (n, 3) weights of patch corners
-        # Patch corner j is tile corner (j + r) % 3: the point's weight on tile corner i is
-        # bary[(i - r) % 3].
-        idx = (np.arange(3)[None, :] - rot[:, None]) % 3
-        tile_bary = np.take_along_axis(bary, idx, axis=1)
-        px = np.einsum("ni,nij->nj", tile_bary, self.corners_px[tile])
         h, w = self.atlas.shape[:2]
-        return px / np.array([w, h], dtype=np.float64)
+        # Patch corner j is tile corner (j + r) % 3; each (tile, rotation) is one affine map
+        # of tile space, applied point by point (gathering three corners per point made
+        # 480 MB of temporaries for the 10M corners of a 1.6M-face mesh).
+        turned = self.corners_px[:, (np.arange(3)[None, :] + np.arange(3)[:, None]) % 3]
+        maps = tile_frame(turned.reshape(-1, 3, 2) / np.array([w, h], dtype=np.float64))
+        return njit(_apply_maps)(maps, np.ascontiguousarray(3 * tile + rot), pts)
 
     def save(self, folder):
         """Write ``tileset.json`` and ``atlas.png`` into ``folder``; returns the json path."""
@@ -104,8 +103,10 @@ class TileSet:
         return tile_to_px(self.corners_px[tile], points)
 
 
-def _barycentric(points) -> np.ndarray:
-    """(n, 3) float64 barycentric coordinates of tile-space points w.r.t. c0, c1, c2."""
-    m = np.stack([CORNERS[1] - CORNERS[0], CORNERS[2] - CORNERS[0]], axis=1)
-    b12 = np.linalg.solve(m, (points - CORNERS[0]).T).T
-    return np.column_stack([1.0 - b12.sum(axis=1), b12])
+def _apply_maps(maps, which, points):
+    out = np.empty((len(points), 2))
+    for i in range(len(points)):
+        m = maps[which[i]]
+        for d in range(2):
+            out[i, d] = m[0, d] + points[i, 0] * m[1, d] + points[i, 1] * m[2, d]
+    return out
