@@ -45,21 +45,43 @@ def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarra
         comes from; summed over the two faces of the edge, the mean-value weight
         ``(tan(a/2) + tan(b/2)) / |x_i - x_j|`` (Floater 2003).
     """
-    rows, cols, vals = [], [], []
+    corner = inner[faces]
+    return njit(_mean_value_kernel)(vertices, faces, corner, int(corner.sum()))
+
+
+def _mean_value_kernel(vertices, faces, corner, n_inner_corners):
+    """Corner by corner, two terms each, in the order of the three vectorised passes it
+    replaced (corner 0 of every face, then 1, then 2: the same sparse matrix)."""
+    rows = np.empty(2 * n_inner_corners, np.int64)
+    cols = np.empty(2 * n_inner_corners, np.int64)
+    vals = np.empty(2 * n_inner_corners)
+    out = 0
     for k in range(3):
-        at = inner[faces[:, k]]
-        i, j, l = faces[at, k], faces[at, (k + 1) % 3], faces[at, (k + 2) % 3]
-        a = vertices[j] - vertices[i]
-        b = vertices[l] - vertices[i]
-        la = np.sqrt(np.einsum("ij,ij->i", a, a))
-        lb = np.sqrt(np.einsum("ij,ij->i", b, b))
-        sin = np.linalg.norm(np.cross(a, b), axis=1)
-        # tan(alpha / 2) = sin / (1 + cos), written to stay accurate for any angle.
-        half_tan = sin / (la * lb + np.einsum("ij,ij->i", a, b))
-        rows += [i, i]
-        cols += [j, l]
-        vals += [half_tan / la, half_tan / lb]
-    return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+        # Per pass, all ``i -> j`` terms first, then all ``i -> l``.
+        count = 0
+        for f in range(len(faces)):
+            count += corner[f, k]
+        at_j, at_l = out, out + count
+        for f in range(len(faces)):
+            if not corner[f, k]:
+                continue
+            i, j, m = faces[f, k], faces[f, (k + 1) % 3], faces[f, (k + 2) % 3]
+            ax, ay, az = (vertices[j, 0] - vertices[i, 0], vertices[j, 1] - vertices[i, 1],
+                          vertices[j, 2] - vertices[i, 2])
+            bx, by, bz = (vertices[m, 0] - vertices[i, 0], vertices[m, 1] - vertices[i, 1],
+                          vertices[m, 2] - vertices[i, 2])
+            la = np.sqrt(ax * ax + ay * ay + az * az)
+            lb = np.sqrt(bx * bx + by * by + bz * bz)
+            cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+            sin = np.sqrt(cx * cx + cy * cy + cz * cz)
+            # tan(alpha / 2) = sin / (1 + cos), written to stay accurate for any angle.
+            half_tan = sin / (la * lb + ax * bx + ay * by + az * bz)
+            rows[at_j], cols[at_j], vals[at_j] = i, j, half_tan / la
+            rows[at_l], cols[at_l], vals[at_l] = i, m, half_tan / lb
+            at_j += 1
+            at_l += 1
+        out += 2 * count
+    return rows, cols, vals
 
 
 def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarray:
