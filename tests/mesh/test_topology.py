@@ -2,7 +2,14 @@
 
 import numpy as np
 
-from tritex.mesh.topology import edge_topology, split_nonmanifold_vertices
+from tritex.mesh.topology import (
+    csr_rows,
+    edge_topology,
+    grouped,
+    split_nonmanifold_vertices,
+    unique_pairs,
+    unique_rows,
+)
 
 TETRA = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
 
@@ -39,3 +46,27 @@ def test_index_of_finds_keys_or_gives_minus_one():
     assert index_of(keys[:0], np.array([1])).tolist() == [-1]
     assert match_rows(np.array([[1, 2], [0, 5]]), np.array([[0, 5], [1, 2], [2, 3]])).tolist() \
         == [1, 0]
+
+
+def test_edge_topology_of_two_triangles_by_hand():
+    edges, face_edges = edge_topology(np.array([[0, 1, 2], [2, 1, 3]]))
+    assert edges.tolist() == [[0, 1], [0, 2], [1, 2], [1, 3], [2, 3]]
+    assert face_edges.tolist() == [[0, 2, 1], [2, 3, 4]]  # sides 0-1, 1-2, 2-0 / 2-1, 1-3, 3-2
+
+
+def test_unique_pairs_agree_with_unique_rows_on_random_pairs():
+    rng = np.random.default_rng(3)
+    lo = rng.integers(0, 40, 500)
+    hi = rng.integers(0, 60, 500)
+    hi[:30] = rng.integers(0, 60) + np.arange(30)  # one vertex with more than 16 values
+    lo[:30] = 7
+    for got, want in zip(unique_pairs(lo, hi), unique_rows(np.c_[lo, hi]), strict=True):
+        assert np.array_equal(got, want)
+
+
+def test_grouped_is_a_stable_sort_by_key():
+    keys = np.array([2, 0, 2, 1, 0, 2])
+    ptr, order = grouped(keys, 4)
+    assert ptr.tolist() == [0, 2, 3, 6, 6]
+    assert order.tolist() == [1, 4, 3, 0, 2, 5]
+    assert csr_rows(ptr, np.array([2, 0])).tolist() == [3, 4, 5, 0, 1]

@@ -251,21 +251,13 @@ def unique_pairs(lo: np.ndarray, hi: np.ndarray):
     lo, hi = np.asarray(lo, np.int64), np.asarray(hi, np.int64)
     if len(lo) == 0:
         return np.zeros((0, 2), np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64)
-    return njit(_unique_pairs_kernel)(lo, hi, int(lo.max()) + 1)
+    n = int(lo.max()) + 1
+    start, slot = grouped(lo, n)
+    return njit(_unique_pairs_kernel)(hi, start, slot, n)
 
 
-def _unique_pairs_kernel(lo, hi, n):
-    h = len(lo)
-    start = np.zeros(n + 1, np.int64)
-    for i in range(h):
-        start[lo[i] + 1] += 1
-    for v in range(n):
-        start[v + 1] += start[v]
-    fill = start[:-1].copy()
-    slot = np.empty(h, np.int64)
-    for i in range(h):
-        slot[fill[lo[i]]] = i
-        fill[lo[i]] += 1
+def _unique_pairs_kernel(hi, start, slot, n):
+    h = len(hi)
     pairs = np.empty((h, 2), np.int64)
     first = np.empty(h, np.int64)
     inverse = np.empty(h, np.int64)
@@ -318,6 +310,41 @@ def index_of(keys: np.ndarray, queries: np.ndarray, *, presorted: bool = False) 
     pos = np.minimum(np.searchsorted(ordered, queries), len(ordered) - 1)
     at = pos if order is None else order[pos]
     return np.where(ordered[pos] == queries, at, -1).astype(np.int64)
+
+
+def grouped(keys: np.ndarray, n: int):
+    """Indices of ``keys`` grouped by key, as a CSR layout: a stable counting sort.
+
+    Parameters
+    ----------
+    keys : (k,) int
+        In ``0 .. n-1``.
+    n : int
+        Number of groups.
+
+    Returns
+    -------
+    ptr : (n + 1,) int64
+        Group ``g`` is ``order[ptr[g]:ptr[g + 1]]``.
+    order : (k,) int64
+        The indices of ``keys``, by key, in increasing order within a key (what
+        ``np.argsort(keys, kind="stable")`` gives, in a tenth of the time on millions).
+    """
+    return njit(_grouped_kernel)(np.asarray(keys, np.int64).ravel(), int(n))
+
+
+def _grouped_kernel(keys, n):
+    ptr = np.zeros(n + 1, np.int64)
+    for i in range(len(keys)):
+        ptr[keys[i] + 1] += 1
+    for g in range(n):
+        ptr[g + 1] += ptr[g]
+    fill = ptr[:-1].copy()
+    order = np.empty(len(keys), np.int64)
+    for i in range(len(keys)):
+        order[fill[keys[i]]] = i
+        fill[keys[i]] += 1
+    return ptr, order
 
 
 def csr_rows(ptr: np.ndarray, rows: np.ndarray) -> np.ndarray:

@@ -19,6 +19,7 @@ from numba import njit
 from .. import tolerances as tol
 from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
+from ..mesh.topology import grouped
 from ..metrics.texture_mesh_quality import facing
 
 
@@ -73,11 +74,7 @@ def vertex_stars(g: np.ndarray, k: int):
     star : (3t,) int64
         ``3 * triangle + corner`` of each incidence, grouped by vertex.
     """
-    flat = g.ravel()
-    star = np.argsort(flat, kind="stable").astype(np.int64)
-    start = np.zeros(k + 1, np.int64)
-    start[1:] = np.cumsum(np.bincount(flat, minlength=k))
-    return start, star
+    return grouped(g.ravel(), k)
 
 
 def undo_folds(part, old, new, g):

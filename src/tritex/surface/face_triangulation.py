@@ -19,6 +19,7 @@ import numpy as np
 from numba import njit
 
 from .. import tolerances as tol
+from ..mesh.topology import grouped
 
 EDGE = 1
 FACE = 2
@@ -157,13 +158,10 @@ def triangulate_faces(mesh, nodes: ExtraNodes, chords=None, chord_face=None) -> 
         mesh, nodes, tf, frames, edge_nodes, edge_ptr
     )
     fi = local[nodes.element[in_face]]
-    order = np.argsort(fi, kind="stable")
+    int_ptr, order = grouped(fi, len(tf))
     int_node = in_face[order]
-    int_ptr = np.r_[0, np.cumsum(np.bincount(fi, minlength=len(tf)))]
     int_xy = np.einsum("kj,kjd->kd", nodes.bary[int_node], frames[fi[order]])
-    ci = local[chord_face]
-    corder = np.argsort(ci, kind="stable")
-    chord_ptr = np.r_[0, np.cumsum(np.bincount(ci, minlength=len(tf)))]
+    chord_ptr, corder = grouped(local[chord_face], len(tf))
 
     tri, tri_face, tri_side, status, cross = _triangulate_kernel(
         bnd_ptr, bnd_node, bnd_xy, bnd_side, int_ptr, int_node + n, int_xy,

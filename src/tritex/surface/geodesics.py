@@ -25,6 +25,7 @@ from ..mesh.topology import (
     csr_rows,
     edge_topology,
     face_components,
+    grouped,
     index_of,
     match_rows,
 )
@@ -251,10 +252,8 @@ def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
     ring = ring.tocsr()
     # The faces with a corner in each cell, as rows of a CSR (each region gathers its cells'
     # rows instead of testing every face: 27 tests of 1.6M faces took 2.7 s).
-    corner_cell = cell[f].ravel()
-    order = np.argsort(corner_cell, kind="stable")
+    ptr, order = grouped(cell[f], n)
     face_of = order // 3
-    ptr = np.r_[0, np.cumsum(np.bincount(corner_cell, minlength=n))]
     out = []
     for group in _boxes(v[texture], np.arange(n), k):
         mine = np.zeros(n, bool)
@@ -401,8 +400,7 @@ def _concat_nodes(a: ExtraNodes, b: ExtraNodes) -> ExtraNodes:
 def _recover(refined: Mesh, points, ptr, starts, interior):
     """Match each path point to a refined vertex (kind 0) or edge (kind 1, parameter s)."""
     faces = refined.faces
-    order = np.argsort(faces.ravel(), kind="stable")
-    vf_ptr = np.r_[0, np.cumsum(np.bincount(faces.ravel(), minlength=len(refined.vertices)))]
+    vf_ptr, order = grouped(faces, len(refined.vertices))
     vf_face = order // 3
     return _recover_kernel(
         refined.vertices, faces, refined.face_edges, refined.edges, edge_faces(refined),

@@ -17,6 +17,7 @@ import heapq
 import numpy as np
 from numba import njit
 
+from ..mesh.topology import grouped
 from .uv_boundary import TILE_CORNERS
 from .uv_harmonic import corner_uv
 
@@ -45,11 +46,8 @@ def geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm) 
     -------
     (f, 3, 2) float64
     """
-    order = np.argsort(face_patch, kind="stable")
-    pf_ptr = np.r_[0, np.cumsum(np.bincount(face_patch, minlength=len(tm.triangles)))]
-    flat = faces.ravel()
-    vorder = np.argsort(flat, kind="stable")
-    vf_ptr = np.r_[0, np.cumsum(np.bincount(flat, minlength=len(vertices)))]
+    pf_ptr, order = grouped(face_patch, len(tm.triangles))
+    vf_ptr, vorder = grouped(faces, len(vertices))
     corner = _corner_vertices(sides, tm)
     bary = _side_distances(
         vertices, faces, face_patch, order, pf_ptr, vf_ptr, vorder // 3,

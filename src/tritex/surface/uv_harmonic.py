@@ -23,6 +23,7 @@ from scipy.sparse.linalg import spsolve
 
 from .. import tolerances as tol
 from .._numba import njit
+from ..mesh.topology import grouped
 
 
 def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarray):
@@ -155,9 +156,7 @@ def lookup_boundary(bkey, buv, key, n_vertices: int):
     of the time of a binary search through every key, for the millions of corners of a large
     mesh.
     """
-    vertex = bkey % n_vertices
-    entry = np.argsort(vertex, kind="stable")
-    ptr = np.r_[0, np.cumsum(np.bincount(vertex, minlength=n_vertices))]
+    ptr, entry = grouped(bkey % n_vertices, n_vertices)
     pos = njit(_lookup_kernel)(ptr, entry, bkey, np.asarray(key, np.int64), n_vertices)
     if (pos < 0).any():
         raise RuntimeError("a patch boundary vertex has no tile-space position")
