@@ -16,7 +16,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from ..mesh import Mesh
-from ..mesh.topology import edge_half_edges, index_of
+from ..mesh.topology import edge_half_edges, index_of, unique_pairs
 from .overlay import Overlay
 
 
@@ -78,7 +78,8 @@ def label_patches(overlay: Overlay, triangles: np.ndarray, triangle_edges: np.nd
     is_cut[pos[found]] = True
     cut_of_edge = np.full(len(out.edges), -1, np.int64)
     cut_of_edge[pos[found]] = np.flatnonzero(found)
-    labels = _regions(out, is_cut)
+    half = edge_half_edges(out.face_edges, len(out.edges))
+    labels = _regions(out, half, is_cut)
     # Triangle on the left of each cut half-edge of each face.
     left = left_triangles(triangles, triangle_edges, edges)
     fe = out.face_edges
@@ -94,7 +95,7 @@ def label_patches(overlay: Overlay, triangles: np.ndarray, triangle_edges: np.nd
     n_regions = len(region_tri)
     got = np.bincount(labels[f_idx], minlength=n_regions)
     ok &= got == np.where(ok, need[np.maximum(region_tri, 0)], -1)
-    ok &= _euler(out, labels, n_regions) == 1
+    ok &= _euler(out, half, labels, n_regions) == 1
     ok &= ~_touches_open_boundary(out, labels, is_cut, n_regions)
     # One region per triangle.
     tri_regions = np.bincount(region_tri[ok], minlength=nt)
@@ -110,9 +111,9 @@ def label_patches(overlay: Overlay, triangles: np.ndarray, triangle_edges: np.nd
     return Patches(face_patch=face_patch, bad_triangles=bad)
 
 
-def _regions(out: Mesh, is_cut: np.ndarray) -> np.ndarray:
-    """(f,) int64 region of each face: faces joined across uncut interior edges."""
-    half = edge_half_edges(out.face_edges, len(out.edges))
+def _regions(out: Mesh, half: np.ndarray, is_cut: np.ndarray) -> np.ndarray:
+    """(f,) int64 region of each face: faces joined across uncut interior edges (``half``:
+    :func:`~tritex.mesh.topology.edge_half_edges` of ``out``)."""
     joined = (half[:, 1] >= 0) & ~is_cut
     f1, f2 = half[joined, 0] // 3, half[joined, 1] // 3
     m = len(out.faces)
@@ -131,11 +132,10 @@ def _region_triangles(labels, claim_face, claim):
     return np.where((lo == hi) & (hi >= 0), hi, -1)
 
 
-def _euler(out: Mesh, labels, n_regions):
+def _euler(out: Mesh, half, labels, n_regions):
     """(r,) int64 Euler characteristic V - E + F of each region."""
     nf = np.bincount(labels, minlength=n_regions)
     # An edge counts once for each distinct region among its (one or two) faces.
-    half = edge_half_edges(out.face_edges, len(out.edges))
     edge_region = np.where(half >= 0, labels[half // 3], -1)
     ne = np.bincount(edge_region[:, 0], minlength=n_regions)
     other = (edge_region[:, 1] != edge_region[:, 0]) & (edge_region[:, 1] >= 0)
@@ -157,8 +157,8 @@ def _vertices_per_region(faces, labels, n_vertices, n_regions):
     single = (hi >= 0) & (lo == hi)
     count = np.bincount(lo[single], minlength=n_regions)
     shared = ~single[flat]
-    pairs = np.unique(corner_label[shared] * n_vertices + flat[shared])
-    return count + np.bincount(pairs // n_vertices, minlength=n_regions)
+    pairs = unique_pairs(flat[shared], corner_label[shared])[0]
+    return count + np.bincount(pairs[:, 1], minlength=n_regions)
 
 
 def _touches_open_boundary(out: Mesh, labels, is_cut, n_regions):
