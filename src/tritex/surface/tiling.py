@@ -76,6 +76,8 @@ class Tiling:
     uv : (f, 3, 2) float64
         Per-corner tile-space UV (shared/DESIGN.md section 2): patch corner ``j`` (texture
         triangle corner ``j``) at tile corner ``j``; the assignment applies rotations later.
+        Shared sides lie on their tile edges by arc length; with ``uv_method="harmonic"`` a
+        side on the input's boundary may lie anywhere in the tile (``uv_free_side``).
     face_source : (f,) int64
         Input face each output face lies in.
     texture_mesh : TextureMesh
@@ -110,8 +112,10 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     texture_mesh : TextureMesh
         From :func:`tritex.texture_mesh`.
     uv_method : {"harmonic", "geodesic"}
-        Interior of each patch: a mean-value map with the arc-length boundary fixed, or the
-        paper's geodesic distances to the three sides as barycentric coordinates.
+        Interior of each patch: a mean-value map with the arc-length boundary fixed (and, on
+        patches with a side on the input's boundary, that side free where a conformal map does
+        better), or the paper's geodesic distances to the three sides as barycentric
+        coordinates.
 
     Returns
     -------
@@ -286,7 +290,12 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
     is_boundary = np.zeros(nv, bool)
     is_boundary[sides.node] = True
     if uv_method == "harmonic":
+        from .uv_free_side import free_side_uv
+
         uv = harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv)
+        free = cut.paths.on_boundary[tm.triangle_edges]
+        uv = free_side_uv(vertices, faces, face_patch, uv, free, sides, tm.triangle_edges, bkey,
+                          buv)
     else:
         from .uv_geodesic import geodesic_uv
 

@@ -103,3 +103,12 @@ def side_tile_parameter(sides: SideParameters, forward: bool, i: int) -> np.ndar
     ``forward`` (``s``) or backward (``1 - s``)."""
     s = sides.s[sides.ptr[i]:sides.ptr[i + 1]]
     return s if forward else 1.0 - s
+
+
+def tile_edge_distance(points: np.ndarray) -> np.ndarray:
+    """(q, 3) float64 signed distance of tile-space ``points`` (q, 2) to the line of each tile
+    edge ``e0, e1, e2``: positive on the tile's side (all three >= 0 inside the tile)."""
+    a = TILE_CORNERS
+    d = np.roll(TILE_CORNERS, -1, axis=0) - a  # unit edge vectors
+    rel = points[:, None, :] - a[None]
+    return d[None, :, 0] * rel[..., 1] - d[None, :, 1] * rel[..., 0]

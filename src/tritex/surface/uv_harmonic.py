@@ -105,24 +105,24 @@ def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarr
     rhs = np.zeros((n_in, 2))
     for d in range(2):
         rhs[:, d] = np.bincount(index[r[fixed]], weights=w[fixed] * value[:, d], minlength=n_in)
-    solved = _solve_by_blocks(A, rhs, vertex_patch[by_patch])
+    solved = solve_by_blocks(A, rhs, vertex_patch[by_patch])
     return corner_uv(faces, face_patch, is_boundary, bkey, buv, solved[index])
 
 
-def _solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
-    """(k, 2) float64 solution of the block-diagonal ``A x = rhs``, one factorisation per run of
-    whole patches of about ``UV_BLOCK_UNKNOWNS`` unknowns (rows sorted by ``patch_of_row``), so
-    that a large mesh never needs one factorisation of everything."""
+def solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
+    """(k, m) float64 solution of the block-diagonal ``A x = rhs`` (``rhs`` (k, m) float64), one
+    factorisation per run of whole patches of about ``UV_BLOCK_UNKNOWNS`` unknowns (rows sorted
+    by ``patch_of_row``), so that a large mesh never needs one factorisation of everything."""
     n = len(patch_of_row)
     if n == 0:
-        return np.zeros((0, 2))
+        return np.zeros_like(rhs)
     starts = np.flatnonzero(np.r_[True, patch_of_row[1:] != patch_of_row[:-1]])
     at = np.searchsorted(starts, np.arange(0, n, tol.UV_BLOCK_UNKNOWNS))
     cuts = np.unique(starts[np.minimum(at, len(starts) - 1)])  # each at a patch's first row
     bounds = np.r_[cuts, n]
-    out = np.zeros((n, 2))
+    out = np.zeros_like(rhs)
     for a, b in zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True):
-        out[a:b] = spsolve(A[a:b, a:b], rhs[a:b]).reshape(b - a, 2)
+        out[a:b] = spsolve(A[a:b, a:b], rhs[a:b]).reshape(b - a, -1)
     return out
 
 

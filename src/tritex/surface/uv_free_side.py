@@ -1,0 +1,184 @@
+"""Boundary patches with their sides on the input's boundary left free: a least-squares
+conformal map (LSCM, Lévy et al. 2002) kept inside the tile by an active set.
+
+A texture edge on the input's boundary is the side of one patch only, so no neighbour needs it
+on its tile edge by arc length (shared/DESIGN.md section 1, step 5, is about agreement across
+shared sides). Fixing it there anyway is what makes boundary patches the tail of the
+distortion: the boundary between two texture vertices wiggles (alligator's toes and snout,
+bunny's holes: along-boundary length / chord p95 1.26-2.0), and a fixed boundary leaves a patch
+as distorted as the flat triangle with its side lengths (``uv_harmonic``), which a free side
+need not be. Here the shared sides and every corner stay exactly where ``uv_boundary`` puts
+them (so seams are unchanged), and the other vertices of each boundary patch minimise the
+conformal energy; a free vertex that leaves the tile is put on the line of the edge it crossed,
+free to slide along it, and the patches solved again. A patch keeps this map only where no face
+flips, every UV lies in the tile (the atlas has no texels of this tile beyond its edges) and its
+area-weighted mean conformal distortion is not above the arc-length map's.
+
+Measured (harmonic conformal p95, scales 0.02 / 0.03 / 0.05; boundary patches' own p95 in the
+commit): alligator 1.77 / 2.26 / 3.86 -> 1.62 / 1.81 / 2.60, woody 1.49 / 1.53 / 1.74 ->
+1.48 / 1.50 / 1.64, bunny 1.43 / 1.50 / 1.96 -> 1.43 / 1.48 / 1.92. Pinning interior vertices
+that leave the tile too folded more patches (alligator 0.05: 16 of 46 rejected, p95 3.72).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .. import tolerances as tol
+from ..mesh.topology import index_of
+from .uv_boundary import TILE_CORNERS, SideParameters, tile_edge_distance
+from .uv_harmonic import solve_by_blocks
+
+
+def conformal_residual(vertices: np.ndarray, faces: np.ndarray, corner: np.ndarray,
+                       n_points: int) -> sp.csr_matrix:
+    """The LSCM operator: ``|R @ uv|^2`` is the conformal energy of a piecewise-linear map.
+
+    Per face, in its own plane (corner 0 at the origin, side 0 along x, counter-clockwise),
+    the two rows ``sqrt(area) (u_x - v_y)`` and ``sqrt(area) (u_y + v_x)``: zero exactly where
+    the map is a similarity that keeps orientation.
+
+    Parameters
+    ----------
+    vertices : (v, 3) float64
+    faces : (f, 3) int64
+        Vertex of each face corner (its 3D position).
+    corner : (f, 3) int64
+        Point of each face corner in the UV vector (``0 <= corner < n_points``).
+    n_points : int
+
+    Returns
+    -------
+    (2 f, 2 n_points) float64 sparse
+        Acting on ``uv.ravel()``, ``uv`` (n_points, 2).
+    """
+    p = vertices[faces]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    l1 = np.linalg.norm(e1, axis=1)
+    x2 = np.einsum("ij,ij->i", e1, e2) / l1
+    y2 = np.linalg.norm(np.cross(e1, e2), axis=1) / l1
+    root_area = np.sqrt(0.5 * l1 * y2)
+    zero = np.zeros_like(l1)
+    # d/dx and d/dy of the linear function with value 1 at each corner, 0 at the others.
+    dx = np.stack([-1.0 / l1, 1.0 / l1, zero], axis=1) * root_area[:, None]
+    dy = np.stack([(x2 - l1) / (l1 * y2), -x2 / (l1 * y2), 1.0 / y2], axis=1) * root_area[:, None]
+    r = np.repeat(2 * np.arange(len(faces)), 3)
+    u, v = 2 * corner.ravel(), 2 * corner.ravel() + 1
+    rows = np.r_[r, r, r + 1, r + 1]
+    cols = np.r_[u, v, u, v]
+    vals = np.r_[dx.ravel(), -dy.ravel(), dy.ravel(), dx.ravel()]
+    return sp.csr_matrix((vals, (rows, cols)), shape=(2 * len(faces), 2 * n_points))
+
+
+def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, triangle_edges,
+                 bkey, buv) -> np.ndarray:
+    """``uv`` with the patches that have a free side remapped by LSCM where that is better.
+
+    Parameters
+    ----------
+    vertices : (v, 3) float64
+        Output vertices.
+    faces : (f, 3) int64
+        Output faces.
+    face_patch : (f,) int64
+        Patch of each face.
+    uv : (f, 3, 2) float64
+        Per-corner tile-space UV with every side fixed by arc length (the mean-value map).
+    free : (t, 3) bool
+        Patch sides on the input's boundary.
+    sides : SideParameters
+    triangle_edges : (t, 3) int64
+        Texture edge of each patch side.
+    bkey, buv :
+        From :func:`tritex.surface.uv_boundary.boundary_uv`.
+
+    Returns
+    -------
+    (f, 3, 2) float64
+        Equal to ``uv`` on every patch without a free side and on every shared side.
+    """
+    nv = len(vertices)
+    in_free = np.flatnonzero(free.any(axis=1)[face_patch])
+    if len(in_free) == 0:
+        return uv
+    sub_faces = faces[in_free]
+    point_key, corner = np.unique(face_patch[in_free, None] * nv + sub_faces, return_inverse=True)
+    corner = corner.reshape(-1, 3)
+    at = index_of(bkey, point_key, presorted=True)
+    loose = np.isin(point_key, _free_side_keys(sides, free, triangle_edges, nv))
+    fixed_uv = np.where(((at >= 0) & ~loose)[:, None], buv[np.maximum(at, 0)], np.nan)
+    R = conformal_residual(vertices, sub_faces, corner, len(point_key))
+    patch = point_key // nv
+    edge = np.full(len(point_key), -1)  # tile edge a point slides on, or -1
+    for _ in range(tol.FREE_SIDE_SOLVES):
+        points = _solve(R, fixed_uv, edge, patch)
+        dist = tile_edge_distance(points)
+        out = loose & (edge < 0) & (dist.min(axis=1) < -tol.FREE_SIDE_OUTSIDE)
+        if not out.any():
+            break
+        edge[out] = np.argmin(dist[out], axis=1)
+    remapped = points[corner]
+    better = _better_patches(vertices[sub_faces], uv[in_free], remapped, face_patch[in_free],
+                             len(free))
+    out_uv = uv.copy()
+    take = better[face_patch[in_free]]
+    out_uv[in_free[take]] = remapped[take]
+    return out_uv
+
+
+def _free_side_keys(sides: SideParameters, free, triangle_edges, nv) -> np.ndarray:
+    """(k,) int64 ``patch * nv + vertex`` of the points of free sides, their ends excluded."""
+    patch, j = np.nonzero(free)
+    e = triangle_edges[patch, j]
+    count = np.diff(sides.ptr)[e] - 2
+    row = np.repeat(np.arange(len(e)), count)
+    offset = np.arange(len(row)) - np.r_[0, np.cumsum(count)][:-1][row]
+    return patch[row] * nv + sides.node[sides.ptr[e][row] + 1 + offset]
+
+
+def _solve(R, fixed_uv, edge, patch) -> np.ndarray:
+    """(n, 2) float64 points minimising ``|R @ uv|^2``: rows of ``fixed_uv`` that are not NaN
+    fixed, points with ``edge >= 0`` on the line of that tile edge, the others free.
+
+    ``uv = B x + offset``, with two unknowns per free point and one (the parameter along the
+    edge) per sliding point, numbered point by point so that patches stay contiguous."""
+    n = len(fixed_uv)
+    fixed = ~np.isnan(fixed_uv[:, 0])
+    slides = ~fixed & (edge >= 0)
+    width = np.where(fixed, 0, np.where(slides, 1, 2))
+    first = np.r_[0, np.cumsum(width)][:-1]
+    start = TILE_CORNERS[np.maximum(edge, 0)]
+    along = TILE_CORNERS[(np.maximum(edge, 0) + 1) % 3] - start
+    offset = np.where(fixed[:, None], fixed_uv, np.where(slides[:, None], start, 0.0))
+    f, s = np.flatnonzero(width == 2), np.flatnonzero(slides)
+    B = sp.csr_matrix(
+        (np.r_[np.ones(2 * len(f)), along[s, 0], along[s, 1]],
+         (np.r_[2 * f, 2 * f + 1, 2 * s, 2 * s + 1], np.r_[first[f], first[f] + 1, first[s],
+                                                          first[s]])),
+        shape=(2 * n, int(width.sum())),
+    )
+    RB = (R @ B).tocsc()
+    rhs = -(RB.T @ (R @ offset.ravel()))
+    x = solve_by_blocks((RB.T @ RB).tocsc(), rhs[:, None], np.repeat(patch, width))
+    return (B @ x[:, 0]).reshape(n, 2) + offset
+
+
+def _better_patches(positions, before, after, face_patch, n_patches) -> np.ndarray:
+    """(t,) bool patches whose ``after`` UV (f, 3, 2) flips no face, stays in the tile and has an
+    area-weighted mean conformal distortion not above ``before``'s; ``positions`` (f, 3, 3) are
+    the faces' corners."""
+    from ..metrics.distortion import face_distortion
+
+    faces = np.arange(3 * len(positions)).reshape(-1, 3)
+    old = face_distortion(positions.reshape(-1, 3), faces, before, 1.0)
+    new = face_distortion(positions.reshape(-1, 3), faces, after, 1.0)
+    a, b = after[:, 1] - after[:, 0], after[:, 2] - after[:, 0]
+    area2 = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    outside = -tile_edge_distance(after.reshape(-1, 2)).min(axis=1).reshape(-1, 3).min(axis=1)
+    bad = (area2 <= tol.FLAT_FACE_UV_AREA) | (outside > tol.FREE_SIDE_OUTSIDE)
+    rejected = np.bincount(face_patch, bad, n_patches) > 0
+    mean_old = np.bincount(face_patch, old.area * old.conformal, n_patches)
+    mean_new = np.bincount(face_patch, old.area * np.where(bad, 0.0, new.conformal), n_patches)
+    present = np.bincount(face_patch, minlength=n_patches) > 0
+    return present & ~rejected & (mean_new <= mean_old)
