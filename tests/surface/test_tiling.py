@@ -7,7 +7,7 @@ import tritex
 from tests.conftest import shared_mesh
 from tests.surface.conftest import make_texture_mesh
 from tritex.surface.patches import left_triangles
-from tritex.surface.uv_boundary import TILE_CORNERS
+from tritex.surface.uv_boundary import TILE_CORNERS, tile_edge_distance
 
 CASES = [("spot", 0.05), ("spot", 0.03), ("fandisk", 0.03), ("rocker-arm", 0.04),
          ("woody", 0.03), ("alligator", 0.03)]
@@ -84,6 +84,11 @@ def test_boundary_agreement(tiling):
     assert worst <= 1e-12
 
 
+def test_uv_inside_the_tile(tiling):
+    """Free boundary sides included: the atlas holds no texels of a tile beyond its edges."""
+    assert tile_edge_distance(tiling.uv.reshape(-1, 2)).min() >= -1e-12
+
+
 def test_side_parameters_shared_exactly(tiling):
     s = tiling.sides.s
     assert (s[tiling.sides.ptr[:-1]] == 0).all() and (s[tiling.sides.ptr[1:] - 1] == 1).all()
@@ -95,9 +100,10 @@ def test_harmonic_figures(tiling):
     fig = tiling.figures
     assert fig.distortion["flipped_faces"] == 0
     # Issue 3 asks 1.5 (scale 0.02-0.03) to 1.65 (0.05); most of it is the texture mesh's shape.
-    # The alligator (a thin open shell whose boundary triangles are slid and split by the
-    # repair) measures 2.61 at 0.03: not reached there yet, held from getting worse.
-    limit = 2.7 if tiling.texture_mesh.mesh.name.endswith("alligator.obj") else 1.75
+    # The alligator (a flat open sheet, two thirds of its area in boundary patches) measures
+    # 1.81 at 0.03 with its boundary sides free (2.26 fixed): not reached there yet, held from
+    # getting worse.
+    limit = 1.85 if tiling.texture_mesh.mesh.name.endswith("alligator.obj") else 1.75
     assert fig.distortion["conformal_p95"] <= limit
     assert 1.0 < fig.face_ratio < 10.0
 

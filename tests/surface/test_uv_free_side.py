@@ -1,0 +1,103 @@
+"""Free boundary sides: a flat patch shaped like the tile but with a dented boundary side maps
+exactly conformally (the arc-length map cannot), one with a bulging side stays inside the tile,
+and shared sides and patches without a free side are left exactly as they were."""
+
+import numpy as np
+
+from tritex.metrics.distortion import face_distortion
+from tritex.surface.uv_boundary import (
+    TILE_CORNERS,
+    boundary_uv,
+    side_parameters,
+    tile_edge_distance,
+)
+from tritex.surface.uv_free_side import conformal_residual, free_side_uv
+from tritex.surface.uv_harmonic import harmonic_uv
+
+N = 8  # subdivisions of each side
+SCALE = 2.5  # the patch's size in mesh units (tile edge = SCALE)
+
+
+def tile_grid(bump):
+    """The tile subdivided into ``N * N`` faces, in 3D at ``SCALE``, side 2's inner points moved
+    by ``bump * sin(pi s) / N`` along the edge's inward normal: ``(vertices, faces, sides)``."""
+    ij = [(i, j) for j in range(N + 1) for i in range(N + 1 - j)]
+    vid = {p: k for k, p in enumerate(ij)}
+    faces = []
+    for i, j in ij:
+        if i + j < N:
+            faces.append([vid[i, j], vid[i + 1, j], vid[i, j + 1]])
+        if i + j < N - 1:
+            faces.append([vid[i + 1, j], vid[i + 1, j + 1], vid[i, j + 1]])
+    b = np.array(ij, float) / N
+    xy = TILE_CORNERS[0] + b[:, :1] * (TILE_CORNERS[1] - TILE_CORNERS[0]) + b[:, 1:] * (
+        TILE_CORNERS[2] - TILE_CORNERS[0])
+    sides = [[vid[k, 0] for k in range(N + 1)], [vid[N - k, k] for k in range(N + 1)],
+             [vid[0, N - k] for k in range(N + 1)]]
+    d = TILE_CORNERS[0] - TILE_CORNERS[2]
+    inward = np.array([-d[1], d[0]])
+    s = np.arange(N + 1) / N
+    xy[sides[2]] += (bump * np.sin(np.pi * s) / N)[:, None] * inward
+    vertices = np.column_stack([xy * SCALE, np.zeros(len(xy))])
+    return vertices, np.array(faces, np.int64), sides
+
+
+def one_patch(vertices, faces, sides, free):
+    """``(uv_arc_length, uv_free)`` of the single patch ``faces`` with sides ``sides``."""
+    nodes = np.concatenate(sides)
+    ptr = np.r_[0, np.cumsum([len(s) for s in sides])]
+    params = side_parameters(vertices, ptr, nodes)
+    triangles = np.array([[sides[0][0], sides[1][0], sides[2][0]]])
+    edges = np.array([[s[0], s[-1]] for s in sides])
+    triangle_edges = np.array([[0, 1, 2]])
+    bkey, buv = boundary_uv(params, triangles, triangle_edges, edges, len(vertices))
+    is_boundary = np.isin(np.arange(len(vertices)), nodes)
+    face_patch = np.zeros(len(faces), np.int64)
+    uv = harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv)
+    freed = free_side_uv(vertices, faces, face_patch, uv, np.array([free]), params,
+                         triangle_edges, bkey, buv)
+    return uv, freed
+
+
+def test_conformal_residual_vanishes_on_a_similarity():
+    vertices, faces, _ = tile_grid(0.0)
+    rng = np.random.default_rng(3)
+    vertices[:, :2] += rng.uniform(-0.2, 0.2, (len(vertices), 2)) / N
+    a = 0.7 * np.exp(0.4j)
+    z = a * (vertices[:, 0] + 1j * vertices[:, 1]) + (0.3 - 0.1j)
+    R = conformal_residual(vertices, faces, faces, len(vertices))
+    assert np.abs(R @ np.column_stack([z.real, z.imag]).ravel()).max() <= 1e-12
+    # A mirror image is as far from conformal as can be: |R uv|^2 = 2 x its Dirichlet energy.
+    mirrored = np.column_stack([z.real, -z.imag]).ravel()
+    assert np.sum((R @ mirrored) ** 2) > 1.0
+
+
+def test_a_dented_free_side_maps_exactly_conformally():
+    vertices, faces, sides = tile_grid(0.3)
+    arc, free = one_patch(vertices, faces, sides, [False, False, True])
+    exact = vertices[faces][..., :2] / SCALE
+    assert np.abs(free - exact).max() <= 1e-12
+    # s1 / s2 comes through a square root of a difference: 1e-12 in UV is 1e-8 there.
+    assert np.abs(face_distortion(vertices, faces, free, SCALE).conformal - 1).max() <= 1e-6
+    # Fixed on its tile edge by arc length, the dent opens up.
+    assert face_distortion(vertices, faces, arc, SCALE).conformal.max() > 1.1
+
+
+def test_a_bulging_free_side_stays_in_the_tile():
+    vertices, faces, sides = tile_grid(-0.5)
+    arc, free = one_patch(vertices, faces, sides, [False, False, True])
+    assert not np.array_equal(free, arc)
+    assert tile_edge_distance(free.reshape(-1, 2)).min() >= -1e-12
+    d_free = face_distortion(vertices, faces, free, SCALE)
+    d_arc = face_distortion(vertices, faces, arc, SCALE)
+    assert not d_free.flipped.any()
+    assert np.sum(d_free.area * d_free.conformal) <= np.sum(d_arc.area * d_arc.conformal)
+    # Shared sides (0 and 1) exactly where the arc-length map puts them.
+    on_shared = np.isin(faces, sides[0] + sides[1])
+    assert np.array_equal(free[on_shared], arc[on_shared])
+
+
+def test_a_patch_without_a_free_side_is_left_alone():
+    vertices, faces, sides = tile_grid(0.3)
+    arc, free = one_patch(vertices, faces, sides, [False, False, False])
+    assert free is arc
