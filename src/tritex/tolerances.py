@@ -104,6 +104,12 @@ FLAT_FACE_PASSES = 4
 # A face whose corners all lie on its patch's boundary and whose tile-space area (x2) is below
 # this (tile area 0.43) lies along one side: it is split open like an exactly collinear one.
 FLAT_FACE_UV_AREA = 1e-12
+# Boundary patches with their input-boundary sides free (surface/uv_free_side.py): a free
+# point further than FREE_SIDE_OUTSIDE outside the tile is put on the line of that tile edge
+# and the map solved again, up to FREE_SIDE_SOLVES solves (2-3 settle every shared mesh at
+# 0.02-0.05); a patch still outside keeps another map.
+FREE_SIDE_OUTSIDE = 1e-12
+FREE_SIDE_SOLVES = 5
 
 # Tiles (tiles/): tile-set limits, the bands that must match across edges, and synthesis knobs.
 TILE_SIZE_RANGE = (16, 4096)  # tile edge length in atlas pixels
@@ -262,9 +268,3 @@ SLIDE_EDGE_RANGE = (0.8, 1.2)
 # 0.127 / 0.148, and p95 at 0.03 1.500 -> 1.496; the flipped UV face once seen at 0.7 was a
 # face flat along a patch side, split open since).
 BOUNDARY_EDGE_MIN = 0.7
-# Boundary patches with their input-boundary sides free (surface/uv_free_side.py): a free
-# vertex further than FREE_SIDE_OUTSIDE outside the tile is put on the line of that tile edge
-# and the system solved again, up to FREE_SIDE_SOLVES solves (2-3 settle every shared mesh at
-# 0.02-0.05); a patch still outside keeps its arc-length map.
-FREE_SIDE_OUTSIDE = 1e-12
-FREE_SIDE_SOLVES = 5

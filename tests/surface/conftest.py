@@ -16,6 +16,8 @@ from tests.conftest import shared_mesh
 from tritex.mesh.topology import boundary_loops
 from tritex.surface import TextureMesh
 
+N = 10  # subdivisions of each side of the hand-made patches (patch_grid)
+
 
 def standin_texture_mesh(mesh, scale: float) -> TextureMesh:
     """An isotropic remesh of ``mesh`` at edge length ``scale * diagonal`` as a TextureMesh
@@ -83,3 +85,35 @@ def texture_mesh_on_plane(mesh, points_xy, triangles, edge_length=0.3) -> Textur
         triangles=np.asarray(triangles, np.int64), edge_length=edge_length,
         on_boundary=np.zeros(len(p), bool),
     )
+
+
+def patch_grid(seed):
+    """A triangle split into ``N * N`` faces, its vertices jittered: ``(bary, faces, sides)``.
+
+    ``bary`` (v, 3) are barycentric coordinates in the triangle, boundary vertices jittered along
+    their side only; ``sides[j]`` lists the vertices of side ``j`` from corner ``j`` to ``j+1``.
+    """
+    rng = np.random.default_rng(seed)
+    ij = np.array([(i, j) for j in range(N + 1) for i in range(N + 1 - j)])
+    vid = {tuple(p): k for k, p in enumerate(ij)}
+    faces = []
+    for i, j in ij:
+        if i + j < N:
+            faces.append([vid[i, j], vid[i + 1, j], vid[i, j + 1]])
+        if i + j < N - 1:
+            faces.append([vid[i + 1, j], vid[i + 1, j + 1], vid[i, j + 1]])
+    b = ij / N + rng.uniform(-0.3, 0.3, ij.shape) / N
+    i, j = ij.T
+    b[j == 0, 1] = 0.0
+    b[i == 0, 0] = 0.0
+    side1 = i + j == N
+    b[side1, 1] = 1.0 - b[side1, 0]
+    for k in (vid[0, 0], vid[N, 0], vid[0, N]):
+        b[k] = ij[k] / N
+    sides = [
+        [vid[k, 0] for k in range(N + 1)],
+        [vid[N - k, k] for k in range(N + 1)],
+        [vid[0, N - k] for k in range(N + 1)],
+    ]
+    bary = np.column_stack([1.0 - b.sum(axis=1), b])
+    return bary, np.array(faces, np.int64), sides

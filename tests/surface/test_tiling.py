@@ -101,9 +101,9 @@ def test_harmonic_figures(tiling):
     assert fig.distortion["flipped_faces"] == 0
     # Issue 3 asks 1.5 (scale 0.02-0.03) to 1.65 (0.05); most of it is the texture mesh's shape.
     # The alligator (a flat open sheet, two thirds of its area in boundary patches) measures
-    # 1.81 at 0.03 with its boundary sides free (2.26 fixed): not reached there yet, held from
+    # 1.78 at 0.03 with its boundary sides free (2.26 fixed): not reached there yet, held from
     # getting worse.
-    limit = 1.85 if tiling.texture_mesh.mesh.name.endswith("alligator.obj") else 1.75
+    limit = 1.82 if tiling.texture_mesh.mesh.name.endswith("alligator.obj") else 1.75
     assert fig.distortion["conformal_p95"] <= limit
     assert 1.0 < fig.face_ratio < 10.0
 

@@ -4,6 +4,7 @@ and shared sides and patches without a free side are left exactly as they were."
 
 import numpy as np
 
+from tests.surface.conftest import N, patch_grid
 from tritex.metrics.distortion import face_distortion
 from tritex.surface.uv_boundary import (
     TILE_CORNERS,
@@ -14,32 +15,20 @@ from tritex.surface.uv_boundary import (
 from tritex.surface.uv_free_side import conformal_residual, free_side_uv
 from tritex.surface.uv_harmonic import harmonic_uv
 
-N = 8  # subdivisions of each side
 SCALE = 2.5  # the patch's size in mesh units (tile edge = SCALE)
 
 
 def tile_grid(bump):
-    """The tile subdivided into ``N * N`` faces, in 3D at ``SCALE``, side 2's inner points moved
-    by ``bump * sin(pi s) / N`` along the edge's inward normal: ``(vertices, faces, sides)``."""
-    ij = [(i, j) for j in range(N + 1) for i in range(N + 1 - j)]
-    vid = {p: k for k, p in enumerate(ij)}
-    faces = []
-    for i, j in ij:
-        if i + j < N:
-            faces.append([vid[i, j], vid[i + 1, j], vid[i, j + 1]])
-        if i + j < N - 1:
-            faces.append([vid[i + 1, j], vid[i + 1, j + 1], vid[i, j + 1]])
-    b = np.array(ij, float) / N
-    xy = TILE_CORNERS[0] + b[:, :1] * (TILE_CORNERS[1] - TILE_CORNERS[0]) + b[:, 1:] * (
-        TILE_CORNERS[2] - TILE_CORNERS[0])
-    sides = [[vid[k, 0] for k in range(N + 1)], [vid[N - k, k] for k in range(N + 1)],
-             [vid[0, N - k] for k in range(N + 1)]]
+    """The tile as a jittered grid (``patch_grid``) in 3D at ``SCALE``, side 2's inner points
+    moved by ``bump * sin(pi s) / N`` along the edge's inward normal.
+
+    Returns ``(vertices, faces, sides)`` as ``patch_grid``'s, positions (v, 3) float64."""
+    bary, faces, sides = patch_grid(7)
+    xy = bary @ TILE_CORNERS
     d = TILE_CORNERS[0] - TILE_CORNERS[2]
-    inward = np.array([-d[1], d[0]])
-    s = np.arange(N + 1) / N
-    xy[sides[2]] += (bump * np.sin(np.pi * s) / N)[:, None] * inward
-    vertices = np.column_stack([xy * SCALE, np.zeros(len(xy))])
-    return vertices, np.array(faces, np.int64), sides
+    s = np.linalg.norm(xy[sides[2]] - TILE_CORNERS[2], axis=1)
+    xy[sides[2]] += (bump * np.sin(np.pi * s) / N)[:, None] * np.array([-d[1], d[0]])
+    return np.column_stack([xy * SCALE, np.zeros(len(xy))]), faces, sides
 
 
 def one_patch(vertices, faces, sides, free):

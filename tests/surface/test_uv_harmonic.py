@@ -5,45 +5,13 @@ map), bijectivity on a curved one, and patches solved together as if alone."""
 import numpy as np
 import pytest
 
+from tests.surface.conftest import patch_grid
 from tritex import tolerances as tol
 from tritex.metrics.distortion import face_distortion
 from tritex.surface.uv_boundary import TILE_CORNERS
 from tritex.surface.uv_harmonic import harmonic_uv, mean_value_weights
 
-N = 10  # subdivisions of each side of the hand-made patches
 CORNERS = np.array([[0.0, 0.0, 0.0], [1.3, 0.0, 0.2], [0.35, 0.9, -0.1]])  # not equilateral
-
-
-def patch_grid(seed):
-    """A triangle split into ``N * N`` faces, its vertices jittered: ``(bary, faces, sides)``.
-
-    ``bary`` (v, 3) are barycentric coordinates in the triangle, boundary vertices jittered along
-    their side only; ``sides[j]`` lists the vertices of side ``j`` from corner ``j`` to ``j+1``.
-    """
-    rng = np.random.default_rng(seed)
-    ij = np.array([(i, j) for j in range(N + 1) for i in range(N + 1 - j)])
-    vid = {tuple(p): k for k, p in enumerate(ij)}
-    faces = []
-    for i, j in ij:
-        if i + j < N:
-            faces.append([vid[i, j], vid[i + 1, j], vid[i, j + 1]])
-        if i + j < N - 1:
-            faces.append([vid[i + 1, j], vid[i + 1, j + 1], vid[i, j + 1]])
-    b = ij / N + rng.uniform(-0.3, 0.3, ij.shape) / N
-    i, j = ij.T
-    b[j == 0, 1] = 0.0
-    b[i == 0, 0] = 0.0
-    side1 = i + j == N
-    b[side1, 1] = 1.0 - b[side1, 0]
-    for k in (vid[0, 0], vid[N, 0], vid[0, N]):
-        b[k] = ij[k] / N
-    sides = [
-        [vid[k, 0] for k in range(N + 1)],
-        [vid[N - k, k] for k in range(N + 1)],
-        [vid[0, N - k] for k in range(N + 1)],
-    ]
-    bary = np.column_stack([1.0 - b.sum(axis=1), b])
-    return bary, np.array(faces, np.int64), sides
 
 
 def arc_length_boundary(vertices, sides):

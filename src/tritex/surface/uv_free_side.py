@@ -9,15 +9,20 @@ bunny's holes: along-boundary length / chord p95 1.26-2.0), and a fixed boundary
 as distorted as the flat triangle with its side lengths (``uv_harmonic``), which a free side
 need not be. Here the shared sides and every corner stay exactly where ``uv_boundary`` puts
 them (so seams are unchanged), and the other vertices of each boundary patch minimise the
-conformal energy; a free vertex that leaves the tile is put on the line of the edge it crossed,
-free to slide along it, and the patches solved again. A patch keeps this map only where no face
-flips, every UV lies in the tile (the atlas has no texels of this tile beyond its edges) and its
-area-weighted mean conformal distortion is not above the arc-length map's.
+conformal energy, twice: with the free side's points free, and with them on their tile edge's
+line, free to slide along it. In both, a free point that leaves the tile is put on the line of
+the edge it crossed and the patches solved again. Each patch keeps, of the arc-length map and
+these two, the one with the least area-weighted mean conformal distortion among those that flip
+no face and keep every UV in the tile (the atlas holds no texels of this tile beyond its edges).
 
-Measured (harmonic conformal p95, scales 0.02 / 0.03 / 0.05; boundary patches' own p95 in the
-commit): alligator 1.77 / 2.26 / 3.86 -> 1.62 / 1.81 / 2.60, woody 1.49 / 1.53 / 1.74 ->
-1.48 / 1.50 / 1.64, bunny 1.43 / 1.50 / 1.96 -> 1.43 / 1.48 / 1.92. Pinning interior vertices
-that leave the tile too folded more patches (alligator 0.05: 16 of 46 rejected, p95 3.72).
+Measured (harmonic conformal p95, scales 0.02 / 0.03 / 0.05): alligator 1.77 / 2.26 / 3.86 ->
+1.62 / 1.78 / 2.38 (its boundary patches alone 2.67 / 3.93 / 6.82 -> 1.77 / 2.07 / 2.20: what is
+left is interior), woody 1.49 / 1.53 / 1.74 -> 1.48 / 1.50 / 1.64, bunny 1.43 / 1.50 / 1.96 ->
+1.43 / 1.48 / 1.92 (interior patches alone 1.42 / 1.47 / 1.90); closed meshes are unchanged.
+The free map alone gave alligator 1.81 / 2.60 at 0.03 / 0.05 (it folds 2 and 3 patches there,
+which the sliding one maps); pinning interior points that leave the tile too folded more
+patches (alligator 0.05: 16 of 46, p95 3.72). Parameterisation time: +0.05 s on the alligator,
+none measurable on the bunny (0.6 s at 0.02).
 """
 
 from __future__ import annotations
@@ -106,35 +111,48 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     point_key, corner = np.unique(face_patch[in_free, None] * nv + sub_faces, return_inverse=True)
     corner = corner.reshape(-1, 3)
     at = index_of(bkey, point_key, presorted=True)
-    loose = np.isin(point_key, _free_side_keys(sides, free, triangle_edges, nv))
-    fixed_uv = np.where(((at >= 0) & ~loose)[:, None], buv[np.maximum(at, 0)], np.nan)
+    free_key, free_edge = _free_side_points(sides, free, triangle_edges, nv)
+    on = index_of(free_key, point_key, presorted=True)
+    side = np.where(on >= 0, free_edge[np.maximum(on, 0)], -1)  # tile edge of a free point
+    fixed_uv = np.where(((at >= 0) & (side < 0))[:, None], buv[np.maximum(at, 0)], np.nan)
     R = conformal_residual(vertices, sub_faces, corner, len(point_key))
     patch = point_key // nv
-    edge = np.full(len(point_key), -1)  # tile edge a point slides on, or -1
-    for _ in range(tol.FREE_SIDE_SOLVES):
-        points = _solve(R, fixed_uv, edge, patch)
-        dist = tile_edge_distance(points)
-        out = loose & (edge < 0) & (dist.min(axis=1) < -tol.FREE_SIDE_OUTSIDE)
-        if not out.any():
-            break
-        edge[out] = np.argmin(dist[out], axis=1)
-    remapped = points[corner]
-    better = _better_patches(vertices[sub_faces], uv[in_free], remapped, face_patch[in_free],
-                             len(free))
+    maps = [uv[in_free]] + [
+        _kept_in_tile(R, fixed_uv, side, start, patch)[corner]
+        for start in (np.full(len(side), -1), side)
+    ]
+    best = _best_maps(vertices[sub_faces], maps, face_patch[in_free], len(free))
     out_uv = uv.copy()
-    take = better[face_patch[in_free]]
-    out_uv[in_free[take]] = remapped[take]
+    out_uv[in_free] = np.choose(best[face_patch[in_free]][:, None, None], maps)
     return out_uv
 
 
-def _free_side_keys(sides: SideParameters, free, triangle_edges, nv) -> np.ndarray:
-    """(k,) int64 ``patch * nv + vertex`` of the points of free sides, their ends excluded."""
+def _free_side_points(sides: SideParameters, free, triangle_edges, nv):
+    """Points of free sides, their ends excluded: sorted ``patch * nv + vertex`` keys (k,)
+    int64 and the tile edge (k,) int64 of the side each lies on."""
     patch, j = np.nonzero(free)
     e = triangle_edges[patch, j]
     count = np.diff(sides.ptr)[e] - 2
     row = np.repeat(np.arange(len(e)), count)
     offset = np.arange(len(row)) - np.r_[0, np.cumsum(count)][:-1][row]
-    return patch[row] * nv + sides.node[sides.ptr[e][row] + 1 + offset]
+    key = patch[row] * nv + sides.node[sides.ptr[e][row] + 1 + offset]
+    order = np.argsort(key)
+    return key[order], j[row][order]
+
+
+def _kept_in_tile(R, fixed_uv, side, edge, patch) -> np.ndarray:
+    """(n, 2) float64 points of the conformal map, free points (``side >= 0``) starting on the
+    line of tile edge ``edge`` (or free where -1): one that leaves the tile is put on the line of
+    the edge it crossed and the map solved again, up to ``FREE_SIDE_SOLVES`` times."""
+    edge = edge.copy()
+    for _ in range(tol.FREE_SIDE_SOLVES):
+        points = _solve(R, fixed_uv, edge, patch)
+        dist = tile_edge_distance(points)
+        out = (side >= 0) & (edge < 0) & (dist.min(axis=1) < -tol.FREE_SIDE_OUTSIDE)
+        if not out.any():
+            break
+        edge[out] = np.argmin(dist[out], axis=1)
+    return points
 
 
 def _solve(R, fixed_uv, edge, patch) -> np.ndarray:
@@ -164,21 +182,20 @@ def _solve(R, fixed_uv, edge, patch) -> np.ndarray:
     return (B @ x[:, 0]).reshape(n, 2) + offset
 
 
-def _better_patches(positions, before, after, face_patch, n_patches) -> np.ndarray:
-    """(t,) bool patches whose ``after`` UV (f, 3, 2) flips no face, stays in the tile and has an
-    area-weighted mean conformal distortion not above ``before``'s; ``positions`` (f, 3, 3) are
-    the faces' corners."""
+def _best_maps(positions, maps, face_patch, n_patches) -> np.ndarray:
+    """(t,) int64 index, per patch, of the map in ``maps`` (each (f, 3, 2) UV, the first the
+    arc-length one) with the least area-weighted mean conformal distortion among those that flip
+    no face and stay in the tile; ``positions`` (f, 3, 3) are the faces' corners."""
     from ..metrics.distortion import face_distortion
 
     faces = np.arange(3 * len(positions)).reshape(-1, 3)
-    old = face_distortion(positions.reshape(-1, 3), faces, before, 1.0)
-    new = face_distortion(positions.reshape(-1, 3), faces, after, 1.0)
-    a, b = after[:, 1] - after[:, 0], after[:, 2] - after[:, 0]
-    area2 = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    outside = -tile_edge_distance(after.reshape(-1, 2)).min(axis=1).reshape(-1, 3).min(axis=1)
-    bad = (area2 <= tol.FLAT_FACE_UV_AREA) | (outside > tol.FREE_SIDE_OUTSIDE)
-    rejected = np.bincount(face_patch, bad, n_patches) > 0
-    mean_old = np.bincount(face_patch, old.area * old.conformal, n_patches)
-    mean_new = np.bincount(face_patch, old.area * np.where(bad, 0.0, new.conformal), n_patches)
-    present = np.bincount(face_patch, minlength=n_patches) > 0
-    return present & ~rejected & (mean_new <= mean_old)
+    scores = []
+    for m in maps:
+        d = face_distortion(positions.reshape(-1, 3), faces, m, 1.0)
+        a, b = m[:, 1] - m[:, 0], m[:, 2] - m[:, 0]
+        area2 = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+        outside = -tile_edge_distance(m.reshape(-1, 2)).min(axis=1).reshape(-1, 3).min(axis=1)
+        bad = (area2 <= tol.FLAT_FACE_UV_AREA) | (outside > tol.FREE_SIDE_OUTSIDE)
+        score = np.bincount(face_patch, d.area * np.where(bad, 0.0, d.conformal), n_patches)
+        scores.append(np.where(np.bincount(face_patch, bad, n_patches) > 0, np.inf, score))
+    return np.argmin(np.stack(scores), axis=0)
