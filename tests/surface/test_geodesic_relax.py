@@ -49,7 +49,7 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only():
 
 @pytest.mark.parametrize("name, before, after", [
     ("fandisk", 1.49, 1.45),  # measured 1.498 -> 1.438
-    ("stanford-bunny", 1.62, 1.51),  # measured 1.629 -> 1.500
+    ("stanford-bunny", 1.59, 1.51),  # measured 1.602 -> 1.484 (sides all fixed: 1.629 -> 1.500)
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)
