@@ -125,23 +125,6 @@ def check_tiles_name(tiles, materials=None) -> None:
         )
 
 
-def _tile_or_refine_thin_parts(mesh, tm, uv, size, stages):
-    """Tile ``mesh`` along ``tm``; where the tiling's own repairs fail (geodesics of texture
-    edges laid across limbs thinner than L keep crossing: the armadillo's fingers at 0.02-0.05),
-    tile again along a texture mesh made denser on the thin parts, and say so."""
-    from .errors import TritexError
-    from .surface import texture_mesh, tile_surface
-
-    try:
-        return tile_surface(mesh, tm, uv_method=uv)
-    except ParameterError:
-        raise
-    except TritexError as exc:
-        stages.note(f"{exc.args[0].split(';')[0]}; tiling again with the texture mesh made "
-                    "denser on thin parts (the texture is finer there)")
-    return tile_surface(mesh, texture_mesh(mesh, refine_thin=True, **size), uv_method=uv)
-
-
 def _timed(fn, *args, **kwargs):
     """``fn(*args, **kwargs)`` and the seconds it took."""
     t0 = time.perf_counter()
@@ -209,7 +192,7 @@ def texture(
     from .materials import material_agreement, material_probabilities, texture_vertex_materials
     from .mesh import Mesh, load_mesh
     from .metrics.seams import seam_figures
-    from .surface import texture_mesh
+    from .surface import texture_mesh, tile_surface
     from .tiles import assign
 
     stages = stages or Stages(quiet=True)
@@ -229,7 +212,7 @@ def texture(
         with stages.stage("texture_mesh", "texture mesh"):
             tm = texture_mesh(mesh, **size)
         with stages.stage("tiling", "geodesics, cut, UV"):
-            tiling = _tile_or_refine_thin_parts(mesh, tm, uv, size, stages)
+            tiling = tile_surface(mesh, tm, uv_method=uv)
         with stages.stage("tiles_wait", "tile set (made meanwhile)"):
             tileset, stages.timings["tiles"] = pending.result()
     with stages.stage("assign", "assigning tiles"):

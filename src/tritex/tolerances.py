@@ -37,6 +37,9 @@ BOUNDARY_BULGE_MAX = 0.15
 # 2 x / 2.5 left 24 crossing edges at 0.03; 3 x / 3 tiles).
 THIN_THICKNESS = 3.0
 THIN_REFINE = 3.0
+# Repair (surface/repair.py) refines the thin parts within THIN_NEAR x L of the ends of texture
+# edges it would otherwise bisect there.
+THIN_NEAR = 2.0
 # Rays cast into the solid start this far (x diagonal) inside the surface.
 RAY_OFFSET_REL = 1e-6
 # More than this fraction of sideways triangles: the scale is too coarse for the component.

@@ -84,7 +84,7 @@ def texture_mesh_quality(tm) -> dict:
                   "texture_mesh": int(as_mesh.component_euler().sum())},
         "boundary_loops": {"input": len(tm.mesh.boundary_loops), "texture_mesh": len(loops)},
         "sideways_triangles": int((facing(tm.positions, tm.triangles, up) <= 0).sum()),
-        "thin_parts_refined": bool(tm.thin_parts_refined),
+        "thin_parts_refined": bool(tm.thin_parts_refined or len(tm.refined_near)),
         "refined_components": [
             {"component": r.component, "edge_length": r.edge_length, "reason": r.reason}
             for r in tm.refinements

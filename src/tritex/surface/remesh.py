@@ -44,7 +44,7 @@ bunny in <= 2 s):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -96,8 +96,8 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
-        f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp,
-                                                         refine_thin)
+        dense = (lambda h, part=part: thin_vertices(part, h)) if refine_thin else None
+        f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp, dense)
         if refined is not None:
             refinements.append(refined)
         faces.append(face_ids[f])
@@ -117,16 +117,91 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
     )
 
 
+def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh | None:
+    """``tm`` with each closed component that has thin parts within ``THIN_NEAR x L`` of
+    ``points`` remeshed denser there and near the places refined before
+    (:func:`_remesh_denser`), the other components as they are; None when no point is near a
+    thin part of a closed component or farther than that from the places refined before.
+
+    Where geodesic edges laid across a limb thinner than L cross, splitting them is no cure
+    (the halves still straddle the limb): this is the repair that replaces it there. The
+    component is remeshed whole, so defects may turn up elsewhere on it: the places refined
+    before stay refined, and each call adds new ones, or returns None.
+
+    Parameters
+    ----------
+    tm : TextureMesh
+    points : (m, 3) float64
+        Places on ``tm.mesh`` (the ends of defective texture edges).
+
+    Returns
+    -------
+    TextureMesh or None
+        Its vertices and triangles rebuilt, ``refined_near`` holding the new places too.
+    """
+    from scipy.spatial import cKDTree
+
+    mesh, reach = tm.mesh, tol.THIN_NEAR * tm.edge_length
+    if len(tm.refined_near):
+        points = points[cKDTree(tm.refined_near).query(points)[0] > reach]
+    if tm.thin_parts_refined or not len(points):
+        return None
+    places = np.vstack([tm.refined_near, points])
+    vertex_comp = mesh.face_components[tm.faces]
+    parts, refinements, rebuilt = [], list(tm.refinements), False
+    for comp in range(mesh.n_components):
+        face_ids = np.flatnonzero(mesh.face_components == comp)
+        part = _component(mesh, face_ids)
+        new = np.zeros(len(part.vertices), bool)
+        if not part.boundary_loops:
+            new = cKDTree(points).query(part.vertices)[0] <= reach
+        if new.any() and (new & thin_vertices(part, tm.edge_length)).any():
+            near = cKDTree(places).query(part.vertices)[0] <= reach
+            f, b, t, on_b, refined = _component_texture_mesh(
+                part, tm.edge_length, None, comp, lambda h, p=part, m=near: m & thin_vertices(p, h))
+            parts.append((face_ids[f], b, t, on_b))
+            refinements += [refined] if refined is not None else []
+            rebuilt = True
+        else:
+            parts.append(_texture_part(tm, vertex_comp == comp))
+    if not rebuilt:
+        return None
+    return _assembled(tm, parts, refinements=tuple(refinements), refined_near=places)
+
+
+def _texture_part(tm: TextureMesh, keep: np.ndarray):
+    """``(faces, bary, triangles, on_boundary)`` of the texture vertices ``keep`` (k,) bool and
+    the triangles among them, renumbered."""
+    index = np.cumsum(keep) - 1
+    tris = tm.triangles[keep[tm.triangles].all(axis=1)]
+    return tm.faces[keep], tm.bary[keep], index[tris], tm.on_boundary[keep]
+
+
+def _assembled(tm: TextureMesh, parts, **fields) -> TextureMesh:
+    """A texture mesh on ``tm.mesh`` from per-component ``(faces, bary, triangles,
+    on_boundary)``, each numbered from 0."""
+    offsets = np.cumsum([0] + [len(p[0]) for p in parts])
+    return replace(
+        tm, faces=np.concatenate([p[0] for p in parts]),
+        bary=np.concatenate([p[1] for p in parts]),
+        triangles=np.concatenate([p[2] + o for p, o in zip(parts, offsets, strict=False)]),
+        on_boundary=np.concatenate([p[3] for p in parts]), **fields,
+    )
+
+
 def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
     sub = mesh.faces[face_ids]
     used, inverse = np.unique(sub, return_inverse=True)
     return Mesh(mesh.vertices[used], inverse.reshape(-1, 3), mesh.name)
 
 
-def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, thin: bool):
+def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dense=None):
+    """``(faces, bary, triangles, on_boundary, ComponentRefinement or None)`` of one component;
+    ``dense(length)``, given, says which input vertices of a closed ``part`` keep the vertices
+    of a remesh at ``length / THIN_REFINE`` ((n,) bool)."""
     length, first_problem = edge_length, None
     for _ in range(tol.REFINE_MAX_TRIES):
-        f, b, t, on_b, problem = _try_length(part, length, rng, thin)
+        f, b, t, on_b, problem = _try_length(part, length, rng, dense)
         if problem is None:
             refined = None
             if first_problem is not None:
@@ -141,9 +216,10 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, thin
     )
 
 
-def _try_length(part: Mesh, length: float, rng, thin: bool):
-    if thin and not part.boundary_loops:
-        u, g = _remesh_denser_on_thin_parts(part, length)
+def _try_length(part: Mesh, length: float, rng, dense):
+    fine = None if dense is None or part.boundary_loops else dense(length)
+    if fine is not None and fine.any():
+        u, g = _remesh_denser(part, length, fine)
     else:
         u, g = _remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS)
         if part.boundary_loops:
@@ -236,21 +312,42 @@ def thin_vertices(part: Mesh, length: float) -> np.ndarray:
     return thickness < tol.THIN_THICKNESS * length
 
 
-def _remesh_denser_on_thin_parts(part: Mesh, length: float):
-    """Remesh at ``length`` everywhere but on thin parts (fingers, ears, handles a few L
-    round), which keep the vertices of a remesh at ``length / THIN_REFINE`` (fixed as feature
-    vertices), so that texture edges there stay short enough for their geodesics not to cut
-    across the limb and cross."""
+def _remesh_denser(part: Mesh, length: float, fine: np.ndarray):
+    """Remesh at ``length`` everywhere but where ``fine`` (n,) bool marks input vertices (thin
+    parts: fingers, ears, handles a few L round), which keep the vertices of a remesh at
+    ``length / THIN_REFINE`` (fixed as feature vertices), so that texture edges there stay
+    short enough for their geodesics not to cut across the limb and cross.
+
+    Only the faces within ``length`` of a marked vertex are remeshed finely (their outer rim
+    kept), and the result is sewn back into the rest of ``part`` before the coarse pass.
+    """
     from scipy.spatial import cKDTree
 
-    fine_u, fine_g = _remesh(part.vertices, part.faces, length / tol.THIN_REFINE,
-                             tol.REMESH_ITERATIONS)
-    thin = thin_vertices(part, length)
+    near = cKDTree(part.vertices[fine]).query(part.vertices, distance_upper_bound=length)[0]
+    fine_u, fine_g = _spliced_remesh(part, (near <= length)[part.faces].all(axis=1),
+                                     length / tol.THIN_REFINE)
     _, nearest = cKDTree(part.vertices).query(fine_u)
-    keep = thin[nearest]
+    keep = fine[nearest]
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
         return fine_u, fine_g
     return _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS, feature=np.flatnonzero(keep))
+
+
+def _spliced_remesh(part: Mesh, inside: np.ndarray, length: float):
+    """``part`` with its faces ``inside`` (f,) bool remeshed at ``length`` and the rest as they
+    are: ``(u (n', 3) float64, g (m', 3) int64)``. The remesher keeps the rim of the inside
+    faces where it is (its first vertices, in order), so both sides share it exactly."""
+    used, local = np.unique(part.faces[inside], return_inverse=True)
+    u, g = _remesh(part.vertices[used], local.reshape(-1, 3), length, tol.REMESH_ITERATIONS)
+    if inside.all():
+        return u, g
+    rim = used[np.unique(np.concatenate(boundary_loops(local.reshape(-1, 3))))]
+    outside = part.faces[~inside]
+    kept = np.setdiff1d(np.unique(outside), rim)
+    index = np.full(len(part.vertices), -1, np.int64)
+    index[rim] = np.arange(len(rim))  # the remesher's first vertices, in the same order
+    index[kept] = len(u) + np.arange(len(kept))
+    return np.vstack([u, part.vertices[kept]]), np.vstack([g, index[outside]])
 
 
 def _calibrate_count(part: Mesh, u, g, length):

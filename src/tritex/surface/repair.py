@@ -27,6 +27,7 @@ from ..mesh.topology import match_rows
 from .face_triangulation import EDGE, edge_faces
 from .geodesics import GeodesicPaths
 from .patches import left_triangles
+from .remesh import refine_thin_parts_near
 from .texture_mesh import TextureMesh
 
 
@@ -72,6 +73,9 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
         new_faces[vertex], new_bary[vertex] = faces, bary
         return _with(tm, new_faces, new_bary, triangles, tm.on_boundary), visited | here
+    refined = refine_thin_parts_near(tm, tm.positions[np.unique(tm.edges[bad_edges])])
+    if refined is not None:
+        return refined, frozenset()
     new_tm, split = _bisect(tm, paths, triangles, _longest_bad_sides(tm, paths.length, bad_edges))
     return new_tm, visited | {("edge", *e) for e in split.tolist()}
 

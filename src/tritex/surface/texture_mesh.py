@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -37,6 +37,9 @@ class TextureMesh:
         coarse for them (a thin limb or a handle); empty when none was.
     thin_parts_refined : bool
         Whether closed components were made denser on their thin parts (``refine_thin``).
+    refined_near : (m, 3) float64
+        Places whose thin parts the tiling's repair made denser
+        (:func:`~tritex.surface.remesh.refine_thin_parts_near`); no rows when none.
     """
 
     mesh: Mesh
@@ -47,6 +50,7 @@ class TextureMesh:
     on_boundary: np.ndarray
     refinements: tuple = ()
     thin_parts_refined: bool = False
+    refined_near: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
     @cached_property
     def positions(self) -> np.ndarray:

@@ -154,7 +154,8 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
             )
         t0 = time.perf_counter()
         repaired, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
-        before = _traced_before(cut, tm, repaired)
+        rebuilt = len(repaired.refined_near) > len(tm.refined_near)
+        before = None if rebuilt else _traced_before(cut, tm, repaired)
         tm = repaired
         timings["repair"] += time.perf_counter() - t0
         rounds += 1
