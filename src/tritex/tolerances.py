@@ -37,9 +37,12 @@ BOUNDARY_BULGE_MAX = 0.15
 # 2 x / 2.5 left 24 crossing edges at 0.03; 3 x / 3 tiles).
 THIN_THICKNESS = 3.0
 THIN_REFINE = 3.0
-# Repair (surface/repair.py) refines the thin parts within THIN_NEAR x L of the ends of texture
-# edges it would otherwise bisect there.
+# Repair (surface/repair.py) remeshes the thin parts within THIN_NEAR x L of the ends of texture
+# edges it would otherwise bisect there at L / THIN_REPAIR_REFINE. Armadillo, tiled texture mesh
+# at 0.02 / 0.05 (4012 / 632 triangles given): / 2: 4066 / 598 triangles, edge CV 0.21 / 0.26,
+# harmonic p95 1.59 / 2.12; / 3: 4796 / 808, CV 0.37 / 0.47, p95 1.59 / 2.11.
 THIN_NEAR = 2.0
+THIN_REPAIR_REFINE = 2.0
 # Rays cast into the solid start this far (x diagonal) inside the surface.
 RAY_OFFSET_REL = 1e-6
 # More than this fraction of sideways triangles: the scale is too coarse for the component.

@@ -111,3 +111,12 @@ def test_a_slide_asked_back_splits_the_boundary_edge_instead():
     assert len(repaired.faces) == len(tm.faces) + 1 and repaired.on_boundary[-1]
     assert len(repaired.triangles) == len(tm.triangles) + 1
     assert np.array_equal(repaired.positions[: len(tm.faces)], tm.positions)
+
+
+def test_crossings_on_thin_limbs_are_repaired_by_refining_there():
+    # The armadillo at 0.05: geodesics cross on fingers thinner than L, which bisection made
+    # worse (368 defective edges after 12 rounds); remeshing the limb denser tiles it.
+    tm = make_texture_mesh("armadillo", 0.05)
+    t = tritex.tile_surface(tm.mesh, tm)
+    assert t.figures.crossing_chords == 0 and (t.face_patch >= 0).all()
+    assert len(t.texture_mesh.refined_near) > 0 and t.figures.repair_rounds <= 6

@@ -200,3 +200,17 @@ def test_refine_thin_makes_thin_parts_denser():
     assert dense.thin_parts_refined and dense.summary()["thin_parts_refined"]
     assert len(dense.triangles) > 4 * len(plain.triangles)  # ~ THIN_REFINE^2 on a thin tube
     assert dense.as_mesh().component_euler().tolist() == [0]
+
+
+def test_thin_parts_near_given_points_are_refined_once():
+    from tritex.surface.remesh import refine_thin_parts_near
+
+    tm = texture_mesh(torus(1.0, 0.1), edge_length=0.1)  # 0.2 thick: thin at L = 0.1
+    at = tm.positions[:1]
+    dense = refine_thin_parts_near(tm, at)
+    assert len(dense.triangles) > len(tm.triangles) and dense.summary()["thin_parts_refined"]
+    assert dense.as_mesh().component_euler().tolist() == [0]
+    assert np.array_equal(dense.refined_near, at)
+    assert refine_thin_parts_near(dense, at) is None  # already refined there
+    thick = texture_mesh(torus(1.0, 0.3), edge_length=0.1)  # 0.6 thick: not thin
+    assert refine_thin_parts_near(thick, thick.positions[:1]) is None

@@ -96,7 +96,8 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
-        dense = (lambda h, part=part: thin_vertices(part, h)) if refine_thin else None
+        dense = (lambda h, p=part: (thin_vertices(p, h), tol.THIN_REFINE)) if refine_thin \
+            else None
         f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp, dense)
         if refined is not None:
             refinements.append(refined)
@@ -158,7 +159,8 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
         if new.any() and (new & thin_vertices(part, tm.edge_length)).any():
             near = cKDTree(places).query(part.vertices)[0] <= reach
             f, b, t, on_b, refined = _component_texture_mesh(
-                part, tm.edge_length, None, comp, lambda h, p=part, m=near: m & thin_vertices(p, h))
+                part, tm.edge_length, None, comp,
+                lambda h, p=part, m=near: (m & thin_vertices(p, h), tol.THIN_REPAIR_REFINE))
             parts.append((face_ids[f], b, t, on_b))
             refinements += [refined] if refined is not None else []
             rebuilt = True
@@ -198,7 +200,7 @@ def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
 def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dense=None):
     """``(faces, bary, triangles, on_boundary, ComponentRefinement or None)`` of one component;
     ``dense(length)``, given, says which input vertices of a closed ``part`` keep the vertices
-    of a remesh at ``length / THIN_REFINE`` ((n,) bool)."""
+    of a finer remesh, and how much finer: ``((n,) bool, factor)``."""
     length, first_problem = edge_length, None
     for _ in range(tol.REFINE_MAX_TRIES):
         f, b, t, on_b, problem = _try_length(part, length, rng, dense)
@@ -217,9 +219,9 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dens
 
 
 def _try_length(part: Mesh, length: float, rng, dense):
-    fine = None if dense is None or part.boundary_loops else dense(length)
+    fine, factor = (None, 1.0) if dense is None or part.boundary_loops else dense(length)
     if fine is not None and fine.any():
-        u, g = _remesh_denser(part, length, fine)
+        u, g = _remesh_denser(part, length, fine, factor)
     else:
         u, g = _remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS)
         if part.boundary_loops:
@@ -312,11 +314,11 @@ def thin_vertices(part: Mesh, length: float) -> np.ndarray:
     return thickness < tol.THIN_THICKNESS * length
 
 
-def _remesh_denser(part: Mesh, length: float, fine: np.ndarray):
+def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
     """Remesh at ``length`` everywhere but where ``fine`` (n,) bool marks input vertices (thin
     parts: fingers, ears, handles a few L round), which keep the vertices of a remesh at
-    ``length / THIN_REFINE`` (fixed as feature vertices), so that texture edges there stay
-    short enough for their geodesics not to cut across the limb and cross.
+    ``length / factor`` (fixed as feature vertices), so that texture edges there stay short
+    enough for their geodesics not to cut across the limb and cross.
 
     Only the faces within ``length`` of a marked vertex are remeshed finely (their outer rim
     kept), and the result is sewn back into the rest of ``part`` before the coarse pass.
@@ -325,7 +327,7 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray):
 
     near = cKDTree(part.vertices[fine]).query(part.vertices, distance_upper_bound=length)[0]
     fine_u, fine_g = _spliced_remesh(part, (near <= length)[part.faces].all(axis=1),
-                                     length / tol.THIN_REFINE)
+                                     length / factor)
     _, nearest = cKDTree(part.vertices).query(fine_u)
     keep = fine[nearest]
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
