@@ -39,7 +39,13 @@ bunny in <= 2 s):
   triangles at the tips of thin limbs, are quality figures, reported, not reasons to refine.
 - Local refinement of sideways triangles (red-green splits at geodesic midpoints) was tried
   and dropped: on the armadillo at scale 0.05 it turned 2 sideways triangles into 24 after
-  three rounds, since halved triangles still straddle a finger thinner than L/2.
+  three rounds, since halved triangles still straddle a finger thinner than L/2. Where the
+  tiling finds geodesics crossing on a thin part, its repair remeshes the component denser
+  on the thin parts near them instead (:func:`refine_thin_parts_near`). Detecting those parts
+  here was measured and dropped: the shape diameter flags fandisk's and rocker-arm's plates
+  (57% and 70% of their vertices under 3 L at 0.05) as much as the armadillo's fingers, and
+  texture triangles' tilt against the surface and chord depth are as large on fandisk's
+  creases, which tile as they are.
 """
 
 from __future__ import annotations

@@ -11,9 +11,13 @@ geodesic, running through a texture vertex, or bounding a patch that is not a di
 - a defective edge that is not intrinsically Delaunay (its two opposite angles, from the
   geodesic side lengths, sum past 180 degrees; an edge whose geodesic runs through the
   opposite corner has an angle of 180 there) is flipped to the other diagonal of its quad;
-- when no such flip is left, the defective edges are bisected at their geodesic midpoints,
-  with the triangles around them split red-green style: shorter edges follow the surface more
-  closely.
+- when no such flip is left and defective edges lie on a thin part of a closed component (a
+  finger or an ear thinner than a few L, where the triangles straddle the limb), the component
+  is remeshed denser there (:func:`~tritex.surface.remesh.refine_thin_parts_near`): splitting
+  those edges is no cure, the halves still straddle the limb (armadillo at 0.05: 8 defective
+  edges became 29, 105, then 388 over three bisections);
+- otherwise the defective edges are bisected at their geodesic midpoints, with the triangles
+  around them split red-green style: shorter edges follow the surface more closely.
 """
 
 from __future__ import annotations
@@ -53,9 +57,11 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
     Returns
     -------
     TextureMesh
-        Same vertices first (new ones appended), new triangles.
+        Same vertices first (new ones appended), new triangles; or, after a thin part was
+        remeshed, new vertices and triangles (``refined_near`` has more rows).
     visited : frozenset of tuple
-        ``visited`` with this round's slides, flips and bisections added.
+        ``visited`` with this round's slides, flips and bisections added (empty after a
+        remesh).
     """
     vertex, node = _boundary_slides(tm, paths, bad_edges)
     faces, bary = _node_surface_points(tm.mesh, paths.nodes, node)
