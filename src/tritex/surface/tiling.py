@@ -236,15 +236,11 @@ def _cut(mesh, tm: TextureMesh, timings, before=None) -> _Cut:
     paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0, before)
     overlay = cut_along_paths(mesh, paths, insertion.vertex_of_texture)
     t1 = time.perf_counter()
-    timings["geodesics"] += t1 - t0
-    if len(overlay.bad_edges):
-        # Crossing chords are repaired first: labelling patches (1.4 s of a repair round on
-        # 400k faces) would only find more defects around them.
-        return _Cut(insertion, paths, overlay, None, np.unique(overlay.bad_edges))
     patches = label_patches(overlay, tm.triangles, tm.triangle_edges, tm.edges)
+    timings["geodesics"] += t1 - t0
     timings["cut"] += time.perf_counter() - t1
-    bad = tm.triangle_edges[patches.bad_triangles].ravel()
-    return _Cut(insertion, paths, overlay, patches, np.unique(bad))
+    bad = np.union1d(overlay.bad_edges, tm.triangle_edges[patches.bad_triangles].ravel())
+    return _Cut(insertion, paths, overlay, patches, bad)
 
 
 def _open_flat_faces(ov, face_patch, sides, tm):
