@@ -100,6 +100,10 @@ GEODESIC_WORKERS = 2
 # slit tip in a boundary takes three (slide, slide back, split) and flips after; the bunny at
 # scale 0.05, with two slits, takes nine.
 REPAIR_MAX_ROUNDS = 12
+# A defective texture edge shorter than REPAIR_MIN_BISECT x L is not bisected again (three
+# halvings of L): where bisection keeps failing, edges went on to 0.024 L, then to zero length,
+# whose geodesic geometry-central does not return (armadillo at 0.03 refined on thin parts).
+REPAIR_MIN_BISECT = 0.125
 # A repair flip needs its quad strictly convex: each of the two corners the flipped edge joins
 # has an intrinsic angle below this (degrees). At 180 the new diagonal's geodesic runs through
 # that corner (a vertex that bisected the diagonal in an earlier round).

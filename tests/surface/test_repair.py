@@ -120,3 +120,20 @@ def test_crossings_on_thin_limbs_are_repaired_by_refining_there():
     t = tritex.tile_surface(tm.mesh, tm)
     assert t.figures.crossing_chords == 0 and (t.face_patch >= 0).all()
     assert len(t.texture_mesh.refined_near) > 0 and t.figures.repair_rounds <= 6
+
+
+def test_defective_edges_too_short_to_bisect_leave_nothing_to_repair(monkeypatch):
+    from dataclasses import replace
+
+    import tritex.surface.repair as repair
+    from tritex.surface.tiling import _cut
+
+    tm = make_texture_mesh("spot", 0.05)
+    paths = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0}).paths
+    monkeypatch.setattr(repair, "refine_thin_parts_near", lambda tm, points: None)
+    bad = np.array([10, 20])
+    # Every side 0.1 L: equilateral (nothing to flip) and too short to bisect again.
+    short = replace(paths, length=np.full(len(paths.length), 0.1 * tm.edge_length))
+    assert repair_texture_mesh(tm, short, bad)[0] is None
+    longer = replace(paths, length=np.full(len(paths.length), 0.2 * tm.edge_length))
+    assert len(repair_texture_mesh(tm, longer, bad)[0].faces) > len(tm.faces)  # bisected

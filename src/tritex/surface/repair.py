@@ -56,9 +56,11 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
 
     Returns
     -------
-    TextureMesh
+    TextureMesh or None
         Same vertices first (new ones appended), new triangles; or, after a thin part was
-        remeshed, new vertices and triangles (``refined_near`` has more rows).
+        remeshed, new vertices and triangles (``refined_near`` has more rows); None when
+        nothing is left to do (every defective edge to bisect is shorter than
+        ``REPAIR_MIN_BISECT x L``).
     visited : frozenset of tuple
         ``visited`` with this round's slides, flips and bisections added (empty after a
         remesh).
@@ -82,7 +84,11 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
     refined = refine_thin_parts_near(tm, tm.positions[np.unique(tm.edges[bad_edges])])
     if refined is not None:
         return refined, frozenset()
-    new_tm, split = _bisect(tm, paths, triangles, _longest_bad_sides(tm, paths.length, bad_edges))
+    sides = _longest_bad_sides(tm, paths.length, bad_edges)
+    sides = sides[paths.length[sides] >= tol.REPAIR_MIN_BISECT * tm.edge_length]
+    if len(sides) == 0:
+        return None, visited
+    new_tm, split = _bisect(tm, paths, triangles, sides)
     return new_tm, visited | {("edge", *e) for e in split.tolist()}
 
 

@@ -150,14 +150,16 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
         found_edges += len(bad_edges)
         if len(bad_edges) == 0:
             break
-        if rounds == tol.REPAIR_MAX_ROUNDS:
+        repaired = None
+        if rounds < tol.REPAIR_MAX_ROUNDS:
+            t0 = time.perf_counter()
+            repaired, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
+        if repaired is None:
             raise TritexError(
                 f"{mesh.name}: {len(bad_edges)} geodesic texture edges still cross or touch "
                 f"after {rounds} repair rounds; use a finer texture scale (edge length below "
                 f"{0.7 * texture_mesh.edge_length:.4g})"
             )
-        t0 = time.perf_counter()
-        repaired, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
         rebuilt = len(repaired.refined_near) > len(tm.refined_near)
         before = None if rebuilt else _traced_before(cut, tm, repaired)
         tm = repaired
