@@ -43,6 +43,11 @@ def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
     for r in result.texture_mesh.refinements:
         stages.note(f"{mesh}: component {r.component} was remeshed at edge length "
                     f"{r.edge_length:.4g}: {r.reason}")
+    places = len(result.texture_mesh.refined_near)
+    if places:
+        stages.note(f"{mesh}: geodesic edges crossed on limbs thinner than the texture scale; "
+                    f"the texture mesh was made denser at {places} places there (the texture is "
+                    "finer on them)")
     with stages.stage("write", f"writing {out}"):
         result.save(out)
         if args.obj and out.suffix.lower() == ".glb":
