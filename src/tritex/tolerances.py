@@ -32,6 +32,12 @@ FOLDED_FACING = -0.5
 # fraction of its chord (a circular arc of 2 x 33 degrees): beyond, interior neighbours are
 # hidden behind the arc and their geodesics hug the hole.
 BOUNDARY_BULGE_MAX = 0.15
+# A loop whose equal-chord points come out with a chord under HOLE_EDGE_MIN x L (a hole about L
+# across that wiggles) is walked from HOLE_PHASES phases, and keeps the longest shortest chord
+# (surface/remesh.py). The three points farthest apart instead (0.62 L on the bunny's smallest
+# hole at 0.05) raised its p95 from 1.92 to 1.98, 1.89 to 1.96 with seed 1.
+HOLE_EDGE_MIN = 0.5
+HOLE_PHASES = 8
 # Texture meshes refined on thin parts (texture_mesh(refine_thin=True)): parts thinner than
 # THIN_THICKNESS x L keep the vertices of a remesh at L / THIN_REFINE (armadillo at 0.02-0.05:
 # 2 x / 2.5 left 24 crossing edges at 0.03; 3 x / 3 tiles).

@@ -122,12 +122,9 @@ def test_invariants_on_shared_meshes(name, scale):
     assert q["sideways_triangles"] <= SIDEWAYS_KNOWN.get((name, scale), 0)
     # The bunny's smallest holes are 2.4-5 L round: they take more, shorter boundary edges (down
     # to BOUNDARY_EDGE_MIN x L) so that no arc bulges into the surface; at 0.05 the smallest is
-    # 1.4 L round, a triangle of 0.45 L sides.
-    small_holes = name == "stanford-bunny"
+    # 0.9 L across and wiggles, a triangle of 0.61 L sides (0.45 L from its drawn phase).
     assert q["min_angle_deg"] >= 15.0
-    assert q["boundary_edge_min_over_L"] is None or q["boundary_edge_min_over_L"] >= (
-        0.44 if small_holes and scale == 0.05 else 0.5
-    )
+    assert q["boundary_edge_min_over_L"] is None or q["boundary_edge_min_over_L"] >= 0.5
     assert abs(q["count_ratio"] - 1) <= 0.10
     if name in CLOSED_MESHES:
         assert q["frac_angle_below_30"] <= 0.01
@@ -214,3 +211,16 @@ def test_thin_parts_near_given_points_are_refined_once():
     assert refine_thin_parts_near(dense, at) is None  # already refined there
     thick = texture_mesh(torus(1.0, 0.3), edge_length=0.1)  # 0.6 thick: not thin
     assert refine_thin_parts_near(thick, thick.positions[:1]) is None
+
+
+def test_a_small_wiggly_hole_is_walked_from_the_phase_with_the_longest_short_chord():
+    from tritex.surface.remesh import _equal_chords, _shortest_chord, equal_chord_parameters
+
+    bunny = shared_mesh("stanford-bunny")
+    loop = min(bunny.boundary_loops, key=len)  # 0.9 L across at scale 0.05, wiggling
+    p, normals, length = bunny.vertices[loop], bunny.vertex_normals[loop], 0.05 * bunny.diagonal
+    s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
+    drawn = _shortest_chord(p, s, _equal_chords(p, s, length, 0.25, normals))
+    assert drawn < 0.45 * length  # measured 0.434 L
+    got = _shortest_chord(p, s, equal_chord_parameters(p, s, length, 0.25, normals))
+    assert got >= 0.5 * length

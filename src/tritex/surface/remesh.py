@@ -497,6 +497,20 @@ def _collapse(g, alive, star, v, k) -> bool:
 
 def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: float,
                            normals: np.ndarray | None = None):
+    """:func:`_equal_chords` from ``phase``, or, where a chord comes out under
+    ``HOLE_EDGE_MIN x length`` (a hole about L across that wiggles), from whichever of
+    ``HOLE_PHASES`` phases spread from it gives the longest shortest chord (the bunny's smallest
+    hole at 0.05: 0.45 L from the drawn phase, 0.54-0.62 L from others)."""
+    best = _equal_chords(p, s, length, phase, normals)
+    if _shortest_chord(p, s, best) >= tol.HOLE_EDGE_MIN * length:
+        return best
+    tries = [best] + [_equal_chords(p, s, length, (phase + k / tol.HOLE_PHASES) % 1.0, normals)
+                      for k in range(1, tol.HOLE_PHASES)]
+    return max(tries, key=lambda t: _shortest_chord(p, s, t))
+
+
+def _equal_chords(p: np.ndarray, s: np.ndarray, length: float, phase: float,
+                  normals: np.ndarray | None = None):
     """Arc-length parameters of points on a closed polyline whose consecutive chords are equal.
 
     The number of points ``n >= 3`` makes the chord close to ``length``; on a wiggly loop the
@@ -550,6 +564,12 @@ def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: f
             break
         m, best = m + 1, params
     return best % total
+
+
+def _shortest_chord(p, s, params) -> float:
+    """Shortest chord between consecutive ``params`` on the closed polyline ``p``."""
+    q = _polyline_point(p, s, params)
+    return float(np.linalg.norm(np.roll(q, -1, axis=0) - q, axis=1).min())
 
 
 def _max_bulge(p, s, normals, params) -> float:
