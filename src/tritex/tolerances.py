@@ -77,18 +77,24 @@ GEODESIC_CHUNK_FACES = 60_000
 # this many texture edges away.
 GEODESIC_CELL_RINGS = 2
 # Geodesic relaxation of the texture mesh after tiling (surface/geodesic_relax.py): when the
-# geodesic shape p95 of its triangles (within 0.06 of the final conformal p95) is above
-# GEODESIC_RELAX_ABOVE_P95, the interior vertices of triangles distorted past
-# GEODESIC_RELAX_DISTORTION move GEODESIC_RELAX_STEP of the way to their neighbours' geodesic
-# centroid, for up to GEODESIC_RELAX_ROUNDS rounds that each lower it by GEODESIC_RELAX_MIN_GAIN;
-# a vertex whose edges then cross is put back, up to GEODESIC_RELAX_SETTLE_TRIES cuts a round.
-# Conformal p95 at 0.03 after the regularised remesh -> relaxed: bunny 1.63 -> 1.50, fandisk
-# 1.50 -> 1.44 (on the plain remesh: bunny 1.71 -> 1.51, fandisk 1.54 -> 1.45). Below 1.45 a
-# round is not worth its time (a cut of the whole mesh, 1.1 s on the bunny at 0.02, p95 1.44).
+# geodesic shape p95 of its triangles is above GEODESIC_RELAX_ABOVE_P95, the interior vertices of
+# triangles distorted past GEODESIC_RELAX_DISTORTION take GEODESIC_RELAX_STEP of a step (to the
+# least MIPS energy of their geodesic star, or else to their neighbours' geodesic centroid), for
+# up to GEODESIC_RELAX_ROUNDS rounds that each lower the conformal p95 of the UV map by
+# GEODESIC_RELAX_MIN_GAIN; a vertex whose edges then cross is put back, up to
+# GEODESIC_RELAX_SETTLE_TRIES cuts a round. Harmonic p95 at 0.02/0.03/0.05, centroid rounds
+# judged by the shape p95 (2 at most) -> star-then-centroid rounds judged by the UV map (5):
+# armadillo 1.591/1.841/2.121 -> 1.506/1.696/2.009, bunny 1.428/1.484/1.919 -> 1.428/1.456/1.816,
+# alligator 1.618/1.777/2.384 -> 1.618/1.765/2.197, fandisk 1.430/1.438/1.628 ->
+# 1.417/1.406/1.522. The shape p95 misjudged rounds: on the armadillo at 0.03 star rounds took
+# it from 1.57 to 1.43 and the UV map's only from 1.84 to 1.71 (big patches with near-equal
+# sides: a patch of 5.6 tile areas with sides 0.97-1.02 L had mean distortion 1.86), and on the
+# alligator (free boundary sides) 2.89 -> 2.70 while the UV map's rose. Below 1.45 a round is
+# not worth its time (a cut of the whole mesh, 1.1 s on the bunny at 0.02, p95 1.43).
 GEODESIC_RELAX_ABOVE_P95 = 1.45
 GEODESIC_RELAX_DISTORTION = 1.2
 GEODESIC_RELAX_STEP = 0.8
-GEODESIC_RELAX_ROUNDS = 2
+GEODESIC_RELAX_ROUNDS = 5
 GEODESIC_RELAX_MIN_GAIN = 0.003
 GEODESIC_RELAX_SETTLE_TRIES = 3
 # The harmonic UV system is solved in runs of whole patches of about this many unknowns (one

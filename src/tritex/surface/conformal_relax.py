@@ -143,7 +143,7 @@ def _sweep_kernel(x, g, start, star, free, floor_frac, newton_steps, backtracks)
                 q[i, 2 * k + 1] = rel[i, k, 0] * basis[1, 0] + rel[i, k, 1] * basis[1, 1] \
                     + rel[i, k, 2] * basis[1, 2]
             floor[i] = floor_frac * (q[i, 0] * q[i, 3] - q[i, 1] * q[i, 2])
-        px, py = _newton(q[:m], floor[:m], newton_steps, backtracks)
+        px, py = star_newton(q[:m], floor[:m], newton_steps, backtracks)
         for j in range(3):
             x[v, j] += px * basis[0, j] + py * basis[1, j]
     return x
@@ -176,8 +176,30 @@ def _tangent_basis(rel, basis):
     return True
 
 
+def tangent_frames(normals: np.ndarray):
+    """Two tangent directions per unit normal, the same as ``_tangent_basis`` builds.
+
+    Parameters
+    ----------
+    normals : (k, 3) float64
+        Unit normals.
+
+    Returns
+    -------
+    e1, e2 : (k, 3) float64
+        Unit and orthogonal, with ``(e1, e2, normal)`` right-handed.
+    """
+    n = normals
+    zero = np.zeros(len(n))
+    e1 = np.where((np.abs(n[:, 0]) < 0.9)[:, None],  # n x (1, 0, 0), else (0, 1, 0) x n
+                  np.stack([zero, n[:, 2], -n[:, 1]], axis=1),
+                  np.stack([n[:, 2], zero, -n[:, 0]], axis=1))
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    return e1, np.cross(n, e1)
+
+
 @njit(cache=True)
-def _newton(q, floor, newton_steps, backtracks):
+def star_newton(q, floor, newton_steps, backtracks):
     """Centre ``(px, py)`` of the star ``q`` (m, 4) minimising its MIPS energy, from the
     origin: Newton steps, each halved until the energy falls with every twice-area above its
     ``floor`` (m,)."""

@@ -165,7 +165,7 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
         tm = repaired
         timings["repair"] += time.perf_counter() - t0
         rounds += 1
-    tm, cut, relaxed = _relax(mesh, tm, cut, timings)
+    tm, cut, relaxed = _relax(mesh, tm, cut, uv_method, timings)
     return _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
                          relaxed)
 
@@ -179,39 +179,61 @@ class _Cut:
     bad_edges: np.ndarray
 
 
-def _relax(mesh, tm: TextureMesh, cut: _Cut, timings):
+def _relax(mesh, tm: TextureMesh, cut: _Cut, uv_method, timings):
     """Rounds of :func:`~tritex.surface.geodesic_relax.relaxed_texture_mesh` on a valid tiling whose
-    geodesic shape p95 is above ``GEODESIC_RELAX_ABOVE_P95``, while they lower it by
-    ``GEODESIC_RELAX_MIN_GAIN``; a moved vertex whose edges then cross or touch is put back (and the
-    round given up if that does not settle it).
+    geodesic shape p95 is above ``GEODESIC_RELAX_ABOVE_P95``, while they lower the conformal p95
+    of its UV map by ``GEODESIC_RELAX_MIN_GAIN``: each round takes the first move of
+    ``RELAX_MOVES`` that does.
 
     Returns ``(tm, cut, rounds)``: the relaxed texture mesh, its valid cut, rounds kept.
     """
-    from .geodesic_relax import relaxed_texture_mesh, shape_distortion_p95, with_vertices_of
+    from .geodesic_relax import RELAX_MOVES, shape_distortion_p95
 
     t0 = time.perf_counter()
-    score, kept = shape_distortion_p95(tm, cut.paths), 0
-    for _ in range(tol.GEODESIC_RELAX_ROUNDS if score > tol.GEODESIC_RELAX_ABOVE_P95 else 0):
-        trial = relaxed_texture_mesh(tm, cut.paths)
-        if trial is None:
+    kept, score = 0, None
+    if shape_distortion_p95(tm, cut.paths) > tol.GEODESIC_RELAX_ABOVE_P95:
+        score = _conformal_p95(tm, cut, uv_method)
+    for _ in range(tol.GEODESIC_RELAX_ROUNDS if score is not None else 0):
+        for move in RELAX_MOVES:
+            trial = _relax_round(mesh, tm, cut, move, timings)
+            if trial is not None:
+                new_score = _conformal_p95(*trial, uv_method)
+                if new_score <= score - tol.GEODESIC_RELAX_MIN_GAIN:
+                    break
+        else:
             break
-        trial_cut, last_tm, last_cut = None, tm, cut
-        for _ in range(tol.GEODESIC_RELAX_SETTLE_TRIES):
-            trial_cut = _cut(mesh, trial, timings, _traced_before(last_cut, last_tm, trial))
-            bad = np.unique(trial.edges[trial_cut.bad_edges])
-            back = bad[tm.moved_in(trial)[bad]]
-            if len(trial_cut.bad_edges) == 0 or len(back) == 0:
-                break
-            last_tm, last_cut = trial, trial_cut
-            trial = with_vertices_of(trial, tm, back)
-        if len(trial_cut.bad_edges):
-            break
-        new_score = shape_distortion_p95(trial, trial_cut.paths)
-        if new_score > score - tol.GEODESIC_RELAX_MIN_GAIN:
-            break
-        tm, cut, score, kept = trial, trial_cut, new_score, kept + 1
+        (tm, cut), score, kept = trial, new_score, kept + 1
     timings["relax"] = time.perf_counter() - t0
     return tm, cut, kept
+
+
+def _relax_round(mesh, tm: TextureMesh, cut: _Cut, move: str, timings):
+    """``(tm, cut)`` after one round of ``move``, a moved vertex whose edges then cross or touch
+    put back; None if there was nothing to move or that did not settle it."""
+    from .geodesic_relax import relaxed_texture_mesh, with_vertices_of
+
+    trial = relaxed_texture_mesh(tm, cut.paths, move)
+    if trial is None:
+        return None
+    trial_cut, last_tm, last_cut = None, tm, cut
+    for _ in range(tol.GEODESIC_RELAX_SETTLE_TRIES):
+        trial_cut = _cut(mesh, trial, timings, _traced_before(last_cut, last_tm, trial))
+        bad = np.unique(trial.edges[trial_cut.bad_edges])
+        back = bad[tm.moved_in(trial)[bad]]
+        if len(trial_cut.bad_edges) == 0 or len(back) == 0:
+            break
+        last_tm, last_cut = trial, trial_cut
+        trial = with_vertices_of(trial, tm, back)
+    return None if len(trial_cut.bad_edges) else (trial, trial_cut)
+
+
+def _conformal_p95(tm: TextureMesh, cut: _Cut, uv_method) -> float:
+    """Area-weighted conformal p95 of the tiling's UV map."""
+    from ..metrics.distortion import face_distortion, weighted_percentile
+
+    vertices, faces, _, _, uv, _ = _uv_map(tm, cut, uv_method)
+    d = face_distortion(vertices, faces, uv, tm.edge_length)
+    return weighted_percentile(d.conformal, d.area, 95)
 
 
 def _traced_before(cut: _Cut, tm: TextureMesh, repaired: TextureMesh):
@@ -279,13 +301,12 @@ def _open_flat_faces(ov, face_patch, sides, tm):
     return vertices, faces, face_source, face_patch
 
 
-def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
-                  relaxed):
-    from ..metrics.distortion import distortion_summary, face_distortion
+def _uv_map(tm, cut, uv_method):
+    """The cut mesh (flat faces split open) and its tile-space UVs: ``(vertices, faces,
+    face_source, face_patch, uv, sides)``."""
     from .uv_boundary import boundary_uv, side_parameters
     from .uv_harmonic import harmonic_uv
 
-    t0 = time.perf_counter()
     ov = cut.overlay
     sides = side_parameters(ov.vertices, cut.paths.ptr, cut.paths.node)
     vertices, faces, face_source, face_patch = _open_flat_faces(ov, cut.patches.face_patch, sides,
@@ -305,8 +326,18 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
         from .uv_geodesic import geodesic_uv
 
         uv = geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm)
+    return vertices, faces, face_source, face_patch, uv, sides
+
+
+def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
+                  relaxed):
+    from ..metrics.distortion import distortion_summary, face_distortion
+
+    t0 = time.perf_counter()
+    vertices, faces, face_source, face_patch, uv, sides = _uv_map(tm, cut, uv_method)
     timings["parameterize"] = time.perf_counter() - t0
     dist = face_distortion(vertices, faces, uv, tm.edge_length)
+    ov = cut.overlay
     figures = TilingFigures(
         face_ratio=len(faces) / len(mesh.faces),
         crossing_chords_found=found_cross,
