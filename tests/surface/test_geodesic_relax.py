@@ -8,7 +8,11 @@ from tests.conftest import shared_mesh
 from tests.surface.conftest import make_texture_mesh
 from tritex import tile_surface
 from tritex import tolerances as tol
+from tritex.surface.conformal_relax import tangent_frames
 from tritex.surface.geodesic_relax import (
+    RELAX_MOVES,
+    _star_kernel,
+    geodesic_star_triangles,
     relaxed_texture_mesh,
     shape_distortion_p95,
     triangle_shape_distortion,
@@ -27,14 +31,50 @@ def test_shape_distortion_by_hand():
     assert np.isinf(triangle_shape_distortion(np.array([[1.0, 1.0, 2.0]]))[0][0])
 
 
-def test_a_round_moves_interior_vertices_of_distorted_triangles_only():
+def test_geodesic_star_triangle_by_hand():
+    # Log vectors at 0 and 90 degrees, all three geodesic sides 1: the equilateral triangle's
+    # 60 degrees at the centre, centred on the 45 degree bisector (15 and 75 degrees).
+    q = geodesic_star_triangles(np.array([[2.0, 0.0]]), np.array([[0.0, 3.0]]),
+                                np.array([[1.0, 1.0, 1.0]]))
+    r15, r75 = np.radians(15.0), np.radians(75.0)
+    assert q[0] == pytest.approx([np.cos(r15), np.sin(r15), np.cos(r75), np.sin(r75)], abs=1e-12)
+
+
+def test_star_step_recentres_a_regular_hexagon():
+    # A vertex 0.1 off the centre of a regular hexagon: the least MIPS energy is at the centre.
+    off = np.array([0.1, -0.05])
+    a = np.radians(60.0 * np.arange(6))
+    h = np.stack([np.cos(a), np.sin(a)], axis=1)
+    q = np.concatenate([h - off, np.roll(h, -1, axis=0) - off], axis=1)
+    start, star = np.array([0, 6, 6]), np.arange(6)
+    step, ok = _star_kernel(q, start, star, np.array([True, True]), tol.RELAX_AREA_FLOOR,
+                            tol.RELAX_NEWTON_STEPS, tol.RELAX_BACKTRACKS)
+    assert ok.tolist() == [True, False]  # vertex 1 has no star
+    assert step[0] == pytest.approx(-off, abs=1e-9)
+    q[0, 0] = np.nan  # an unknown log vector: no step
+    assert not _star_kernel(q, start, star, np.array([True, False]), tol.RELAX_AREA_FLOOR,
+                            tol.RELAX_NEWTON_STEPS, tol.RELAX_BACKTRACKS)[1].any()
+
+
+def test_tangent_frames_are_right_handed_orthonormal():
+    n = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.6, 0.0, -0.8]])
+    e1, e2 = tangent_frames(n)
+    for u, w in ((e1, e1), (e2, e2)):
+        assert np.einsum("ij,ij->i", u, w) == pytest.approx(1.0, abs=1e-12)
+    assert np.abs(np.einsum("ij,ij->i", e1, n)).max() < 1e-12
+    assert np.abs(np.einsum("ij,ij->i", e2, n)).max() < 1e-12
+    assert np.cross(e1, e2) == pytest.approx(n, abs=1e-12)
+
+
+@pytest.mark.parametrize("move", RELAX_MOVES)
+def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
     import igl
 
     tm = make_texture_mesh("stanford-bunny", 0.03)
     tiling = tile_surface(tm.mesh, tm)
     tm = tiling.texture_mesh
     cut = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0, "repair": 0.0})
-    relaxed = relaxed_texture_mesh(tm, cut.paths)
+    relaxed = relaxed_texture_mesh(tm, cut.paths, move)
     moved = tm.moved_in(relaxed)
     d, _ = triangle_shape_distortion(cut.paths.length[tm.triangle_edges])
     candidates = np.zeros(len(moved), bool)
@@ -48,8 +88,9 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only():
 
 
 @pytest.mark.parametrize("name, before, after", [
-    ("fandisk", 1.49, 1.45),  # measured 1.498 -> 1.438
-    ("stanford-bunny", 1.59, 1.51),  # measured 1.602 -> 1.484 (sides all fixed: 1.629 -> 1.500)
+    ("fandisk", 1.49, 1.42),  # measured 1.498 -> 1.406 (centroid rounds by shape: 1.438)
+    ("stanford-bunny", 1.59, 1.47),  # measured 1.602 -> 1.456 (centroid rounds by shape: 1.484)
+    ("armadillo", 1.83, 1.71),  # measured 1.841 -> 1.696 (centroid rounds by shape: none kept)
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)
