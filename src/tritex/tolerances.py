@@ -96,11 +96,13 @@ GEODESIC_CELL_RINGS = 2
 # it from 1.57 to 1.43 and the UV map's only from 1.84 to 1.71 (big patches with near-equal
 # sides: a patch of 5.6 tile areas with sides 0.97-1.02 L had mean distortion 1.86), and on the
 # alligator (free boundary sides) 2.89 -> 2.70 while the UV map's rose. Below 1.45 a round is
-# not worth its time (a cut of the whole mesh, 1.1 s on the bunny at 0.02, p95 1.43).
+# not worth its time (a cut of the whole mesh, 1.1 s on the bunny at 0.02, p95 1.43). Rounds
+# 2 / 3 / 5: bunny 0.03 p95 1.475 / 1.463 / 1.456 for 5.4 / 6.1 / 9.4 s of tiling, armadillo
+# 0.02 1.528 / 1.513 / 1.506 for 14.5 / 15.3 / 18.8 s: 3.
 GEODESIC_RELAX_ABOVE_P95 = 1.45
 GEODESIC_RELAX_DISTORTION = 1.2
 GEODESIC_RELAX_STEP = 0.8
-GEODESIC_RELAX_ROUNDS = 5
+GEODESIC_RELAX_ROUNDS = 3
 GEODESIC_RELAX_MIN_GAIN = 0.003
 GEODESIC_RELAX_SETTLE_TRIES = 3
 # The harmonic UV system is solved in runs of whole patches of about this many unknowns (one

@@ -172,11 +172,15 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
 
 @dataclass(frozen=True, eq=False)
 class _Cut:
+    """One texture mesh's geodesics, cut and patches; ``uv_maps`` keeps its UV map per method
+    once made (scoring a relaxation round makes the map the tiling then returns)."""
+
     insertion: object
     paths: object
     overlay: object
     patches: object
     bad_edges: np.ndarray
+    uv_maps: dict = field(default_factory=dict)
 
 
 def _relax(mesh, tm: TextureMesh, cut: _Cut, uv_method, timings):
@@ -303,7 +307,13 @@ def _open_flat_faces(ov, face_patch, sides, tm):
 
 def _uv_map(tm, cut, uv_method):
     """The cut mesh (flat faces split open) and its tile-space UVs: ``(vertices, faces,
-    face_source, face_patch, uv, sides)``."""
+    face_source, face_patch, uv, sides)``, made once per cut and method."""
+    if uv_method not in cut.uv_maps:
+        cut.uv_maps[uv_method] = _new_uv_map(tm, cut, uv_method)
+    return cut.uv_maps[uv_method]
+
+
+def _new_uv_map(tm, cut, uv_method):
     from .uv_boundary import boundary_uv, side_parameters
     from .uv_harmonic import harmonic_uv
 
