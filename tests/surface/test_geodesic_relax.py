@@ -89,7 +89,7 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
 
 @pytest.mark.parametrize("name, before, after", [
     ("fandisk", 1.49, 1.42),  # measured 1.498 -> 1.406 (centroid rounds by shape: 1.438)
-    ("stanford-bunny", 1.59, 1.47),  # measured 1.602 -> 1.456 (centroid rounds by shape: 1.484)
+    ("stanford-bunny", 1.59, 1.47),  # measured 1.602 -> 1.463 (centroid rounds by shape: 1.484)
     ("armadillo", 1.83, 1.71),  # measured 1.841 -> 1.696 (centroid rounds by shape: none kept)
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
