@@ -90,7 +90,8 @@ GEODESIC_CELL_RINGS = 2
 # GEODESIC_RELAX_MIN_GAIN; a vertex whose edges then cross is put back, up to
 # GEODESIC_RELAX_SETTLE_TRIES cuts a round. Harmonic p95 at 0.02/0.03/0.05, centroid rounds
 # judged by the shape p95 (2 at most) -> star-then-centroid rounds judged by the UV map (5):
-# armadillo 1.591/1.841/2.121 -> 1.506/1.696/2.009, bunny 1.428/1.484/1.919 -> 1.428/1.456/1.816,
+# armadillo 1.591/1.841/2.121 -> 1.506/1.696/2.009, bunny 1.428/1.484/1.919 -> 1.428/1.456/1.816
+# (1.917 at 0.05 once its smallest hole is walked from 8 phases: seed 1 gives 1.749),
 # alligator 1.618/1.777/2.384 -> 1.618/1.765/2.197, fandisk 1.430/1.438/1.628 ->
 # 1.417/1.406/1.522. The shape p95 misjudged rounds: on the armadillo at 0.03 star rounds took
 # it from 1.57 to 1.43 and the UV map's only from 1.84 to 1.71 (big patches with near-equal
@@ -98,7 +99,8 @@ GEODESIC_CELL_RINGS = 2
 # alligator (free boundary sides) 2.89 -> 2.70 while the UV map's rose. Below 1.45 a round is
 # not worth its time (a cut of the whole mesh, 1.1 s on the bunny at 0.02, p95 1.43). Rounds
 # 2 / 3 / 5: bunny 0.03 p95 1.475 / 1.463 / 1.456 for 5.4 / 6.1 / 9.4 s of tiling, armadillo
-# 0.02 1.528 / 1.513 / 1.506 for 14.5 / 15.3 / 18.8 s: 3.
+# 0.02 1.528 / 1.513 / 1.506 for 14.5 / 15.3 / 18.8 s: 3 (the small alligator would take 5:
+# 2.89 -> 2.41 with 3 and 2.20 with 5 at 0.05, in under a second).
 GEODESIC_RELAX_ABOVE_P95 = 1.45
 GEODESIC_RELAX_DISTORTION = 1.2
 GEODESIC_RELAX_STEP = 0.8
