@@ -201,9 +201,8 @@ def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edge
         return (np.cumsum(used) - 1)[faces].astype(np.int64), np.flatnonzero(used)
     graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * m, 3 * m))
     _, fan = connected_components(graph, directed=False)
-    key = np.stack([flat, fan], axis=1)
-    uniq, _, inverse = unique_rows(key)
-    return inverse.reshape(m, 3).astype(np.int64), uniq[:, 0].astype(np.int64)
+    uniq, _, inverse = unique_pairs(flat, fan)
+    return inverse.reshape(m, 3), uniq[:, 0]
 
 
 def edge_topology(faces: np.ndarray):

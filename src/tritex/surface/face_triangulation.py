@@ -171,7 +171,7 @@ def triangulate_faces(mesh, nodes: ExtraNodes, chords=None, chord_face=None) -> 
     faces = np.concatenate([mesh.faces[keep], tri])
     face_source = np.concatenate([np.flatnonzero(keep), tf[tri_face]])
     side = np.concatenate([np.tile(np.array([0, 1, 2], np.int8), (int(keep.sum()), 1)), tri_side])
-    order = np.argsort(face_source, kind="stable")
+    order = grouped(face_source, nf)[1]
     return FaceTriangulation(
         faces=faces[order], face_source=face_source[order], face_side=side[order],
         crossings=cross, failed_faces=tf[status != 0],

@@ -97,8 +97,7 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
         Its ``refinements`` list any component that needed a finer length.
     """
     rng = np.random.default_rng(seed)
-    faces, bary, tris, boundary, refinements = [], [], [], [], []
-    offset = 0
+    parts, refinements = [], []
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
@@ -107,21 +106,9 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
         f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp, dense)
         if refined is not None:
             refinements.append(refined)
-        faces.append(face_ids[f])
-        bary.append(b)
-        tris.append(t + offset)
-        boundary.append(on_b)
-        offset += len(f)
-    return TextureMesh(
-        mesh=mesh,
-        faces=np.concatenate(faces),
-        bary=np.concatenate(bary),
-        triangles=np.concatenate(tris),
-        edge_length=float(edge_length),
-        on_boundary=np.concatenate(boundary),
-        refinements=tuple(refinements),
-        thin_parts_refined=refine_thin,
-    )
+        parts.append((face_ids[f], b, t, on_b))
+    return TextureMesh(mesh=mesh, edge_length=float(edge_length), **_joined(parts),
+                       refinements=tuple(refinements), thin_parts_refined=refine_thin)
 
 
 def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh | None:
@@ -174,7 +161,7 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
             parts.append(_texture_part(tm, vertex_comp == comp))
     if not rebuilt:
         return None
-    return _assembled(tm, parts, refinements=tuple(refinements), refined_near=places)
+    return replace(tm, **_joined(parts), refinements=tuple(refinements), refined_near=places)
 
 
 def _texture_part(tm: TextureMesh, keep: np.ndarray):
@@ -185,16 +172,16 @@ def _texture_part(tm: TextureMesh, keep: np.ndarray):
     return tm.faces[keep], tm.bary[keep], index[tris], tm.on_boundary[keep]
 
 
-def _assembled(tm: TextureMesh, parts, **fields) -> TextureMesh:
-    """A texture mesh on ``tm.mesh`` from per-component ``(faces, bary, triangles,
-    on_boundary)``, each numbered from 0."""
+def _joined(parts) -> dict:
+    """The ``faces``, ``bary``, ``triangles`` and ``on_boundary`` fields of a texture mesh from
+    per-component ``(faces, bary, triangles, on_boundary)``, each numbered from 0."""
     offsets = np.cumsum([0] + [len(p[0]) for p in parts])
-    return replace(
-        tm, faces=np.concatenate([p[0] for p in parts]),
-        bary=np.concatenate([p[1] for p in parts]),
-        triangles=np.concatenate([p[2] + o for p, o in zip(parts, offsets, strict=False)]),
-        on_boundary=np.concatenate([p[3] for p in parts]), **fields,
-    )
+    return {
+        "faces": np.concatenate([p[0] for p in parts]),
+        "bary": np.concatenate([p[1] for p in parts]),
+        "triangles": np.concatenate([p[2] + o for p, o in zip(parts, offsets, strict=False)]),
+        "on_boundary": np.concatenate([p[3] for p in parts]),
+    }
 
 
 def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:

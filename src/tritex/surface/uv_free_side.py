@@ -31,7 +31,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .. import tolerances as tol
-from ..mesh.topology import index_of
+from ..mesh.topology import csr_rows, index_of
 from .uv_boundary import TILE_CORNERS, SideParameters, tile_edge_distance
 from .uv_harmonic import solve_by_blocks
 
@@ -132,10 +132,11 @@ def _free_side_points(sides: SideParameters, free, triangle_edges, nv):
     int64 and the tile edge (k,) int64 of the side each lies on."""
     patch, j = np.nonzero(free)
     e = triangle_edges[patch, j]
-    count = np.diff(sides.ptr)[e] - 2
-    row = np.repeat(np.arange(len(e)), count)
-    offset = np.arange(len(row)) - np.r_[0, np.cumsum(count)][:-1][row]
-    key = patch[row] * nv + sides.node[sides.ptr[e][row] + 1 + offset]
+    row = np.repeat(np.arange(len(e)), np.diff(sides.ptr)[e])
+    idx = csr_rows(sides.ptr, e)
+    inner = (idx > sides.ptr[e][row]) & (idx < sides.ptr[e + 1][row] - 1)
+    row, idx = row[inner], idx[inner]
+    key = patch[row] * nv + sides.node[idx]
     order = np.argsort(key)
     return key[order], j[row][order]
 

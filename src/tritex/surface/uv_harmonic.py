@@ -112,7 +112,8 @@ def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarr
     r, c, w = mean_value_weights(vertices, faces, inner)
     # Unknowns numbered patch by patch, so that the system's blocks are contiguous.
     inner_vertices = np.flatnonzero(inner)
-    by_patch = inner_vertices[np.argsort(vertex_patch[inner_vertices], kind="stable")]
+    n_patches = int(face_patch.max(initial=-1)) + 1
+    by_patch = inner_vertices[grouped(vertex_patch[inner_vertices], n_patches)[1]]
     index = np.full(nv, -1, np.int64)
     index[by_patch] = np.arange(len(by_patch))
     to_inner = inner[c]
