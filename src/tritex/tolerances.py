@@ -109,7 +109,8 @@ GEODESIC_RELAX_MIN_GAIN = 0.003
 GEODESIC_RELAX_SETTLE_TRIES = 3
 # The harmonic UV system is solved in runs of whole patches of about this many unknowns (one
 # factorisation each: the bunny at 0.02 has 0.13M, the armadillo at 1.6M faces 1.5M).
-UV_BLOCK_UNKNOWNS = 250_000
+UV_BLOCK_UNKNOWNS = 50_000
+UV_SOLVE_THREADS = 2
 # Processes tracing those boxes at once (no more than the machine's cores).
 GEODESIC_WORKERS = 2
 # Rounds of local texture-mesh repair (slides, flips, bisections) before tiling gives up: a
@@ -136,6 +137,16 @@ FLAT_FACE_UV_AREA = 1e-12
 # 0.02-0.05); a patch still outside keeps another map.
 FREE_SIDE_OUTSIDE = 1e-12
 FREE_SIDE_SOLVES = 5
+# Shared sides reparameterised (surface/uv_sides.py): each step along a side at least
+# SIDE_MIN_STEP times its arc-length step, so that the boundary stays strictly monotone (0.3 and
+# 0.6 measured the same: armadillo at 0.03 1.574 / 1.564, bunny at 0.05 1.632 / 1.634).
+SIDE_MIN_STEP = 0.3
+# Only patches whose flat triangle (geodesic sides) has conformal distortion above
+# SIDE_REPARAM_SHAPE, or whose area is more than SIDE_REPARAM_AREA off that triangle's, get the
+# sliding map; (1.2, 0.2) costs 0.01-0.02 of p95 against mapping all (armadillo at 0.02 1.364 /
+# 1.343, bunny at 0.02 1.303 / 1.287) and maps 35% of the 400k armadillo's patches at 0.01.
+SIDE_REPARAM_SHAPE = 1.2
+SIDE_REPARAM_AREA = 0.2
 
 # Tiles (tiles/): tile-set limits, the bands that must match across edges, and synthesis knobs.
 TILE_SIZE_RANGE = (16, 4096)  # tile edge length in atlas pixels

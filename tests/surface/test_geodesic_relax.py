@@ -88,9 +88,11 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
 
 
 @pytest.mark.parametrize("name, before, after", [
-    ("fandisk", 1.49, 1.42),  # measured 1.498 -> 1.406 (centroid rounds by shape: 1.438)
-    ("stanford-bunny", 1.59, 1.47),  # measured 1.602 -> 1.463 (centroid rounds by shape: 1.484)
-    ("armadillo", 1.83, 1.71),  # measured 1.841 -> 1.696 (centroid rounds by shape: none kept)
+    # Measured with shared sides reparameterised (uv_sides); arc-length sides gave 1.498 ->
+    # 1.406, 1.602 -> 1.463 and 1.841 -> 1.696.
+    ("fandisk", 1.40, 1.28),  # measured 1.412 -> 1.262
+    ("stanford-bunny", 1.47, 1.33),  # measured 1.483 -> 1.314
+    ("armadillo", 1.71, 1.60),  # measured 1.726 -> 1.584
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)

@@ -12,7 +12,7 @@ from tritex.surface.uv_boundary import (
     side_parameters,
     tile_edge_distance,
 )
-from tritex.surface.uv_free_side import conformal_residual, free_side_uv
+from tritex.surface.uv_free_side import conformal_gradients, free_side_uv
 from tritex.surface.uv_harmonic import harmonic_uv
 
 SCALE = 2.5  # the patch's size in mesh units (tile edge = SCALE)
@@ -48,17 +48,22 @@ def one_patch(vertices, faces, sides, free):
     return uv, freed
 
 
-def test_conformal_residual_vanishes_on_a_similarity():
+def _residual(vertices, faces, u, v):
+    """(f, 2) the conformal residual rows ``u_x - v_y`` and ``u_y + v_x`` per face."""
+    dx, dy = conformal_gradients(vertices, faces)
+    u, v = u[faces], v[faces]
+    return np.stack([(dx * u - dy * v).sum(1), (dy * u + dx * v).sum(1)], axis=1)
+
+
+def test_conformal_gradients_give_zero_residual_on_a_similarity():
     vertices, faces, _ = tile_grid(0.0)
     rng = np.random.default_rng(3)
     vertices[:, :2] += rng.uniform(-0.2, 0.2, (len(vertices), 2)) / N
     a = 0.7 * np.exp(0.4j)
     z = a * (vertices[:, 0] + 1j * vertices[:, 1]) + (0.3 - 0.1j)
-    R = conformal_residual(vertices, faces, faces, len(vertices))
-    assert np.abs(R @ np.column_stack([z.real, z.imag]).ravel()).max() <= 1e-12
-    # A mirror image is as far from conformal as can be: |R uv|^2 = 2 x its Dirichlet energy.
-    mirrored = np.column_stack([z.real, -z.imag]).ravel()
-    assert np.sum((R @ mirrored) ** 2) > 1.0
+    assert np.abs(_residual(vertices, faces, z.real, z.imag)).max() <= 1e-12
+    # A mirror image is as far from conformal as can be: its energy is 2 x its Dirichlet energy.
+    assert np.sum(_residual(vertices, faces, z.real, -z.imag) ** 2) > 1.0
 
 
 def test_a_dented_free_side_maps_exactly_conformally():

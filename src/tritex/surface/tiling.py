@@ -76,8 +76,9 @@ class Tiling:
     uv : (f, 3, 2) float64
         Per-corner tile-space UV (shared/DESIGN.md section 2): patch corner ``j`` (texture
         triangle corner ``j``) at tile corner ``j``; the assignment applies rotations later.
-        Shared sides lie on their tile edges by arc length; with ``uv_method="harmonic"`` a
-        side on the input's boundary may lie anywhere in the tile (``uv_free_side``).
+        Shared sides lie on their tile edges at the parameters of :attr:`sides`; with
+        ``uv_method="harmonic"`` a side on the input's boundary may lie anywhere in the tile
+        (``uv_free_side``).
     face_source : (f,) int64
         Input face each output face lies in.
     texture_mesh : TextureMesh
@@ -86,8 +87,10 @@ class Tiling:
         Output vertex of each texture vertex (the patch corners).
     sides : SideParameters
         Each texture edge's path (output vertices, from ``edges[i, 0]`` to ``edges[i, 1]``) with
-        its normalised arc length ``s``, computed once: the patch that runs side ``i`` forwards
-        puts a path vertex at tile-edge parameter ``s`` and the other at ``1 - s``.
+        its tile-edge parameter ``s``, computed once: the patch that runs side ``i`` forwards
+        puts a path vertex at ``s`` and the other at ``1 - s``. ``s`` is normalised arc length,
+        or with ``uv_method="harmonic"``, near distorted patches, the mean of what the two
+        patches' sliding conformal maps put there (``uv_sides``).
     figures : TilingFigures
     """
 
@@ -112,10 +115,11 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     texture_mesh : TextureMesh
         From :func:`tritex.texture_mesh`.
     uv_method : {"harmonic", "geodesic"}
-        Interior of each patch: a mean-value map with the arc-length boundary fixed (and, on
-        patches with a side on the input's boundary, that side free where a conformal map does
-        better), or the paper's geodesic distances to the three sides as barycentric
-        coordinates.
+        Interior of each patch: a mean-value map with the boundary fixed (sides of distorted
+        patches reparameterised for conformality, see ``uv_sides``; on patches with a side on
+        the input's boundary, that side free where a conformal map does better), or the
+        paper's geodesic distances to the three sides as barycentric coordinates, with
+        arc-length sides.
 
     Returns
     -------
@@ -322,12 +326,15 @@ def _new_uv_map(tm, cut, uv_method):
     vertices, faces, face_source, face_patch = _open_flat_faces(ov, cut.patches.face_patch, sides,
                                                                 tm)
     nv = len(vertices)
-    bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
     is_boundary = np.zeros(nv, bool)
     is_boundary[sides.node] = True
     if uv_method == "harmonic":
         from .uv_free_side import free_side_uv
+        from .uv_sides import conformal_side_parameters
 
+        sides = conformal_side_parameters(vertices, faces, face_patch, sides, tm.triangles,
+                                          tm.triangle_edges, tm.edges, cut.paths.length)
+        bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
         uv = harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv)
         free = cut.paths.on_boundary[tm.triangle_edges]
         uv = free_side_uv(vertices, faces, face_patch, uv, free, sides, tm.triangle_edges, bkey,
@@ -335,6 +342,7 @@ def _new_uv_map(tm, cut, uv_method):
     else:
         from .uv_geodesic import geodesic_uv
 
+        bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
         uv = geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm)
     return vertices, faces, face_source, face_patch, uv, sides
 

@@ -81,21 +81,50 @@ def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_verti
     uv : (b, 2) float64
         Its tile-space position.
     """
-    e = triangle_edges.ravel()
-    forward = triangles.ravel() == edges[e, 0]
-    row = np.repeat(np.arange(len(e)), np.diff(sides.ptr)[e])
-    idx = csr_rows(sides.ptr, e)
-    s = sides.s[idx]
-    p = np.where(forward[row], s, 1.0 - s)
-    j = row % 3
-    c0, c1 = TILE_CORNERS[j], TILE_CORNERS[(j + 1) % 3]
+    pts = side_points(sides, triangles, triangle_edges, edges, n_vertices)
+    s = sides.s[pts.index]
+    p = np.where(pts.forward, s, 1.0 - s)
+    c0, c1 = TILE_CORNERS[pts.tile_edge], TILE_CORNERS[(pts.tile_edge + 1) % 3]
     uv = c0 + p[:, None] * (c1 - c0)
     # The corners exactly (the ends of every side).
     uv[p == 0.0] = c0[p == 0.0]
     uv[p == 1.0] = c1[p == 1.0]
-    key = (row // 3) * n_vertices + sides.node[idx]
-    key, first = np.unique(key, return_index=True)
+    key, first = np.unique(pts.key, return_index=True)
     return key, uv[first]
+
+
+@dataclass(frozen=True, eq=False)
+class SidePoints:
+    """Every point of every patch side, as each patch sees it (a shared side's points twice).
+
+    Attributes
+    ----------
+    key : (q,) int64
+        ``patch * n_vertices + vertex``.
+    index : (q,) int64
+        Its index into ``SideParameters.node`` and ``.s``.
+    tile_edge : (q,) int64
+        The patch side (tile edge) it lies on, 0-2.
+    forward : (q,) bool
+        Whether the patch runs the texture edge from ``edges[i, 0]`` to ``edges[i, 1]`` (it
+        reads the parameter as ``s``, otherwise as ``1 - s``).
+    """
+
+    key: np.ndarray
+    index: np.ndarray
+    tile_edge: np.ndarray
+    forward: np.ndarray
+
+
+def side_points(sides: SideParameters, triangles, triangle_edges, edges,
+                n_vertices: int) -> SidePoints:
+    """The points of every patch side (arguments as :func:`boundary_uv`)."""
+    e = triangle_edges.ravel()
+    forward = triangles.ravel() == edges[e, 0]
+    row = np.repeat(np.arange(len(e)), np.diff(sides.ptr)[e])
+    idx = csr_rows(sides.ptr, e)
+    return SidePoints(key=(row // 3) * n_vertices + sides.node[idx], index=idx,
+                      tile_edge=row % 3, forward=forward[row])
 
 
 def side_tile_parameter(sides: SideParameters, forward: bool, i: int) -> np.ndarray:

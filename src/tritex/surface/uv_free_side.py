@@ -31,49 +31,40 @@ import numpy as np
 import scipy.sparse as sp
 
 from .. import tolerances as tol
-from ..mesh.topology import csr_rows, index_of
+from .._numba import njit
+from ..mesh.topology import csr_rows, grouped, index_of
 from .uv_boundary import TILE_CORNERS, SideParameters, tile_edge_distance
 from .uv_harmonic import solve_by_blocks
 
 
-def conformal_residual(vertices: np.ndarray, faces: np.ndarray, corner: np.ndarray,
-                       n_points: int) -> sp.csr_matrix:
-    """The LSCM operator: ``|R @ uv|^2`` is the conformal energy of a piecewise-linear map.
+def conformal_gradients(vertices: np.ndarray, faces: np.ndarray) -> tuple:
+    """Per face, in its own plane (corner 0 at the origin, side 0 along x, counter-clockwise),
+    the x and y derivatives of the linear function that is 1 at each corner and 0 at the
+    others, times the square root of the face's area.
 
-    Per face, in its own plane (corner 0 at the origin, side 0 along x, counter-clockwise),
-    the two rows ``sqrt(area) (u_x - v_y)`` and ``sqrt(area) (u_y + v_x)``: zero exactly where
-    the map is a similarity that keeps orientation.
+    The least-squares conformal energy of a piecewise-linear map ``(u, v)`` is then the sum
+    over faces of ``(u_x - v_y)^2 + (u_y + v_x)^2``, with ``u_x = dx @ u`` over the face's
+    corners and so on: zero exactly where the map is a similarity that keeps orientation.
 
     Parameters
     ----------
     vertices : (v, 3) float64
     faces : (f, 3) int64
-        Vertex of each face corner (its 3D position).
-    corner : (f, 3) int64
-        Point of each face corner in the UV vector (``0 <= corner < n_points``).
-    n_points : int
 
     Returns
     -------
-    (2 f, 2 n_points) float64 sparse
-        Acting on ``uv.ravel()``, ``uv`` (n_points, 2).
+    dx, dy : (f, 3) float64
     """
     p = vertices[faces]
     e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
     l1 = np.linalg.norm(e1, axis=1)
     x2 = np.einsum("ij,ij->i", e1, e2) / l1
     y2 = np.linalg.norm(np.cross(e1, e2), axis=1) / l1
-    root_area = np.sqrt(0.5 * l1 * y2)
+    root_area = np.sqrt(0.5 * l1 * y2)[:, None]
     zero = np.zeros_like(l1)
-    # d/dx and d/dy of the linear function with value 1 at each corner, 0 at the others.
-    dx = np.stack([-1.0 / l1, 1.0 / l1, zero], axis=1) * root_area[:, None]
-    dy = np.stack([(x2 - l1) / (l1 * y2), -x2 / (l1 * y2), 1.0 / y2], axis=1) * root_area[:, None]
-    r = np.repeat(2 * np.arange(len(faces)), 3)
-    u, v = 2 * corner.ravel(), 2 * corner.ravel() + 1
-    rows = np.r_[r, r, r + 1, r + 1]
-    cols = np.r_[u, v, u, v]
-    vals = np.r_[dx.ravel(), -dy.ravel(), dy.ravel(), dx.ravel()]
-    return sp.csr_matrix((vals, (rows, cols)), shape=(2 * len(faces), 2 * n_points))
+    dx = np.stack([-1.0 / l1, 1.0 / l1, zero], axis=1) * root_area
+    dy = np.stack([(x2 - l1) / (l1 * y2), -x2 / (l1 * y2), 1.0 / y2], axis=1) * root_area
+    return dx, dy
 
 
 def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, triangle_edges,
@@ -115,10 +106,10 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     on = index_of(free_key, point_key, presorted=True)
     side = np.where(on >= 0, free_edge[np.maximum(on, 0)], -1)  # tile edge of a free point
     fixed_uv = np.where(((at >= 0) & (side < 0))[:, None], buv[np.maximum(at, 0)], np.nan)
-    R = conformal_residual(vertices, sub_faces, corner, len(point_key))
+    grad = (*conformal_gradients(vertices, sub_faces), corner)
     patch = point_key // nv
     maps = [uv[in_free]] + [
-        _kept_in_tile(R, fixed_uv, side, start, patch)[corner]
+        _kept_in_tile(grad, fixed_uv, side, start, patch)[corner]
         for start in (np.full(len(side), -1), side)
     ]
     best = _best_maps(vertices[sub_faces], maps, face_patch[in_free], len(free))
@@ -141,13 +132,13 @@ def _free_side_points(sides: SideParameters, free, triangle_edges, nv):
     return key[order], j[row][order]
 
 
-def _kept_in_tile(R, fixed_uv, side, edge, patch) -> np.ndarray:
+def _kept_in_tile(grad, fixed_uv, side, edge, patch) -> np.ndarray:
     """(n, 2) float64 points of the conformal map, free points (``side >= 0``) starting on the
     line of tile edge ``edge`` (or free where -1): one that leaves the tile is put on the line of
     the edge it crossed and the map solved again, up to ``FREE_SIDE_SOLVES`` times."""
     edge = edge.copy()
     for _ in range(tol.FREE_SIDE_SOLVES):
-        points = _solve(R, fixed_uv, edge, patch)
+        points = conformal_points(grad, fixed_uv, edge, patch)
         dist = tile_edge_distance(points)
         out = (side >= 0) & (edge < 0) & (dist.min(axis=1) < -tol.FREE_SIDE_OUTSIDE)
         if not out.any():
@@ -156,31 +147,146 @@ def _kept_in_tile(R, fixed_uv, side, edge, patch) -> np.ndarray:
     return points
 
 
-def _solve(R, fixed_uv, edge, patch) -> np.ndarray:
-    """(n, 2) float64 points minimising ``|R @ uv|^2``: rows of ``fixed_uv`` that are not NaN
-    fixed, points with ``edge >= 0`` on the line of that tile edge, the others free.
+def conformal_points(grad: tuple, fixed_uv: np.ndarray, edge: np.ndarray,
+                     patch: np.ndarray) -> np.ndarray:
+    """Points of the least-squares conformal map with some points fixed and some sliding.
 
-    ``uv = B x + offset``, with two unknowns per free point and one (the parameter along the
-    edge) per sliding point, numbered point by point so that patches stay contiguous."""
+    Parameters
+    ----------
+    grad : tuple
+        ``(dx, dy, corner)``: :func:`conformal_gradients` of the faces, (f, 3) float64 each, and
+        the point of each face corner, (f, 3) int64.
+    fixed_uv : (n, 2) float64
+        Where a point is fixed; NaN rows are not.
+    edge : (n,) int64
+        For a point that is not fixed, the tile edge whose line it slides on, or -1 (free).
+    patch : (n,) int64
+        Patch of each point, non-decreasing (each patch is solved on its own).
+
+    Returns
+    -------
+    (n, 2) float64
+        ``uv = B x + offset``, two unknowns per free point and one (the parameter along the
+        edge) per sliding point, numbered point by point so that patches stay contiguous.
+    """
+    dx, dy, corner = grad
     n = len(fixed_uv)
     fixed = ~np.isnan(fixed_uv[:, 0])
     slides = ~fixed & (edge >= 0)
     width = np.where(fixed, 0, np.where(slides, 1, 2))
     first = np.r_[0, np.cumsum(width)][:-1]
     start = TILE_CORNERS[np.maximum(edge, 0)]
-    along = TILE_CORNERS[(np.maximum(edge, 0) + 1) % 3] - start
+    along = np.where(slides[:, None], TILE_CORNERS[(np.maximum(edge, 0) + 1) % 3] - start, 0.0)
     offset = np.where(fixed[:, None], fixed_uv, np.where(slides[:, None], start, 0.0))
-    f, s = np.flatnonzero(width == 2), np.flatnonzero(slides)
-    B = sp.csr_matrix(
-        (np.r_[np.ones(2 * len(f)), along[s, 0], along[s, 1]],
-         (np.r_[2 * f, 2 * f + 1, 2 * s, 2 * s + 1], np.r_[first[f], first[f] + 1, first[s],
-                                                          first[s]])),
-        shape=(2 * n, int(width.sum())),
-    )
-    RB = (R @ B).tocsc()
-    rhs = -(RB.T @ (R @ offset.ravel()))
-    x = solve_by_blocks((RB.T @ RB).tocsc(), rhs[:, None], np.repeat(patch, width))
-    return (B @ x[:, 0]).reshape(n, 2) + offset
+    ptr, order = grouped(corner.ravel(), n)
+    A, rhs = normal_equations(dx, dy, corner, width, first, along, offset, ptr, order)
+    x = solve_by_blocks(A, rhs[:, None], np.repeat(patch, width))
+    uv = offset.copy()
+    free, slide = width == 2, width == 1
+    uv[free] += x[first[free][:, None] + np.arange(2), 0]
+    uv[slide] += x[first[slide], 0][:, None] * along[slide]
+    return uv
+
+
+def normal_equations(dx, dy, corner, width, first, along, offset, ptr, order):
+    """The normal equations ``A x = rhs`` of the conformal energy in the reduced unknowns of
+    :func:`conformal_points`, assembled face by face (numba): ``A`` (m, m) float64 CSC,
+    symmetric, one entry per pair of unknowns that share a face; ``rhs`` (m,) float64.
+
+    ``ptr``, ``order`` group the face corners by point (:func:`~tritex.mesh.topology.grouped`).
+    Building the residual matrix and multiplying it out took 2.7 s of 4.5 s at 1M faces.
+    """
+    m = int(width.sum())
+    indptr, indices, data, rhs = njit(_normal_kernel)(
+        dx, dy, corner, width, first, along, offset, ptr, order, m)
+    return sp.csc_matrix((data, indices, indptr), shape=(m, m)), rhs
+
+
+def _normal_kernel(dx, dy, corner, width, first, along, offset, ptr, order, m):
+    n = len(width)
+    # Each point's neighbours (points sharing a face with it, itself included), sorted: point
+    # numbers and unknown numbers increase together, so rows come out sorted.
+    nbr_ptr = np.zeros(n + 1, np.int64)
+    nbr = np.empty(9 * len(corner), np.int64)  # at most 3 per face corner
+    mark = np.full(n, -1, np.int64)
+    for p in range(n):
+        k = nbr_ptr[p]
+        for i in range(ptr[p], ptr[p + 1]):
+            f = order[i] // 3
+            for c in range(3):
+                q = corner[f, c]
+                if mark[q] != p:
+                    mark[q] = p
+                    j = k  # insertion into the sorted run
+                    while j > nbr_ptr[p] and nbr[j - 1] > q:
+                        nbr[j] = nbr[j - 1]
+                        j -= 1
+                    nbr[j] = q
+                    k += 1
+        nbr_ptr[p + 1] = k
+    # Row layout: unknown j of point p holds, for each neighbour q, q's unknowns in order.
+    row_len = np.zeros(n, np.int64)
+    for p in range(n):
+        for i in range(nbr_ptr[p], nbr_ptr[p + 1]):
+            row_len[p] += width[nbr[i]]
+    indptr = np.zeros(m + 1, np.int64)
+    for p in range(n):
+        for j in range(width[p]):
+            indptr[first[p] + j + 1] = row_len[p]
+    for a in range(m):
+        indptr[a + 1] += indptr[a]
+    indices = np.empty(indptr[m], np.int64)
+    for p in range(n):
+        for j in range(width[p]):
+            at = indptr[first[p] + j]
+            for i in range(nbr_ptr[p], nbr_ptr[p + 1]):
+                q = nbr[i]
+                for jj in range(width[q]):
+                    indices[at] = first[q] + jj
+                    at += 1
+    data = np.zeros(indptr[m], np.float64)
+    rhs = np.zeros(m, np.float64)
+    coef = np.zeros((3, 2, 2))  # corner, unknown, residual row
+    slot = np.zeros(3, np.int64)
+    for i in range(len(order)):  # faces in point order: neighbouring rows, fewer cache misses
+        if order[i] % 3:
+            continue
+        f = order[i] // 3
+        r0 = 0.0
+        r1 = 0.0
+        for c in range(3):
+            p = corner[f, c]
+            ou, ov = offset[p, 0], offset[p, 1]
+            r0 += dx[f, c] * ou - dy[f, c] * ov
+            r1 += dy[f, c] * ou + dx[f, c] * ov
+            if width[p] == 2:  # u enters as (dx, dy), v as (-dy, dx)
+                coef[c, 0, 0], coef[c, 0, 1] = dx[f, c], dy[f, c]
+                coef[c, 1, 0], coef[c, 1, 1] = -dy[f, c], dx[f, c]
+            elif width[p] == 1:  # the parameter t: u = t along[0], v = t along[1]
+                ax, ay = along[p, 0], along[p, 1]
+                coef[c, 0, 0] = dx[f, c] * ax - dy[f, c] * ay
+                coef[c, 0, 1] = dy[f, c] * ax + dx[f, c] * ay
+        for c in range(3):
+            p = corner[f, c]
+            if width[p] == 0:
+                continue
+            for cc in range(3):  # where each corner's unknowns start in p's rows
+                q = corner[f, cc]
+                slot[cc] = 0
+                for i in range(nbr_ptr[p], nbr_ptr[p + 1]):
+                    if nbr[i] == q:
+                        break
+                    slot[cc] += width[nbr[i]]
+            for j in range(width[p]):
+                a = first[p] + j
+                rhs[a] -= coef[c, j, 0] * r0 + coef[c, j, 1] * r1
+                for cc in range(3):
+                    q = corner[f, cc]
+                    at = indptr[a] + slot[cc]
+                    for jj in range(width[q]):
+                        data[at + jj] += coef[c, j, 0] * coef[cc, jj, 0] + \
+                            coef[c, j, 1] * coef[cc, jj, 1]
+    return indptr, indices, data, rhs
 
 
 def _best_maps(positions, maps, face_patch, n_patches) -> np.ndarray:

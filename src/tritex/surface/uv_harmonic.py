@@ -145,8 +145,20 @@ def solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
     cuts = np.unique(starts[np.minimum(at, len(starts) - 1)])  # each at a patch's first row
     bounds = np.r_[cuts, n]
     out = np.zeros_like(rhs)
-    for a, b in zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True):
+
+    def solve(ab):
+        a, b = ab
         out[a:b] = spsolve(A[a:b, a:b], rhs[a:b]).reshape(b - a, -1)
+
+    runs = list(zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True))
+    if len(runs) == 1:
+        solve(runs[0])
+        return out
+    from concurrent.futures import ThreadPoolExecutor
+
+    # SuperLU lets go of the GIL: two runs at once take 0.6 of the time on 2 cores.
+    with ThreadPoolExecutor(tol.UV_SOLVE_THREADS) as pool:
+        list(pool.map(solve, runs))
     return out
 
 
