@@ -168,7 +168,7 @@ def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     (zero at unreferenced vertices)."""
     p = vertices[faces]
     face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 x area
-    n = np.zeros_like(vertices, dtype=np.float64)
-    for k in range(3):
-        np.add.at(n, faces[:, k], face_n)
+    corner = np.asarray(faces).T.ravel()  # corner 0 of every face, then 1, then 2
+    n = np.stack([np.bincount(corner, np.tile(face_n[:, d], 3), len(vertices))
+                  for d in range(3)], axis=1)
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)

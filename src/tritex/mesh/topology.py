@@ -13,15 +13,20 @@ def edge_half_edges(face_edges: np.ndarray, n_edges: int) -> np.ndarray:
     """(e, 2) int64 the half-edges ``3 * face + side`` on each edge of a manifold mesh, in
     increasing order; -1 in column 1 on the boundary (and in both for an unused edge).
 
-    A minimum and a maximum per edge: half the time of the stable sort they replace.
+    The first and the last half-edge per edge, in one pass (numba).
     """
-    flat = np.asarray(face_edges).ravel()
-    h = np.arange(len(flat), dtype=np.int64)
-    first = np.full(n_edges, len(flat), np.int64)
-    last = np.full(n_edges, -1, np.int64)
-    np.minimum.at(first, flat, h)
-    np.maximum.at(last, flat, h)
-    return np.stack([np.where(last >= 0, first, -1), np.where(last > first, last, -1)], axis=1)
+    return njit(_edge_half_edges_kernel)(np.asarray(face_edges, np.int64).ravel(), int(n_edges))
+
+
+def _edge_half_edges_kernel(flat, n_edges):
+    out = np.full((n_edges, 2), -1, np.int64)
+    for h in range(len(flat)):
+        e = flat[h]
+        if out[e, 0] < 0:
+            out[e, 0] = h
+        else:
+            out[e, 1] = h
+    return out
 
 
 def _edge_incidence(face_edges: np.ndarray, n_edges: int):

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._numba import njit
+
 
 @dataclass(frozen=True, eq=False)
 class FaceDistortion:
@@ -52,34 +54,53 @@ def face_distortion(vertices: np.ndarray, faces: np.ndarray, uv: np.ndarray,
     -------
     FaceDistortion
     """
-    p = vertices[faces]
-    e1 = p[:, 1] - p[:, 0]
-    e2 = p[:, 2] - p[:, 0]
-    l1 = np.linalg.norm(e1, axis=1)
-    normal = np.cross(e1, e2)
-    area2 = np.linalg.norm(normal, axis=1)
-    # The face in its own plane: corner 0 at the origin, side 0 along x.
-    x2 = np.einsum("ij,ij->i", e1, e2) / l1
-    y2 = area2 / l1
-    q = uv * edge_length
-    d1 = q[:, 1] - q[:, 0]
-    d2 = q[:, 2] - q[:, 0]
-    # J maps (l1, 0) -> d1 and (x2, y2) -> d2.
-    j11 = d1[:, 0] / l1
-    j21 = d1[:, 1] / l1
-    j12 = (d2[:, 0] - j11 * x2) / y2
-    j22 = (d2[:, 1] - j21 * x2) / y2
-    det = j11 * j22 - j12 * j21
-    frob = j11**2 + j12**2 + j21**2 + j22**2
-    root = np.sqrt(np.maximum(frob**2 - 4 * det**2, 0.0))
-    s1 = np.sqrt((frob + root) / 2)
-    s2 = np.sqrt(np.maximum((frob - root) / 2, 0.0))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        conformal = np.where(s2 > 0, s1 / s2, np.inf)
-    return FaceDistortion(
-        conformal=conformal, area_ratio=np.sign(det) * s1 * s2, flipped=det <= 0,
-        area=area2 / 2,
-    )
+    conformal, area_ratio, flipped, area = njit(_distortion_kernel)(
+        np.ascontiguousarray(vertices, np.float64), np.ascontiguousarray(faces, np.int64),
+        np.ascontiguousarray(uv, np.float64), float(edge_length))
+    return FaceDistortion(conformal=conformal, area_ratio=area_ratio, flipped=flipped, area=area)
+
+
+def _distortion_kernel(vertices, faces, uv, edge_length):
+    """Face by face (numba; numpy's temporaries took 0.55 s at 1M faces)."""
+    n = len(faces)
+    conformal = np.empty(n)
+    area_ratio = np.empty(n)
+    flipped = np.empty(n, np.bool_)
+    area = np.empty(n)
+    for f in range(n):
+        a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+        e1 = vertices[b] - vertices[a]
+        e2 = vertices[c] - vertices[a]
+        l1 = np.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
+        nx = e1[1] * e2[2] - e1[2] * e2[1]
+        ny = e1[2] * e2[0] - e1[0] * e2[2]
+        nz = e1[0] * e2[1] - e1[1] * e2[0]
+        area2 = np.sqrt(nx * nx + ny * ny + nz * nz)
+        area[f] = area2 / 2.0
+        if area2 == 0.0:  # no plane to map from (it weighs nothing)
+            conformal[f], area_ratio[f], flipped[f] = np.inf, np.nan, False
+            continue
+        # The face in its own plane: corner 0 at the origin, side 0 along x.
+        x2 = (e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2]) / l1
+        y2 = area2 / l1
+        d1u = (uv[f, 1, 0] - uv[f, 0, 0]) * edge_length
+        d1v = (uv[f, 1, 1] - uv[f, 0, 1]) * edge_length
+        d2u = (uv[f, 2, 0] - uv[f, 0, 0]) * edge_length
+        d2v = (uv[f, 2, 1] - uv[f, 0, 1]) * edge_length
+        # J maps (l1, 0) -> d1 and (x2, y2) -> d2.
+        j11 = d1u / l1
+        j21 = d1v / l1
+        j12 = (d2u - j11 * x2) / y2
+        j22 = (d2v - j21 * x2) / y2
+        det = j11 * j22 - j12 * j21
+        frob = j11 * j11 + j12 * j12 + j21 * j21 + j22 * j22
+        root = np.sqrt(max(frob * frob - 4.0 * det * det, 0.0))
+        s1 = np.sqrt((frob + root) / 2.0)
+        s2 = np.sqrt(max((frob - root) / 2.0, 0.0))
+        conformal[f] = s1 / s2 if s2 > 0 else np.inf
+        area_ratio[f] = np.sign(det) * s1 * s2
+        flipped[f] = det <= 0.0
+    return conformal, area_ratio, flipped, area
 
 
 def weighted_percentile(values: np.ndarray, weights: np.ndarray, q: float) -> float:

@@ -184,27 +184,39 @@ def _boundary_lists(mesh, nodes, tf, frames, edge_nodes, edge_ptr):
     Returns ``ptr (q+1,)``, ``node (b,)`` (node indices), ``xy (b, 2)`` and ``side (b,)``: the
     input face side that the boundary edge leaving each node lies on.
     """
-    n = len(mesh.vertices)
     e = mesh.face_edges[tf]                                   # (q, 3)
     forward = mesh.faces[tf] == mesh.edges[e, 0]              # (q, 3)
-    cnt = (edge_ptr[1:] - edge_ptr[:-1])[e].ravel()           # nodes per (face, side)
-    run = 1 + cnt
-    pair = np.repeat(np.arange(3 * len(tf)), run)
-    start = np.r_[0, np.cumsum(run)][:-1]
-    r = np.arange(len(pair)) - start[pair]                    # 0 for the corner, then 1..c
-    fi, k = pair // 3, pair % 3
-    is_node = r > 0
-    c = cnt[pair]
-    fw = forward.ravel()[pair]
-    pos = edge_ptr[e.ravel()[pair]] + np.where(fw, r - 1, c - r)
-    padded = np.r_[edge_nodes, 0]  # position len(edge_nodes) stands for "no node" (corners)
-    node_idx = padded[np.where(is_node, pos, len(edge_nodes))]
-    t = np.r_[nodes.t, 0.0][np.where(is_node, node_idx, len(nodes.t))]
-    s = np.where(is_node, np.where(fw, t, 1.0 - t), 0.0)[:, None]
-    xy = (1.0 - s) * frames[fi, k] + s * frames[fi, (k + 1) % 3]
-    node = np.where(is_node, node_idx + n, mesh.faces[tf[fi], k])
-    ptr = np.r_[0, np.cumsum(run.reshape(-1, 3).sum(axis=1))]
-    return ptr, node.astype(np.int64), xy, k.astype(np.int64)
+    cnt = (edge_ptr[1:] - edge_ptr[:-1])[e]                   # nodes per (face, side)
+    ptr = np.r_[0, np.cumsum((1 + cnt).sum(axis=1))]
+    node, xy, side = _boundary_lists_kernel(
+        np.ascontiguousarray(mesh.faces[tf]), e, forward, cnt, ptr, frames,
+        np.asarray(edge_nodes, np.int64), np.asarray(edge_ptr, np.int64),
+        np.asarray(nodes.t, np.float64), len(mesh.vertices))
+    return ptr, node, xy, side
+
+
+@njit(cache=True)
+def _boundary_lists_kernel(corners, e, forward, cnt, ptr, frames, edge_nodes, edge_ptr, t, n):
+    """Per face: each corner, then the nodes on the side leaving it, in order (numba; numpy's
+    version took 0.7 s at 1M faces)."""
+    node = np.empty(ptr[-1], np.int64)
+    xy = np.empty((ptr[-1], 2))
+    side = np.empty(ptr[-1], np.int64)
+    for q in range(len(corners)):
+        at = ptr[q]
+        for k in range(3):
+            node[at], side[at] = corners[q, k], k
+            xy[at, 0], xy[at, 1] = frames[q, k, 0], frames[q, k, 1]
+            at += 1
+            c, k1 = cnt[q, k], (k + 1) % 3
+            for r in range(1, c + 1):
+                i = edge_nodes[edge_ptr[e[q, k]] + (r - 1 if forward[q, k] else c - r)]
+                s = t[i] if forward[q, k] else 1.0 - t[i]
+                node[at], side[at] = i + n, k
+                xy[at, 0] = (1.0 - s) * frames[q, k, 0] + s * frames[q, k1, 0]
+                xy[at, 1] = (1.0 - s) * frames[q, k, 1] + s * frames[q, k1, 1]
+                at += 1
+    return node, xy, side
 
 
 # ---------------------------------------------------------------------------------------------
