@@ -155,7 +155,9 @@ def test_no_opengl_says_so_and_still_writes_the_rest(tmp_path, monkeypatch, caps
     assert rc == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.glb", "s.json"]
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "no OpenGL context" in err[0]
+    # Notes only (spot's ears are refined at this scale), one of them saying so.
+    assert all(line.startswith("tritex: note:") for line in err)
+    assert sum("no OpenGL context" in line for line in err) == 1
 
 
 def test_a_written_glb_loads_back_as_input(spot_result, tmp_path):

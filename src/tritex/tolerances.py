@@ -48,6 +48,16 @@ THIN_REFINE = 3.0
 # at 0.02 / 0.05 (4012 / 632 triangles given): / 2: 4066 / 598 triangles, edge CV 0.21 / 0.26,
 # harmonic p95 1.59 / 2.12; / 3: 4796 / 808, CV 0.37 / 0.47, p95 1.59 / 2.11.
 THIN_NEAR = 2.0
+# Once a tiling is valid, input vertices on closed components farther than TIP_DISTANCE x L from
+# the texture mesh are on cut-off tips (claws, ear tips); the farthest, TIP_SPACING x L apart,
+# have the component remeshed at L / TIP_REFINE within TIP_NEAR x L, kept if the tiling's
+# conformal p95 falls. Armadillo at 0.03 (16 tips): (near, refine, distance) (1.5, 3, 1.0) p95
+# 1.584 -> 1.433; (1.0, 3, 1.0) 1.463; (1.5, 3, 0.7) 1.395 but 10 repair rounds; (1.5, 2, 1.0)
+# and (2.0, 3, 1.0) left crossings after 12 rounds.
+TIP_DISTANCE = 1.0
+TIP_SPACING = 1.0
+TIP_NEAR = 1.5
+TIP_REFINE = 3.0
 THIN_REPAIR_REFINE = 2.0
 # Rays cast into the solid start this far (x diagonal) inside the surface.
 RAY_OFFSET_REL = 1e-6

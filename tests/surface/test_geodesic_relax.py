@@ -92,7 +92,7 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
     # 1.406, 1.602 -> 1.463 and 1.841 -> 1.696.
     ("fandisk", 1.40, 1.28),  # measured 1.412 -> 1.262
     ("stanford-bunny", 1.47, 1.33),  # measured 1.483 -> 1.314
-    ("armadillo", 1.71, 1.60),  # measured 1.726 -> 1.584
+    ("armadillo", 1.54, 1.45),  # measured 1.557 -> 1.433 (claw tips refined first)
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)

@@ -45,9 +45,9 @@ def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
                     f"{r.edge_length:.4g}: {r.reason}")
     places = len(result.texture_mesh.refined_near)
     if places:
-        stages.note(f"{mesh}: geodesic edges crossed on limbs thinner than the texture scale; "
-                    f"the texture mesh was made denser at {places} places there (the texture is "
-                    "finer on them)")
+        stages.note(f"{mesh}: the texture mesh was made denser at {places} places on parts "
+                    "thinner than the texture scale (claws, ears, thin limbs: the texture is "
+                    "finer there)")
     with stages.stage("write", f"writing {out}"):
         result.save(out)
         if args.obj and out.suffix.lower() == ".glb":

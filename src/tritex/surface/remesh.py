@@ -135,25 +135,92 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
     """
     from scipy.spatial import cKDTree
 
-    mesh, reach = tm.mesh, tol.THIN_NEAR * tm.edge_length
+    reach = tol.THIN_NEAR * tm.edge_length
     if len(tm.refined_near):
         points = points[cKDTree(tm.refined_near).query(points)[0] > reach]
     if tm.thin_parts_refined or not len(points):
         return None
     places = np.vstack([tm.refined_near, points])
+
+    def dense(part):
+        new = cKDTree(points).query(part.vertices)[0] <= reach
+        if not (new & thin_vertices(part, tm.edge_length)).any():
+            return None
+        near = cKDTree(places).query(part.vertices)[0] <= reach
+        return lambda h: (near & thin_vertices(part, h), tol.THIN_REPAIR_REFINE)
+
+    return _rebuilt_closed_components(tm, dense, places)
+
+
+def refine_cut_off_tips(tm: TextureMesh) -> TextureMesh | None:
+    """``tm`` with each closed component that it cuts a tip off (:func:`cut_off_tips`)
+    remeshed at ``L / TIP_REFINE`` within ``TIP_NEAR x L`` of the tips; None when there is none.
+
+    A claw thinner than L is spanned by one texture triangle whose patch wraps the whole claw
+    (the armadillo at 0.03: patches of 6-18 times their flat triangle's area hold half of the
+    area distorted above 1.5). Smaller texture triangles there follow the claw instead.
+
+    Returns
+    -------
+    TextureMesh or None
+        Rebuilt, ``refined_near`` holding the tips too (later repairs keep them refined).
+    """
+    from scipy.spatial import cKDTree
+
+    tips = cut_off_tips(tm)
+    if not len(tips):
+        return None
+    places = np.vstack([tm.refined_near, tips])
+
+    def dense(part):
+        near = cKDTree(tips).query(part.vertices)[0] <= tol.TIP_NEAR * tm.edge_length
+        return (lambda h: (near, tol.TIP_REFINE)) if near.any() else None
+
+    return _rebuilt_closed_components(tm, dense, places)
+
+
+def cut_off_tips(tm: TextureMesh) -> np.ndarray:
+    """(p, 3) float64: the tips of the parts of closed components of ``tm.mesh`` that ``tm``
+    leaves out, farther than ``TIP_DISTANCE x L`` from its triangles (claws, ear tips): the
+    farthest input vertices, greedily, each at least ``TIP_SPACING x L`` from the others.
+    """
+    import igl
+    from scipy.spatial import cKDTree
+
+    mesh, length = tm.mesh, tm.edge_length
+    closed = np.ones(mesh.n_components, bool)
+    closed[mesh.component_boundary_loops() > 0] = False
+    on_closed = np.zeros(len(mesh.vertices), bool)
+    on_closed[mesh.faces[closed[mesh.face_components]].ravel()] = True
+    x = surface_positions(mesh, tm.faces, tm.bary)
+    d2, _, _ = igl.point_mesh_squared_distance(mesh.vertices, x, tm.triangles)
+    d = np.sqrt(np.asarray(d2))
+    far = np.flatnonzero(on_closed & (d > tol.TIP_DISTANCE * length))
+    far = far[np.argsort(-d[far], kind="stable")]
+    tree = cKDTree(mesh.vertices[far])
+    taken = np.zeros(len(far), bool)
+    chosen = []
+    for i in range(len(far)):
+        if not taken[i]:
+            chosen.append(far[i])
+            taken[tree.query_ball_point(mesh.vertices[far[i]], tol.TIP_SPACING * length)] = True
+    return mesh.vertices[np.array(chosen, np.int64)]
+
+
+def _rebuilt_closed_components(tm: TextureMesh, dense, places: np.ndarray):
+    """``tm`` with each closed component for which ``dense(part)`` gives a rule (see
+    :func:`_component_texture_mesh`) remeshed by it, the others as they are; None when no
+    component is rebuilt."""
+    mesh = tm.mesh
     vertex_comp = mesh.face_components[tm.faces]
     parts, refinements, rebuilt = [], list(tm.refinements), False
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
-        new = np.zeros(len(part.vertices), bool)
-        if not part.boundary_loops:
-            new = cKDTree(points).query(part.vertices)[0] <= reach
-        if new.any() and (new & thin_vertices(part, tm.edge_length)).any():
-            near = cKDTree(places).query(part.vertices)[0] <= reach
-            f, b, t, on_b, refined = _component_texture_mesh(
-                part, tm.edge_length, None, comp,
-                lambda h, p=part, m=near: (m & thin_vertices(p, h), tol.THIN_REPAIR_REFINE))
+        rule = None if part.boundary_loops else dense(part)
+        if rule is not None:
+            f, b, t, on_b, refined = _component_texture_mesh(part, tm.edge_length, None, comp,
+                                                             rule)
             parts.append((face_ids[f], b, t, on_b))
             refinements += [refined] if refined is not None else []
             rebuilt = True

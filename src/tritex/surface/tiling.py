@@ -47,7 +47,8 @@ class TilingFigures:
         The report's ``distortion`` block (shared/DESIGN.md sections 4, 5).
     timings_s : dict
         Seconds per stage: ``geodesics`` (insertion + paths), ``cut`` (overlay + labels),
-        ``parameterize``, ``repair``, ``relax`` (its rounds, their geodesics and cuts too).
+        ``parameterize``, ``repair``, ``relax`` (its rounds, their geodesics and cuts too),
+        ``tips`` (finding cut-off tips and remeshing there; the tiling of that is in the others).
     """
 
     face_ratio: float
@@ -141,10 +142,27 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
             "parameter 'texture_mesh' - it lies on another mesh; build it from this one with "
             "tritex.texture_mesh(mesh, ...)"
         )
+    timings = {"geodesics": 0.0, "cut": 0.0, "repair": 0.0, "relax": 0.0, "tips": 0.0}
+    tm, cut, counts = _repaired_cut(mesh, texture_mesh, timings)
+    tm, cut, counts = _refined_at_tips(mesh, tm, cut, counts, uv_method, timings)
+    tm, cut, relaxed = _relax(mesh, tm, cut, uv_method, timings)
+    return _parameterize(mesh, tm, cut, uv_method, timings, *counts, relaxed)
+
+
+def _repaired_cut(mesh, tm: TextureMesh, timings):
+    """Cut ``mesh`` along ``tm``'s geodesics, repairing ``tm`` (:mod:`~tritex.surface.repair`)
+    until they tile the surface.
+
+    Returns ``(tm, cut, (crossing pairs found, defective edges found, repair rounds))``.
+
+    Raises
+    ------
+    TritexError
+        Geodesic edges still invalid after ``REPAIR_MAX_ROUNDS`` rounds, or nothing left to do.
+    """
     from .repair import repair_texture_mesh
 
-    timings = {"geodesics": 0.0, "cut": 0.0, "repair": 0.0}
-    tm = texture_mesh
+    given = tm
     found_cross, found_edges, rounds = 0, 0, 0
     visited, before = frozenset(), None
     while True:
@@ -153,7 +171,7 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
         found_cross += len(cut.overlay.crossing_pairs)
         found_edges += len(bad_edges)
         if len(bad_edges) == 0:
-            break
+            return tm, cut, (found_cross, found_edges, rounds)
         repaired = None
         if rounds < tol.REPAIR_MAX_ROUNDS:
             t0 = time.perf_counter()
@@ -162,16 +180,34 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
             raise TritexError(
                 f"{mesh.name}: {len(bad_edges)} geodesic texture edges still cross or touch "
                 f"after {rounds} repair rounds; use a finer texture scale (edge length below "
-                f"{0.7 * texture_mesh.edge_length:.4g})"
+                f"{0.7 * given.edge_length:.4g})"
             )
         rebuilt = len(repaired.refined_near) > len(tm.refined_near)
         before = None if rebuilt else _traced_before(cut, tm, repaired)
         tm = repaired
         timings["repair"] += time.perf_counter() - t0
         rounds += 1
-    tm, cut, relaxed = _relax(mesh, tm, cut, uv_method, timings)
-    return _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
-                         relaxed)
+
+
+def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
+    """The valid cut of :func:`~tritex.surface.remesh.refine_cut_off_tips` when ``tm`` cuts
+    tips off its surface and that lowers the conformal p95 (both before relaxation, which then
+    runs once, on the one kept); otherwise the one given. ``(tm, cut, counts)``, counts summed
+    over both."""
+    from .remesh import refine_cut_off_tips
+
+    t0 = time.perf_counter()
+    refined = refine_cut_off_tips(tm)
+    timings["tips"] += time.perf_counter() - t0
+    if refined is None:
+        return tm, cut, counts
+    try:
+        new_tm, new_cut, new_counts = _repaired_cut(mesh, refined, timings)
+    except TritexError:  # the finer claws did not tile: keep the tiling that did
+        return tm, cut, counts
+    if _conformal_p95(new_tm, new_cut, uv_method) >= _conformal_p95(tm, cut, uv_method):
+        return tm, cut, counts
+    return new_tm, new_cut, tuple(a + b for a, b in zip(counts, new_counts, strict=True))
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,7 +247,7 @@ def _relax(mesh, tm: TextureMesh, cut: _Cut, uv_method, timings):
         else:
             break
         (tm, cut), score, kept = trial, new_score, kept + 1
-    timings["relax"] = time.perf_counter() - t0
+    timings["relax"] += time.perf_counter() - t0
     return tm, cut, kept
 
 
