@@ -54,6 +54,12 @@ THIN_NEAR = 2.0
 # conformal p95 falls. Armadillo at 0.03 (16 tips): (near, refine, distance) (1.5, 3, 1.0) p95
 # 1.584 -> 1.433; (1.0, 3, 1.0) 1.463; (1.5, 3, 0.7) 1.395 but 10 repair rounds; (1.5, 2, 1.0)
 # and (2.0, 3, 1.0) left crossings after 12 rounds.
+# Only tried where patches of more than TIP_WRAPPED_RATIO times their flat triangle's area
+# (geodesic sides) cover TIP_WRAPPED_AREA of the surface or more: p95 is about the worst 5%.
+# Armadillo: 1.8% / 6.8% / 15% at 0.02 / 0.03 / 0.05; at 400k faces and 0.01 0.35% (trying
+# there cost 40 s and kept nothing); spot at 0.06 4.2%.
+TIP_WRAPPED_RATIO = 3.0
+TIP_WRAPPED_AREA = 0.01
 TIP_DISTANCE = 1.0
 TIP_SPACING = 1.0
 TIP_NEAR = 1.5

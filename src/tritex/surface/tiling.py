@@ -197,7 +197,9 @@ def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
     from .remesh import refine_cut_off_tips
 
     t0 = time.perf_counter()
-    refined = refine_cut_off_tips(tm)
+    refined = None
+    if _wrapped_area_fraction(tm, cut) >= tol.TIP_WRAPPED_AREA:
+        refined = refine_cut_off_tips(tm)
     timings["tips"] += time.perf_counter() - t0
     if refined is None:
         return tm, cut, counts
@@ -221,6 +223,20 @@ class _Cut:
     patches: object
     bad_edges: np.ndarray
     uv_maps: dict = field(default_factory=dict)
+
+
+def _wrapped_area_fraction(tm: TextureMesh, cut) -> float:
+    """Fraction of the surface in patches of more than ``TIP_WRAPPED_RATIO`` times the area of
+    the flat triangle with their geodesic sides (patches wrapping a tip)."""
+    from .geodesic_relax import triangle_shape_distortion
+
+    ov = cut.overlay
+    c = ov.vertices[ov.faces]
+    area = 0.5 * np.linalg.norm(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), axis=1)
+    patch_area = np.bincount(cut.patches.face_patch, area, len(tm.triangles))
+    _, flat_area = triangle_shape_distortion(cut.paths.length[tm.triangle_edges])
+    wrapped = ~(patch_area <= tol.TIP_WRAPPED_RATIO * flat_area)
+    return float(patch_area[wrapped].sum() / patch_area.sum())
 
 
 def _relax(mesh, tm: TextureMesh, cut: _Cut, uv_method, timings):
