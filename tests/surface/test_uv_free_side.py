@@ -95,3 +95,21 @@ def test_a_patch_without_a_free_side_is_left_alone():
     vertices, faces, sides = tile_grid(0.3)
     arc, free = one_patch(vertices, faces, sides, [False, False, False])
     assert free is arc
+
+
+def test_a_corner_between_two_free_sides_is_free_and_a_blunt_tip_maps_conformally():
+    # The tile flattened to a 90 degree corner 2 between two boundary sides (a blunt toe),
+    # affine from the tile: the arc-length map has distortion sqrt(3) everywhere; with corner 2
+    # pinned on the tile corner the free sides alone got 1.13; with it free, the map is a
+    # similarity and corner 2 lands inside the tile.
+    bary, faces, sides = patch_grid(7)
+    blunt = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, 0.5]])
+    vertices = np.column_stack([bary @ blunt * SCALE, np.zeros(len(bary))])
+    arc, free = one_patch(vertices, faces, sides, [False, True, True])
+    corner2 = np.isin(faces, sides[2][:1])
+    assert np.abs(free[corner2] - [0.5, 0.5]).max() <= 1e-9
+    assert tile_edge_distance(free.reshape(-1, 2)).min() >= -1e-12
+    assert abs(np.average(face_distortion(vertices, faces, arc, SCALE).conformal,
+                          weights=face_distortion(vertices, faces, arc, SCALE).area)
+               - np.sqrt(3.0)) <= 1e-9
+    assert np.abs(face_distortion(vertices, faces, free, SCALE).conformal - 1).max() <= 1e-6

@@ -8,7 +8,9 @@ distortion: the boundary between two texture vertices wiggles (alligator's toes 
 bunny's holes: along-boundary length / chord p95 1.26-2.0), and a fixed boundary leaves a patch
 as distorted as the flat triangle with its side lengths (``uv_harmonic``), which a free side
 need not be. Here the shared sides and every corner stay exactly where ``uv_boundary`` puts
-them (so seams are unchanged), and the other vertices of each boundary patch minimise the
+them (so seams are unchanged), but for a corner between two free sides, which is in no other
+patch (a boundary vertex with one texture triangle, a toe's tip: alligator p95 0.03 1.719 ->
+1.649), and the other vertices of each boundary patch minimise the
 conformal energy, twice: with the free side's points free, and with them on their tile edge's
 line, free to slide along it. In both, a free point that leaves the tile is put on the line of
 the edge it crossed and the patches solved again. Each patch keeps, of the arc-length map and
@@ -128,8 +130,19 @@ def _free_side_points(sides: SideParameters, free, triangle_edges, nv):
     inner = (idx > sides.ptr[e][row]) & (idx < sides.ptr[e + 1][row] - 1)
     row, idx = row[inner], idx[inner]
     key = patch[row] * nv + sides.node[idx]
+    edge = j[row]
+    # A corner between two free sides is in no other patch (a boundary vertex with one
+    # triangle: a toe's tip): it is free too.
+    p, c = np.nonzero(free & free[:, [2, 0, 1]])
+    if len(p):
+        a, b = triangle_edges[p, c], triangle_edges[p, (c + 2) % 3]
+        ends_a = np.stack([sides.node[sides.ptr[a]], sides.node[sides.ptr[a + 1] - 1]], 1)
+        ends_b = np.stack([sides.node[sides.ptr[b]], sides.node[sides.ptr[b + 1] - 1]], 1)
+        shared = np.where((ends_a[:, :1] == ends_b).any(axis=1), ends_a[:, 0], ends_a[:, 1])
+        key = np.r_[key, p * nv + shared]
+        edge = np.r_[edge, c]
     order = np.argsort(key)
-    return key[order], j[row][order]
+    return key[order], edge[order]
 
 
 def _kept_in_tile(grad, fixed_uv, side, edge, patch) -> np.ndarray:
