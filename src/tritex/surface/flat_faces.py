@@ -1,12 +1,12 @@
 """Split the faces whose three corners all lie on one patch side, which no UV map can open.
 
-A patch boundary is mapped onto the tile by arc length (``uv_boundary``), so a face whose three
-vertices are consecutive points of one side (an ear of the input's boundary that a boundary
-side runs around, or a geodesic that turns at a vertex along two sides of one face) gets a UV
-triangle of zero area: a flipped face for any interior method. Splitting its uncut edge at the
-midpoint gives both halves a free interior vertex. The midpoint lies on the segment joining two
-points of one input face, so it is on the input surface, and both split faces stay inside their
-input faces.
+Each patch side is mapped onto a straight tile edge (``uv_boundary``, ``uv_sides``), so a face
+whose three vertices are consecutive points of one side (an ear of the input's boundary that a
+boundary side runs around, or a geodesic that turns at a vertex along two sides of one face)
+gets a UV triangle of zero area: a flipped face for any interior method. Splitting its uncut
+edge at the midpoint gives both halves a free interior vertex. The midpoint lies on the segment
+joining two points of one input face, so it is on the input surface, and both split faces stay
+inside their input faces.
 """
 
 from __future__ import annotations

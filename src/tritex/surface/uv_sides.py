@@ -14,7 +14,12 @@ increasing from 0 to 1 (each step at least ``SIDE_MIN_STEP`` times its arc-lengt
 the mean-value map fills the interior as before (:mod:`~tritex.surface.uv_harmonic`; a
 strictly monotone boundary on the convex tile keeps it free of flips).
 
-Measured (harmonic conformal p95, after relaxation): see tolerances ``SIDE_MIN_STEP``. Solving
+Measured (harmonic conformal p95 at 0.02 / 0.03 / 0.05, arc length -> these sides, before the
+armadillo's tips were refined): spot 1.427 / 1.419 / 1.527 -> 1.368 / 1.319 / 1.379, fandisk
+1.417 / 1.406 / 1.538 -> 1.309 / 1.262 / 1.428, bunny 1.428 / 1.463 / 1.917 -> 1.303 / 1.314 /
+1.721, armadillo 1.513 / 1.696 / 2.009 -> 1.364 / 1.584 / 1.893, alligator 1.618 / 1.765 /
+2.407 -> 1.507 / 1.719 / 2.173; no flipped face. The 400k-face armadillo at 0.01: 1.415 ->
+1.250, for about 0.8 s of its 15 s (faster kernels elsewhere paid for it). Solving
 one coupled LSCM for all patches with one shared unknown per side point instead of the mean did
 no better (armadillo at 0.03: 1.593 against 1.564 for the mean; bunny at 0.05: 1.636 against
 1.632), at 1.6-1.9 s of global solve; Schwarz-Christoffel side maps of the flat triangle with
