@@ -50,13 +50,18 @@ def test_output_surface_equals_input(tiling):
 
 
 def test_patch_corners_at_tile_corners(tiling):
+    """Every patch corner on its tile corner, but for a corner in no other patch (a boundary
+    vertex with one texture triangle), which lies in the tile (``uv_free_side``)."""
     tm = tiling.texture_mesh
     key, uv = corner_uv_table(tiling)
     n = len(tiling.vertices)
+    alone = np.bincount(tm.triangles.ravel(), minlength=len(tm.faces)) == 1
     for j in range(3):
         want = tiling.corner_vertex[tm.triangles[:, j]]
         got = uv[np.searchsorted(key, np.arange(len(tm.triangles)) * n + want)]
-        assert np.array_equal(got, np.broadcast_to(TILE_CORNERS[j], got.shape))
+        shared = ~alone[tm.triangles[:, j]]
+        assert np.array_equal(got[shared], np.broadcast_to(TILE_CORNERS[j], got[shared].shape))
+        assert (tile_edge_distance(got[~shared]) >= -1e-12).all()
 
 
 def test_boundary_agreement(tiling):
