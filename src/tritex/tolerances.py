@@ -123,8 +123,10 @@ GEODESIC_RELAX_STEP = 0.8
 GEODESIC_RELAX_ROUNDS = 3
 GEODESIC_RELAX_MIN_GAIN = 0.003
 GEODESIC_RELAX_SETTLE_TRIES = 3
-# The harmonic UV system is solved in runs of whole patches of about this many unknowns (one
-# factorisation each: the bunny at 0.02 has 0.13M, the armadillo at 1.6M faces 1.5M).
+# The UV systems (mean-value, LSCM) are solved in runs of whole patches of about this many
+# unknowns, one factorisation each, UV_SOLVE_THREADS at a time (the bunny at 0.02 has 0.13M
+# harmonic unknowns, the armadillo at 1.6M faces 1.5M). The 400k armadillo's LSCM system (0.94M
+# unknowns): 1.93 s in runs of 250k, 1.59 s in runs of 50k, 0.98 s with 2 threads.
 UV_BLOCK_UNKNOWNS = 50_000
 UV_SOLVE_THREADS = 2
 # Processes tracing those boxes at once (no more than the machine's cores).
