@@ -67,6 +67,33 @@ def triangle_shape_distortion(lengths: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return np.where(y > 0, ratio, np.inf), 0.5 * l0 * y
 
 
+def patch_shapes(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
+                 side_lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each patch against the flat triangle with its geodesic sides.
+
+    Parameters
+    ----------
+    vertices : (v, 3) float64
+    faces : (f, 3) int64
+        The cut mesh's faces.
+    face_patch : (f,) int64
+        Patch of each face.
+    side_lengths : (t, 3) float64
+        Geodesic length of each patch side.
+
+    Returns
+    -------
+    shape : (t,) float64
+        :func:`triangle_shape_distortion` of the flat triangle.
+    patch_area, flat_area : (t,) float64
+        The patch's area on the surface and the flat triangle's.
+    """
+    shape, flat_area = triangle_shape_distortion(side_lengths)
+    c = vertices[faces]
+    area = 0.5 * np.linalg.norm(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), axis=1)
+    return shape, np.bincount(face_patch, area, len(side_lengths)), flat_area
+
+
 def shape_distortion_p95(tm: TextureMesh, paths: GeodesicPaths) -> float:
     """Area-weighted p95 of :func:`triangle_shape_distortion` over the texture triangles,
     from their geodesic side lengths."""

@@ -228,13 +228,11 @@ class _Cut:
 def _wrapped_area_fraction(tm: TextureMesh, cut) -> float:
     """Fraction of the surface in patches of more than ``TIP_WRAPPED_RATIO`` times the area of
     the flat triangle with their geodesic sides (patches wrapping a tip)."""
-    from .geodesic_relax import triangle_shape_distortion
+    from .geodesic_relax import patch_shapes
 
     ov = cut.overlay
-    c = ov.vertices[ov.faces]
-    area = 0.5 * np.linalg.norm(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), axis=1)
-    patch_area = np.bincount(cut.patches.face_patch, area, len(tm.triangles))
-    _, flat_area = triangle_shape_distortion(cut.paths.length[tm.triangle_edges])
+    _, patch_area, flat_area = patch_shapes(ov.vertices, ov.faces, cut.patches.face_patch,
+                                            cut.paths.length[tm.triangle_edges])
     wrapped = ~(patch_area <= tol.TIP_WRAPPED_RATIO * flat_area)
     return float(patch_area[wrapped].sum() / patch_area.sum())
 

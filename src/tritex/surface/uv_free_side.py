@@ -82,7 +82,7 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     face_patch : (f,) int64
         Patch of each face.
     uv : (f, 3, 2) float64
-        Per-corner tile-space UV with every side fixed by arc length (the mean-value map).
+        Per-corner tile-space UV with every side fixed at its parameters (the mean-value map).
     free : (t, 3) bool
         Patch sides on the input's boundary.
     sides : SideParameters
@@ -286,10 +286,10 @@ def _normal_kernel(dx, dy, corner, width, first, along, offset, ptr, order, m):
             for cc in range(3):  # where each corner's unknowns start in p's rows
                 q = corner[f, cc]
                 slot[cc] = 0
-                for i in range(nbr_ptr[p], nbr_ptr[p + 1]):
-                    if nbr[i] == q:
+                for k in range(nbr_ptr[p], nbr_ptr[p + 1]):
+                    if nbr[k] == q:
                         break
-                    slot[cc] += width[nbr[i]]
+                    slot[cc] += width[nbr[k]]
             for j in range(width[p]):
                 a = first[p] + j
                 rhs[a] -= coef[c, j, 0] * r0 + coef[c, j, 1] * r1

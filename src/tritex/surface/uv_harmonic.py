@@ -150,14 +150,11 @@ def solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
         a, b = ab
         out[a:b] = spsolve(A[a:b, a:b], rhs[a:b]).reshape(b - a, -1)
 
-    runs = list(zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True))
-    if len(runs) == 1:
-        solve(runs[0])
-        return out
     from concurrent.futures import ThreadPoolExecutor
 
+    runs = list(zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True))
     # SuperLU lets go of the GIL: two runs at once take 0.6 of the time on 2 cores.
-    with ThreadPoolExecutor(tol.UV_SOLVE_THREADS) as pool:
+    with ThreadPoolExecutor(min(tol.UV_SOLVE_THREADS, len(runs))) as pool:
         list(pool.map(solve, runs))
     return out
 

@@ -116,12 +116,9 @@ def distorted_patches(vertices: np.ndarray, faces: np.ndarray, face_patch: np.nd
     and leaving them out is what keeps the 400k-face armadillo at 0.01 in budget (35% of its
     patches mapped).
     """
-    from .geodesic_relax import triangle_shape_distortion
+    from .geodesic_relax import patch_shapes
 
-    shape, flat_area = triangle_shape_distortion(side_lengths)
-    c = vertices[faces]
-    area = 0.5 * np.linalg.norm(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), axis=1)
-    patch_area = np.bincount(face_patch, area, len(side_lengths))
+    shape, patch_area, flat_area = patch_shapes(vertices, faces, face_patch, side_lengths)
     with np.errstate(divide="ignore", invalid="ignore"):
         off = np.abs(patch_area / flat_area - 1.0)
     return (shape > tol.SIDE_REPARAM_SHAPE) | ~(off <= tol.SIDE_REPARAM_AREA)
