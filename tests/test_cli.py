@@ -37,6 +37,23 @@ def test_texture_mesh_writes_mesh_and_report(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json", "tm.ply"]  # no temp files
 
 
+def test_texture_mesh_patches_render(tmp_path):
+    out, png = tmp_path / "tm.ply", tmp_path / "patches.png"
+    assert main(["texture-mesh", str(SPOT), "--scale", "0.05", "-o", str(out),
+                 "--patches-render", str(png), "-q"]) == 0
+    from PIL import Image
+
+    assert Image.open(png).size[1] >= 800
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["patches.png", "tm.ply"]
+
+
+def test_texture_mesh_patches_render_needs_png(tmp_path):
+    proc = run_cli("texture-mesh", SPOT, "-o", tmp_path / "o.ply", "--patches-render",
+                   tmp_path / "p.jpg")
+    assert proc.returncode == 2 and "--patches-render" in proc.stderr
+    assert "Traceback" not in proc.stderr and not list(tmp_path.iterdir())
+
+
 @pytest.mark.parametrize(
     ("content", "needle"),
     [("v 0 0 0\nv 1 0 0\n", "no triangles"), ("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "NaN")],

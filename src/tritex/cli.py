@@ -22,6 +22,9 @@ def _add_texture_mesh(sub):
     _add_size_options(p)
     p.add_argument("-o", "--output", required=True, help="output mesh file (.ply, .obj, ...)")
     p.add_argument("--report", help="write the input and texture_mesh report blocks here (JSON)")
+    p.add_argument("--patches-render", metavar="OUT.png",
+                   help="also tile the surface and write a picture of the patches (each in its "
+                   "own colour, geodesic edges dark, two opposite views)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.set_defaults(run=_cmd_texture_mesh)
 

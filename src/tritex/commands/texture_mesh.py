@@ -36,11 +36,38 @@ def run_texture_mesh(args) -> None:
             f"component {r.component} was remeshed at edge length {r.edge_length:.4g} "
             f"instead of {tm.edge_length:.4g}: {r.reason}"
         )
+    if args.patches_render:
+        tm = _render_patches(mesh, tm, args.patches_render, stages)
     with stages.stage("export", f"writing {out}"):
         write_texture_mesh(tm, out)
     if args.report:
         timings = dict(stages.timings, total=stages.total())
         write_json_atomic(args.report, texture_mesh_report(tm, timings))
+    stages.done(", ".join(str(p) for p in (out, args.patches_render, args.report) if p))
+
+
+def _render_patches(mesh, tm, path, stages):
+    """Tile the surface, write the patch picture to ``path``; returns the texture mesh the
+    patches follow (the tiling may have repaired or refined it), which is then the one written."""
+    from ..render.patches import render_patches
+    from ..surface import tile_surface
+
+    if Path(path).suffix.lower() != ".png":
+        raise ParameterError(
+            f"parameter '--patches-render' - value '{path}' is not a .png file; "
+            "give a path ending in .png"
+        )
+    with stages.stage("tiling", "geodesics, cut, UV"):
+        tiling = tile_surface(mesh, tm)
+    with stages.stage("patches_render", f"rendering {path}"):
+        render_patches(tiling, path)
+    if len(tiling.texture_mesh.triangles) != len(tm.triangles):
+        stages.note(
+            f"the tiling changed the texture mesh ({len(tm.triangles)} -> "
+            f"{len(tiling.texture_mesh.triangles)} triangles) to make its geodesic edges valid; "
+            "the texture mesh written is the one the patches follow"
+        )
+    return tiling.texture_mesh
 
 
 def write_texture_mesh(tm, path) -> None:

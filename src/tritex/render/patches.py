@@ -13,6 +13,9 @@ import numpy as np
 from numba import njit
 
 from ..errors import check_range
+from ..io_atomic import atomic_path
+
+MAX_ASPECT = 4.0  # widest view, in view heights, for long shapes
 
 
 def patch_colors(n: int) -> np.ndarray:
@@ -34,9 +37,10 @@ def render_patches(tiling, path, *, size: int = 800) -> Path:
     tiling : Tiling
         From :func:`tritex.tile_surface`.
     path : str or os.PathLike
-        The PNG to write.
+        The PNG to write (atomically: no partial file on failure).
     size : int
-        Height of the image in pixels (each view is ``size`` square; the image is two wide).
+        Height of each view in pixels. A view is as wide as the shape (``size`` to
+        ``4 * size``); the two views sit side by side, or one above the other for a long shape.
 
     Returns
     -------
@@ -56,24 +60,28 @@ def render_patches(tiling, path, *, size: int = 800) -> Path:
     path_id = np.repeat(np.arange(len(sides.ptr) - 1), np.diff(sides.ptr))
     same = path_id[1:] == path_id[:-1]
     segments = np.stack([sides.node[:-1][same], sides.node[1:][same]], axis=1)
+    p = v - centre
+    # Views as wide as the shape (up to 4 x size), stacked across its long side.
+    aspect = np.ptp(p @ right) / max(np.ptp(p @ up), 1e-300)
+    width = int(round(size * min(max(aspect, 1.0), MAX_ASPECT)))
     views = [
-        _render_view(v, tiling.faces, colors, segments, centre, right, up, forward, size),
-        _render_view(v, tiling.faces, colors, segments, centre, -right, up, -forward, size),
+        _render_view(v, tiling.faces, colors, segments, centre, right, up, forward, size, width),
+        _render_view(v, tiling.faces, colors, segments, centre, -right, up, -forward, size,
+                     width),
     ]
-    image = np.concatenate(views, axis=1)
-    out = Path(path)
-    Image.fromarray(image).save(out)
-    return out
+    image = np.concatenate(views, axis=0 if aspect > 1.0 else 1)
+    with atomic_path(path) as tmp:
+        Image.fromarray(image).save(tmp, format="PNG")
+    return Path(path)
 
 
-def _render_view(v, faces, colors, segments, centre, right, up, forward, size):
-    """(size, size, 3) uint8 orthographic view looking along ``forward``."""
+def _render_view(v, faces, colors, segments, centre, right, up, forward, height, width):
+    """(height, width, 3) uint8 orthographic view looking along ``forward``."""
     p = v - centre
     x, y, z = p @ right, p @ up, p @ forward
-    extent = 1.05 * max(np.abs(x).max(), np.abs(y).max())
-    scale = (size / 2) / extent
-    sx = size / 2 + x * scale
-    sy = size / 2 - y * scale
+    scale = min(width / np.ptp(x), height / np.ptp(y)) / 1.05
+    sx = width / 2 + (x - (x.max() + x.min()) / 2) * scale
+    sy = height / 2 - (y - (y.max() + y.min()) / 2) * scale
     depth = z  # smaller is nearer: the camera sits on the -forward side
     e1 = v[faces[:, 1]] - v[faces[:, 0]]
     e2 = v[faces[:, 2]] - v[faces[:, 0]]
@@ -81,8 +89,8 @@ def _render_view(v, faces, colors, segments, centre, right, up, forward, size):
     n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
     shade = 0.35 + 0.65 * np.abs(n @ forward)
     rgb = np.clip(colors * shade[:, None], 0, 1)
-    img = np.full((size, size, 3), 255.0)
-    zbuf = np.full((size, size), np.inf)
+    img = np.full((height, width, 3), 255.0)
+    zbuf = np.full((height, width), np.inf)
     screen = np.stack([sx, sy, depth], axis=1)
     _raster_triangles(screen, faces, rgb * 255.0, img, zbuf)
     bias = 2e-3 * (np.ptp(depth) + 1e-300)
