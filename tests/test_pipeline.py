@@ -41,6 +41,8 @@ def test_report_has_every_field_and_meets_the_figures(spot_result):
     assert r["coverage"]["faces_without_patch"] == 0
     assert r["coverage"]["patches_without_tile"] == 0
     assert r["coverage"]["crossing_chords"] == 0
+    assert r["texture_mesh"]["seed"] == 0 and r["texture_mesh"]["failed_draws"] == []
+    assert spot_result.notes == ()
     assert r["seams"]["color_error_mean"] <= SEAM_MEAN_MAX
     assert r["seams"]["color_error_max"] <= SEAM_MAX_MAX
     assert r["seams"]["uv_mismatch_px_max"] <= 0.5
@@ -179,3 +181,20 @@ def test_no_visible_repetition_on_a_flat_square(tmp_path):
     texture(plane, edge_length=0.1).save(out)
     figures = outside_check("check_periodicity.py", out, 0.05)
     assert figures["uncovered"] == 0.0 and figures["peak"] <= 0.25
+
+
+def test_cli_says_when_the_texture_mesh_was_drawn_again(tmp_path, capsys):
+    from tests.conftest import shared_mesh_path
+    from tritex.cli import main
+
+    # The alligator at 0.1 with seed 1 does not tile; seed 2 does (tests/surface/test_tiled.py).
+    rc = main(["texture", str(shared_mesh_path("alligator")), "--scale", "0.1", "--seed", "1",
+               "--tile-size", "64", "-o", str(tmp_path / "a.glb"),
+               "--report", str(tmp_path / "a.json")])
+    assert rc == 0
+    notes = [line for line in capsys.readouterr().err.splitlines() if "drawn 2 times" in line]
+    assert len(notes) == 1 and "seed 2 instead of 1" in notes[0]
+    tm = json.loads((tmp_path / "a.json").read_text())["texture_mesh"]
+    assert tm["seed"] == 2 and tm["failed_draws"][0]["seed"] == 1
+    v = validate_gltf(tmp_path / "a.glb")
+    assert v["errors"] == 0 and v["warnings"] == 0, v["messages"]

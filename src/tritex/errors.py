@@ -10,6 +10,11 @@ class MeshError(TritexError):
     """A mesh file or mesh arrays that cannot be textured (unreadable, empty, non-manifold...)."""
 
 
+class TilingError(TritexError):
+    """A texture mesh whose geodesic edges still cross or touch after every repair round (too
+    coarse for the surface somewhere: a thin limb, a torn hole)."""
+
+
 class TileSetError(TritexError):
     """A tile set that is malformed or incomplete for the requested conditions."""
 

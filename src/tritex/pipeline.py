@@ -43,6 +43,9 @@ class Result:
         Renderable arrays: positions, normals, atlas UVs, patch ids, triangles, atlas.
     report : dict
         Every field of shared/DESIGN.md section 4, measured.
+    notes : tuple of str
+        Sentences the user should read: the texture mesh drawn again, or at a finer scale,
+        because the first draw did not tile (:mod:`tritex.surface.tiled`).
     """
 
     mesh: object
@@ -52,6 +55,7 @@ class Result:
     assignment: object
     textured: object
     report: dict
+    notes: tuple = ()
 
     def save(self, path) -> list[Path]:
         """Write the textured mesh: ``.glb`` (atlas embedded) or ``.obj`` (+ ``.mtl``, ``.png``).
@@ -192,7 +196,7 @@ def texture(
     from .materials import material_agreement, material_probabilities, texture_vertex_materials
     from .mesh import Mesh, load_mesh
     from .metrics.seams import seam_figures
-    from .surface import texture_mesh, tile_surface
+    from .surface.tiled import tiled_surface
     from .tiles import assign
 
     stages = stages or Stages(quiet=True)
@@ -208,11 +212,9 @@ def texture(
                               tile_size=tile_size, seed=seed, materials=materials)
         with stages.stage("load", "loading"):
             mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
-        size = {"scale": scale, "edge_length": edge_length, "patches": patches, "seed": seed}
-        with stages.stage("texture_mesh", "texture mesh"):
-            tm = texture_mesh(mesh, **size)
-        with stages.stage("tiling", "geodesics, cut, UV"):
-            tiling = tile_surface(mesh, tm, uv_method=uv)
+        tiled = tiled_surface(mesh, scale=scale, edge_length=edge_length, patches=patches,
+                              seed=seed, uv_method=uv, stages=stages)
+        tiling = tiled.tiling
         with stages.stage("tiles_wait", "tile set (made meanwhile)"):
             tileset, stages.timings["tiles"] = pending.result()
     with stages.stage("assign", "assigning tiles"):
@@ -234,13 +236,17 @@ def texture(
         seams = seam_figures(tiling.faces, fp, corner_uv, tiling.uv, tileset.atlas,
                              tileset.tile_size_px)
     report = _report(mesh, tiling, assignment, seams, stages)
+    report["texture_mesh"]["seed"] = tiled.seed
+    report["texture_mesh"]["failed_draws"] = [
+        {"seed": a.seed, "edge_length": a.edge_length} for a in tiled.failed]
     if probabilities is not None:
         report["materials"] = {
             "names": list(tileset.conditions.materials), "mode": material_mode,
             **material_agreement(tiling, tileset, assignment, probabilities,
                                  3 * tiling.texture_mesh.edge_length),
         }
-    return Result(mesh, tiling.texture_mesh, tiling, tileset, assignment, textured, report)
+    return Result(mesh, tiling.texture_mesh, tiling, tileset, assignment, textured, report,
+                  tuple(tiled.notes()))
 
 
 def _report(mesh, tiling, assignment, seams, stages) -> dict:

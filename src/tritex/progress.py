@@ -13,7 +13,7 @@ class Stages:
     Attributes
     ----------
     timings : dict of str to float
-        Wall seconds per finished stage, in the order they ran.
+        Wall seconds per finished stage (summed over its runs), in the order they first ran.
     """
 
     def __init__(self, quiet: bool = False, stream=None):
@@ -34,7 +34,7 @@ class Stages:
             yield
         finally:
             dt = time.perf_counter() - t0
-            self.timings[key] = dt
+            self.timings[key] = self.timings.get(key, 0.0) + dt  # a stage run again adds up
             if self.show:
                 self.stream.write(f"\r  {label}: {dt:.2f} s\n")
                 self.stream.flush()

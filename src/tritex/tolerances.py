@@ -139,6 +139,17 @@ REPAIR_MAX_ROUNDS = 12
 # halvings of L): where bisection keeps failing, edges went on to 0.024 L, then to zero length,
 # whose geodesic geometry-central does not return (armadillo at 0.03 refined on thin parts).
 REPAIR_MIN_BISECT = 0.125
+# A texture mesh draw that does not tile is followed by TILING_SEED_TRIES - 1 other seeds, then
+# the same at REFINE_FACTOR times finer lengths, at most TILING_FINER_TRIES times
+# (surface/tiled.py; the bunny at 0.06 tiles with seeds 0 and 3, not 1 and 2).
+TILING_SEED_TRIES = 3
+TILING_FINER_TRIES = 2
+# No repair move puts a texture vertex within REPAIR_MIN_GAP x L of another: a slide to such a
+# place is dropped (a geodesic hugging the boundary up to the next boundary vertex: the
+# alligator at 0.1, seed 1), a bisection there splits its geodesic at these fractions instead
+# (an edge flipped back runs through the vertex that bisected it: the armadillo at 0.06).
+REPAIR_MIN_GAP = 0.01
+REPAIR_OFF_MIDDLE = (0.35, 0.65)
 # A repair flip needs its quad strictly convex: each of the two corners the flipped edge joins
 # has an intrinsic angle below this (degrees). At 180 the new diagonal's geodesic runs through
 # that corner (a vertex that bisected the diagonal in an earlier round).

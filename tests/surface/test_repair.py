@@ -5,7 +5,14 @@ import pytest
 
 import tritex
 from tests.surface.conftest import make_texture_mesh
-from tritex.surface.repair import _corner_angles, _flip_non_delaunay, repair_texture_mesh
+from tests.conftest import shared_mesh
+from tritex.surface.repair import (
+    _apart_from_vertices,
+    _corner_angles,
+    _flip_non_delaunay,
+    _path_point,
+    repair_texture_mesh,
+)
 from tritex.surface.texture_mesh import TextureMesh
 
 
@@ -137,3 +144,35 @@ def test_defective_edges_too_short_to_bisect_leave_nothing_to_repair(monkeypatch
     assert repair_texture_mesh(tm, short, bad)[0] is None
     longer = replace(paths, length=np.full(len(paths.length), 0.2 * tm.edge_length))
     assert len(repair_texture_mesh(tm, longer, bad)[0].faces) > len(tm.faces)  # bisected
+
+
+def test_repair_never_puts_two_texture_vertices_at_one_place():
+    # Alligator at 0.1, seed 1: a boundary vertex's geodesic hugs the rim up to the next
+    # boundary vertex, whose place the slide then took (a broken texture mesh, refused as a
+    # bad 'texture_mesh' parameter). Now the slide is dropped and the draw fails as a tiling.
+    from tritex.errors import TilingError
+
+    mesh = shared_mesh("alligator")
+    tm = tritex.texture_mesh(mesh, scale=0.1, seed=1)
+    with pytest.raises(TilingError, match="repair rounds"):
+        tritex.tile_surface(mesh, tm)
+
+
+def test_places_apart_from_vertices():
+    tm = make_texture_mesh("spot", 0.05)
+    x, gap = tm.positions, 0.01 * tm.edge_length  # REPAIR_MIN_GAP
+    points = np.stack([x[3], x[3] + [0.5 * gap, 0, 0], x[7] + [3 * gap, 0, 0],
+                       x[7] + [3 * gap, 0, 0.2 * gap]])
+    assert _apart_from_vertices(tm, points, np.zeros(0, np.int64)).tolist() == [
+        False, False, False, False]  # on a vertex, near one, and two points on one another
+    assert _apart_from_vertices(tm, points[:3], np.array([3, 3, 7])).tolist() == [
+        False, False, True]  # the vertex moving there does not count, but both can't go
+    assert _apart_from_vertices(tm, points[[0, 2]], np.array([3, 7])).tolist() == [True, True]
+
+
+def test_path_point_at_a_fraction_of_the_length():
+    pos = np.array([[0.0, 0, 0], [1, 0, 0], [1, 3, 0]])
+    path = np.array([0, 1, 2])
+    assert np.allclose(_path_point(pos, path), [1, 1, 0])
+    assert np.allclose(_path_point(pos, path, 0.25), [1, 0, 0])
+    assert np.allclose(_path_point(pos, path, 0.125), [0.5, 0, 0])

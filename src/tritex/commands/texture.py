@@ -40,6 +40,8 @@ def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
         material_map=args.material_map, material_mode=args.material_mode, up=args.up,
         stages=stages,
     )
+    for note in result.notes:
+        stages.note(f"{mesh}: {note}")
     for r in result.texture_mesh.refinements:
         stages.note(f"{mesh}: component {r.component} was remeshed at edge length "
                     f"{r.edge_length:.4g}: {r.reason}")

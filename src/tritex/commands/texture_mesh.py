@@ -26,48 +26,53 @@ def run_texture_mesh(args) -> None:
     size = {"scale": args.scale, "edge_length": args.edge_length, "patches": args.patches}
     if all(v is None for v in size.values()):
         size["scale"] = DEFAULT_SCALE
+    png = args.patches_render
+    if png and Path(png).suffix.lower() != ".png":
+        raise ParameterError(
+            f"parameter '--patches-render' - value '{png}' is not a .png file; "
+            "give a path ending in .png"
+        )
     stages = Stages(quiet=args.quiet)
     with stages.stage("load", f"loading {args.mesh}"):
         mesh = load_mesh(args.mesh)
-    with stages.stage("texture_mesh", "texture mesh"):
-        tm = texture_mesh(mesh, seed=args.seed, **size)
+    if png:
+        tm = _tiled_and_rendered(mesh, size, args.seed, png, stages)
+    else:
+        with stages.stage("texture_mesh", "texture mesh"):
+            tm = texture_mesh(mesh, seed=args.seed, **size)
     for r in tm.refinements:
         stages.note(
             f"component {r.component} was remeshed at edge length {r.edge_length:.4g} "
             f"instead of {tm.edge_length:.4g}: {r.reason}"
         )
-    if args.patches_render:
-        tm = _render_patches(mesh, tm, args.patches_render, stages)
     with stages.stage("export", f"writing {out}"):
         write_texture_mesh(tm, out)
     if args.report:
         timings = dict(stages.timings, total=stages.total())
         write_json_atomic(args.report, texture_mesh_report(tm, timings))
-    stages.done(", ".join(str(p) for p in (out, args.patches_render, args.report) if p))
+    stages.done(", ".join(str(p) for p in (out, png, args.report) if p))
 
 
-def _render_patches(mesh, tm, path, stages):
-    """Tile the surface, write the patch picture to ``path``; returns the texture mesh the
-    patches follow (the tiling may have repaired or refined it), which is then the one written."""
+def _tiled_and_rendered(mesh, size, seed, path, stages):
+    """Lay and tile the texture mesh, write the patch picture to ``path``; returns the texture
+    mesh the patches follow (the tiling may have repaired or refined it, or drawn it again),
+    which is then the one written."""
     from ..render.patches import render_patches
-    from ..surface import tile_surface
+    from ..surface.tiled import tiled_surface
 
-    if Path(path).suffix.lower() != ".png":
-        raise ParameterError(
-            f"parameter '--patches-render' - value '{path}' is not a .png file; "
-            "give a path ending in .png"
-        )
-    with stages.stage("tiling", "geodesics, cut, UV"):
-        tiling = tile_surface(mesh, tm)
+    tiled = tiled_surface(mesh, seed=seed, stages=stages, **size)
+    for note in tiled.notes():
+        stages.note(note)
     with stages.stage("patches_render", f"rendering {path}"):
-        render_patches(tiling, path)
-    if len(tiling.texture_mesh.triangles) != len(tm.triangles):
+        render_patches(tiled.tiling, path)
+    tm = tiled.tiling.texture_mesh
+    if len(tm.triangles) != len(tiled.texture_mesh.triangles):
         stages.note(
-            f"the tiling changed the texture mesh ({len(tm.triangles)} -> "
-            f"{len(tiling.texture_mesh.triangles)} triangles) to make its geodesic edges valid; "
+            f"the tiling changed the texture mesh ({len(tiled.texture_mesh.triangles)} -> "
+            f"{len(tm.triangles)} triangles) to make its geodesic edges valid; "
             "the texture mesh written is the one the patches follow"
         )
-    return tiling.texture_mesh
+    return tm
 
 
 def write_texture_mesh(tm, path) -> None:

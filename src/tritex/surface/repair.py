@@ -27,6 +27,7 @@ from dataclasses import replace
 import numpy as np
 
 from .. import tolerances as tol
+from ..mesh.surface_point import surface_positions
 from ..mesh.topology import match_rows
 from .face_triangulation import EDGE, edge_faces
 from .geodesics import GeodesicPaths
@@ -67,6 +68,8 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
     """
     vertex, node = _boundary_slides(tm, paths, bad_edges)
     faces, bary = _node_surface_points(tm.mesh, paths.nodes, node)
+    apart = _apart_from_vertices(tm, surface_positions(tm.mesh, faces, bary), vertex)
+    vertex, node, faces, bary = vertex[apart], node[apart], faces[apart], bary[apart]
     target = [(v, _place(f, b)) for v, f, b in zip(vertex.tolist(), faces, bary, strict=True)]
     back = np.array([t in visited for t in target], bool)
     if back.any():
@@ -301,7 +304,15 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     mid = 0.5 * (positions[edges[split, 0]] + positions[edges[split, 1]])
     has_path = old_index[split] >= 0
     pos = _node_positions(mesh, paths)
-    mid[has_path] = [_path_midpoint(pos, paths.path(e)) for e in old_index[split][has_path]]
+    mid[has_path] = [_path_point(pos, paths.path(e)) for e in old_index[split][has_path]]
+    # A midpoint on a texture vertex (the geodesic of an edge flipped back runs through the
+    # vertex that bisected it) or on another midpoint would make two vertices one: split there
+    # off the middle instead.
+    for frac in tol.REPAIR_OFF_MIDDLE:
+        near = np.flatnonzero(has_path & ~_apart_from_vertices(tm, mid, np.zeros(0, np.int64)))
+        if not len(near):
+            break
+        mid[near] = [_path_point(pos, paths.path(e), frac) for e in old_index[split][near]]
     _, face, closest = igl.point_mesh_squared_distance(mid, mesh.vertices, mesh.faces)
     c = mesh.vertices[mesh.faces[face]]
     bary = np.asarray(igl.barycentric_coordinates(closest, c[:, 0], c[:, 1], c[:, 2]))
@@ -323,15 +334,33 @@ def _node_positions(mesh, paths: GeodesicPaths):
     return np.concatenate([mesh.vertices, paths.nodes.positions(mesh)])
 
 
-def _path_midpoint(pos, path):
+def _path_point(pos, path, frac: float = 0.5):
+    """(3,) float64 the point at ``frac`` of the polyline ``pos[path]``'s length."""
     p = pos[path]
     seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
     cum = np.r_[0.0, np.cumsum(seg)]
-    half = cum[-1] / 2
-    i = min(int(np.searchsorted(cum, half)) - 1, len(seg) - 1)
+    at = frac * cum[-1]
+    i = min(int(np.searchsorted(cum, at)) - 1, len(seg) - 1)
     i = max(i, 0)
-    a = (half - cum[i]) / seg[i] if seg[i] > 0 else 0.0
+    a = (at - cum[i]) / seg[i] if seg[i] > 0 else 0.0
     return p[i] + a * (p[i + 1] - p[i])
+
+
+def _apart_from_vertices(tm: TextureMesh, points: np.ndarray, own: np.ndarray) -> np.ndarray:
+    """(m,) bool: which of the new texture vertex places ``points`` (m, 3) lie at least
+    ``REPAIR_MIN_GAP x L`` from every texture vertex (but ``own[i]``, the vertex that moves
+    there, if any) and from every other point of ``points``."""
+    from scipy.spatial import cKDTree
+
+    gap = tol.REPAIR_MIN_GAP * tm.edge_length
+    ok = np.ones(len(points), bool)
+    if not len(points):
+        return ok
+    for i, near in enumerate(cKDTree(tm.positions).query_ball_point(points, gap)):
+        ok[i] = all(v == own[i] for v in near) if len(own) else not near
+    for i, j in cKDTree(points).query_pairs(gap):
+        ok[i] = ok[j] = False
+    return ok
 
 
 def _split_triangles(triangles, tri_edges, mid_vertex):

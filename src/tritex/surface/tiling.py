@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import tolerances as tol
-from ..errors import ParameterError, TritexError
+from ..errors import ParameterError, TilingError
 from ..mesh.topology import index_of
 from .texture_mesh import TextureMesh
 
@@ -130,8 +130,9 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     ------
     ParameterError
         A bad ``uv_method``, or a texture mesh that does not lie on ``mesh``.
-    TritexError
-        Geodesic edges still invalid after repair (the message gives a finer scale to use).
+    TilingError
+        Geodesic edges still invalid after repair (the message gives a finer scale to use;
+        :func:`~tritex.surface.tiled.tiled_surface` tries other draws and finer scales).
     """
     if uv_method not in UV_METHODS:
         raise ParameterError(
@@ -157,7 +158,7 @@ def _repaired_cut(mesh, tm: TextureMesh, timings):
 
     Raises
     ------
-    TritexError
+    TilingError
         Geodesic edges still invalid after ``REPAIR_MAX_ROUNDS`` rounds, or nothing left to do.
     """
     from .repair import repair_texture_mesh
@@ -177,7 +178,7 @@ def _repaired_cut(mesh, tm: TextureMesh, timings):
             t0 = time.perf_counter()
             repaired, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
         if repaired is None:
-            raise TritexError(
+            raise TilingError(
                 f"{mesh.name}: {len(bad_edges)} geodesic texture edges still cross or touch "
                 f"after {rounds} repair rounds; use a finer texture scale (edge length below "
                 f"{0.7 * given.edge_length:.4g})"
@@ -205,7 +206,7 @@ def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
         return tm, cut, counts
     try:
         new_tm, new_cut, new_counts = _repaired_cut(mesh, refined, timings)
-    except TritexError:  # the finer claws did not tile: keep the tiling that did
+    except TilingError:  # the finer claws did not tile: keep the tiling that did
         return tm, cut, counts
     if _conformal_p95(new_tm, new_cut, uv_method) >= _conformal_p95(tm, cut, uv_method):
         return tm, cut, counts
