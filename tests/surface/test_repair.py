@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import tritex
-from tests.surface.conftest import make_texture_mesh
 from tests.conftest import shared_mesh
+from tests.surface.conftest import make_texture_mesh
 from tritex.surface.repair import (
     _apart_from_vertices,
     _corner_angles,
