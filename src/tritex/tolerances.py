@@ -48,12 +48,14 @@ THIN_REFINE = 3.0
 # at 0.02 / 0.05 (4012 / 632 triangles given): / 2: 4066 / 598 triangles, edge CV 0.21 / 0.26,
 # harmonic p95 1.59 / 2.12; / 3: 4796 / 808, CV 0.37 / 0.47, p95 1.59 / 2.11.
 THIN_NEAR = 2.0
-# Once a tiling is valid, input vertices on closed components farther than TIP_DISTANCE x L from
-# the texture mesh are on cut-off tips (claws, ear tips); the farthest, TIP_SPACING x L apart,
-# have the component remeshed at L / TIP_REFINE within TIP_NEAR x L, kept if the tiling's
-# conformal p95 falls. Armadillo at 0.03 (16 tips): (near, refine, distance) (1.5, 3, 1.0) p95
-# 1.584 -> 1.433; (1.0, 3, 1.0) 1.463; (1.5, 3, 0.7) 1.395 but 10 repair rounds; (1.5, 2, 1.0)
-# and (2.0, 3, 1.0) left crossings after 12 rounds.
+# Once a tiling is valid, input vertices farther than TIP_DISTANCE x L from the texture mesh
+# (and farther than (TIP_NEAR + 1) x L from a boundary loop) are on cut-off tips (claws, ear
+# tips); the farthest, TIP_SPACING x L apart, have the component remeshed at L / TIP_REFINE
+# within TIP_NEAR x L, kept if the tiling's conformal p95 falls; on a surface with holes, up to
+# TIP_DRAWS draws of their resampling (the bunny at 0.05: the first left crossings at a hole).
+# Armadillo at 0.03 (16 tips): (near, refine, distance) (1.5, 3, 1.0) p95 1.584 -> 1.433;
+# (1.0, 3, 1.0) 1.463; (1.5, 3, 0.7) 1.395 but 10 repair rounds; (1.5, 2, 1.0) and
+# (2.0, 3, 1.0) left crossings after 12 rounds.
 # Only tried where patches of more than TIP_WRAPPED_RATIO times their flat triangle's area
 # (geodesic sides) cover TIP_WRAPPED_AREA of the surface or more: p95 is about the worst 5%.
 # Armadillo: 1.8% / 6.8% / 15% at 0.02 / 0.03 / 0.05; at 400k faces and 0.01 0.35% (trying
@@ -64,6 +66,7 @@ TIP_DISTANCE = 1.0
 TIP_SPACING = 1.0
 TIP_NEAR = 1.5
 TIP_REFINE = 3.0
+TIP_DRAWS = 3
 THIN_REPAIR_REFINE = 2.0
 # Rays cast into the solid start this far (x diagonal) inside the surface.
 RAY_OFFSET_REL = 1e-6
@@ -139,6 +142,10 @@ REPAIR_MAX_ROUNDS = 12
 # halvings of L): where bisection keeps failing, edges went on to 0.024 L, then to zero length,
 # whose geodesic geometry-central does not return (armadillo at 0.03 refined on thin parts).
 REPAIR_MIN_BISECT = 0.125
+# A tiling with BROKEN_AREA of its surface or more mapped with conformal distortion over
+# BROKEN_DISTORTION smears its tiles (surface/tiling.py): it fails like crossing geodesics.
+BROKEN_DISTORTION = 10.0
+BROKEN_AREA = 0.02
 # A texture mesh draw that does not tile is followed by TILING_SEED_TRIES - 1 other seeds, then
 # the same at REFINE_FACTOR times finer lengths, at most TILING_FINER_TRIES times
 # (surface/tiled.py; the bunny at 0.06 tiles with seeds 0 and 3, not 1 and 2).

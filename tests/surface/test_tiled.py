@@ -67,3 +67,13 @@ def test_a_draw_that_does_not_tile_is_drawn_again():
     assert result.seed == 2 and len(result.failed) == 1
     assert result.tiling.figures.crossing_chords == 0
     assert not any(tiled.tiled_surface(shared_mesh("spot"), scale=0.05).notes())
+
+
+def test_a_scale_wider_than_the_surface_is_refined():
+    # The alligator is 176 units tall: at scale 0.15 (L = 152) 7.9% of it maps with
+    # distortion over 10, for every seed; 1.4 times finer tiles.
+    result = tiled.tiled_surface(shared_mesh("alligator"), scale=0.15)
+    assert len(result.failed) == tol.TILING_SEED_TRIES
+    assert result.texture_mesh.edge_length == pytest.approx(0.15 * 1015.37 / 1.4, rel=1e-4)
+    assert "distortion above 10" in result.notes()[0]
+    assert result.tiling.figures.distortion["conformal_p95"] < 3.0

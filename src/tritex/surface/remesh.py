@@ -143,22 +143,29 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
     places = np.vstack([tm.refined_near, points])
 
     def dense(part):
+        if part.boundary_loops:
+            return None
         new = cKDTree(points).query(part.vertices)[0] <= reach
         if not (new & thin_vertices(part, tm.edge_length)).any():
             return None
         near = cKDTree(places).query(part.vertices)[0] <= reach
         return lambda h: (near & thin_vertices(part, h), tol.THIN_REPAIR_REFINE)
 
-    return _rebuilt_closed_components(tm, dense, places)
+    return _rebuilt_components(tm, dense, places)
 
 
-def refine_cut_off_tips(tm: TextureMesh) -> TextureMesh | None:
-    """``tm`` with each closed component that it cuts a tip off (:func:`cut_off_tips`)
-    remeshed at ``L / TIP_REFINE`` within ``TIP_NEAR x L`` of the tips; None when there is none.
+def refine_cut_off_tips(tm: TextureMesh, seed: int = 0) -> TextureMesh | None:
+    """``tm`` with each component that it cuts a tip off (:func:`cut_off_tips`) remeshed at
+    ``L / TIP_REFINE`` within ``TIP_NEAR x L`` of the tips; None when there is none.
 
     A claw thinner than L is spanned by one texture triangle whose patch wraps the whole claw
     (the armadillo at 0.03: patches of 6-18 times their flat triangle's area hold half of the
     area distorted above 1.5). Smaller texture triangles there follow the claw instead.
+
+    A component with boundary loops is remeshed whole, its loops resampled again (drawn with
+    ``seed``) and the vertices near the tips kept (:func:`_resampled_keeping_fine`); tips are
+    only taken farther than ``(TIP_NEAR + 1) x L`` from every loop, so that the fine part
+    never reaches one.
 
     Returns
     -------
@@ -176,26 +183,27 @@ def refine_cut_off_tips(tm: TextureMesh) -> TextureMesh | None:
         near = cKDTree(tips).query(part.vertices)[0] <= tol.TIP_NEAR * tm.edge_length
         return (lambda h: (near, tol.TIP_REFINE)) if near.any() else None
 
-    return _rebuilt_closed_components(tm, dense, places)
+    return _rebuilt_components(tm, dense, places, np.random.default_rng(seed))
 
 
 def cut_off_tips(tm: TextureMesh) -> np.ndarray:
-    """(p, 3) float64: the tips of the parts of closed components of ``tm.mesh`` that ``tm``
-    leaves out, farther than ``TIP_DISTANCE x L`` from its triangles (claws, ear tips): the
-    farthest input vertices, greedily, each at least ``TIP_SPACING x L`` from the others.
+    """(p, 3) float64: the tips of the parts of ``tm.mesh`` that ``tm`` leaves out, farther
+    than ``TIP_DISTANCE x L`` from its triangles (claws, ear tips) and farther than
+    ``(TIP_NEAR + 1) x L`` from the boundary loops: the farthest input vertices, greedily, each
+    at least ``TIP_SPACING x L`` from the others.
     """
     import igl
     from scipy.spatial import cKDTree
 
     mesh, length = tm.mesh, tm.edge_length
-    closed = np.ones(mesh.n_components, bool)
-    closed[mesh.component_boundary_loops() > 0] = False
-    on_closed = np.zeros(len(mesh.vertices), bool)
-    on_closed[mesh.faces[closed[mesh.face_components]].ravel()] = True
     x = surface_positions(mesh, tm.faces, tm.bary)
     d2, _, _ = igl.point_mesh_squared_distance(mesh.vertices, x, tm.triangles)
     d = np.sqrt(np.asarray(d2))
-    far = np.flatnonzero(on_closed & (d > tol.TIP_DISTANCE * length))
+    far = np.flatnonzero(d > tol.TIP_DISTANCE * length)
+    rims = np.concatenate(mesh.boundary_loops) if mesh.boundary_loops else np.zeros(0, np.int64)
+    if len(rims):  # a tip's fine remesh must not reach a hole, which is resampled at L
+        clear = cKDTree(mesh.vertices[rims]).query(mesh.vertices[far])[0]
+        far = far[clear > (tol.TIP_NEAR + 1) * length]
     far = far[np.argsort(-d[far], kind="stable")]
     tree = cKDTree(mesh.vertices[far])
     taken = np.zeros(len(far), bool)
@@ -207,19 +215,20 @@ def cut_off_tips(tm: TextureMesh) -> np.ndarray:
     return mesh.vertices[np.array(chosen, np.int64)]
 
 
-def _rebuilt_closed_components(tm: TextureMesh, dense, places: np.ndarray):
-    """``tm`` with each closed component for which ``dense(part)`` gives a rule (see
+def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None):
+    """``tm`` with each component for which ``dense(part)`` gives a rule (see
     :func:`_component_texture_mesh`) remeshed by it, the others as they are; None when no
-    component is rebuilt."""
+    component is rebuilt. ``rng`` draws the resampling of the rebuilt components' boundary
+    loops."""
     mesh = tm.mesh
     vertex_comp = mesh.face_components[tm.faces]
     parts, refinements, rebuilt = [], list(tm.refinements), False
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
-        rule = None if part.boundary_loops else dense(part)
+        rule = dense(part)
         if rule is not None:
-            f, b, t, on_b, refined = _component_texture_mesh(part, tm.edge_length, None, comp,
+            f, b, t, on_b, refined = _component_texture_mesh(part, tm.edge_length, rng, comp,
                                                              rule)
             parts.append((face_ids[f], b, t, on_b))
             refinements += [refined] if refined is not None else []
@@ -287,9 +296,11 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dens
 
 
 def _try_length(part: Mesh, length: float, rng, dense):
-    fine, factor = (None, 1.0) if dense is None or part.boundary_loops else dense(length)
+    fine, factor = (None, 1.0) if dense is None else dense(length)
     if fine is not None and fine.any():
         u, g = _remesh_denser(part, length, fine, factor)
+        if part.boundary_loops:
+            u, g = _resampled_keeping_fine(part, u, g, length, fine, rng)
     else:
         u, g = _remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS)
         if part.boundary_loops:
@@ -401,6 +412,19 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
         return fine_u, fine_g
     return _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS, feature=np.flatnonzero(keep))
+
+
+def _resampled_keeping_fine(part: Mesh, u, g, length: float, fine: np.ndarray, rng):
+    """The boundary loops of a denser remesh resampled at ``length``, and the interior next to
+    them settled again, the vertices of the fine parts kept where they are."""
+    from scipy.spatial import cKDTree
+
+    _, nearest = cKDTree(part.vertices).query(u)
+    marked = u[fine[nearest]]
+    u, g = resample_boundary_loops(u, g, length, rng)
+    dist, _ = cKDTree(marked).query(u) if len(marked) else (np.full(len(u), np.inf), None)
+    keep = np.flatnonzero(dist == 0.0)
+    return _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS, feature=keep)
 
 
 def _spliced_remesh(part: Mesh, inside: np.ndarray, length: float):

@@ -4,7 +4,9 @@ The texture mesh is a random draw (the phase of each boundary loop's samples, th
 start), and its repair (:mod:`~tritex.surface.repair`) is local: on a scan whose holes have
 torn, sawtooth rims, or on limbs about as thin as the scale, some draws leave geodesic edges
 that still cross after every round while the next draw tiles. Measured on the bunny, seeds 0-4:
-at scale 0.06, seeds 1 and 2 failed; at 0.07, seed 4; at 0.1, all five (its ears). So a draw
+at scale 0.06, seeds 1 and 2 failed; at 0.07, seed 4; at 0.1, all five (its ears). A draw
+whose patches smear their tiles over parts thinner than the scale fails too (the alligator at
+0.15, 1.15 L tall; see ``tiling._refuse_smeared``). So a draw
 that does not tile is followed by ``TILING_SEED_TRIES - 1`` others at the same scale (seeds
 ``seed + 1, ...``), then by the same at lengths ``REFINE_FACTOR`` times finer, at most
 ``TILING_FINER_TRIES`` times; the result says which draws failed and why. Deterministic given
@@ -60,9 +62,9 @@ class TiledSurface:
         finer = used < first.edge_length
         what = (f"edge length {used:.4g} instead of {first.edge_length:.4g}" if finer
                 else f"seed {self.seed} instead of {first.seed}")
-        return [f"the texture mesh was drawn {len(self.failed) + 1} times ({what}): the "
-                "geodesic edges of the earlier draws still crossed after every repair round "
-                "(near torn holes or limbs about as thin as the scale)"]
+        why = first.reason.split(": ", 1)[-1].split("; use a finer")[0]
+        return [f"the texture mesh was drawn {len(self.failed) + 1} times ({what}): the first "
+                f"did not tile ({why})"]
 
 
 def tiled_surface(mesh, *, edge_length=None, scale=None, patches=None, seed: int = 0,

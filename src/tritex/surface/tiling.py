@@ -194,23 +194,30 @@ def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
     """The valid cut of :func:`~tritex.surface.remesh.refine_cut_off_tips` when ``tm`` cuts
     tips off its surface and that lowers the conformal p95 (both before relaxation, which then
     runs once, on the one kept); otherwise the one given. ``(tm, cut, counts)``, counts summed
-    over both."""
+    over both.
+
+    A surface with holes has them resampled again in the rebuild, a new draw whose repair may
+    not converge there (the bunny at 0.05: seed 0 left 31 crossing edges at its torn holes,
+    seeds 1-3 tiled): up to ``TIP_DRAWS`` draws are tried.
+    """
     from .remesh import refine_cut_off_tips
 
-    t0 = time.perf_counter()
-    refined = None
-    if _wrapped_area_fraction(tm, cut) >= tol.TIP_WRAPPED_AREA:
-        refined = refine_cut_off_tips(tm)
-    timings["tips"] += time.perf_counter() - t0
-    if refined is None:
+    if _wrapped_area_fraction(tm, cut) < tol.TIP_WRAPPED_AREA:
         return tm, cut, counts
-    try:
-        new_tm, new_cut, new_counts = _repaired_cut(mesh, refined, timings)
-    except TilingError:  # the finer claws did not tile: keep the tiling that did
-        return tm, cut, counts
-    if _conformal_p95(new_tm, new_cut, uv_method) >= _conformal_p95(tm, cut, uv_method):
-        return tm, cut, counts
-    return new_tm, new_cut, tuple(a + b for a, b in zip(counts, new_counts, strict=True))
+    for draw in range(tol.TIP_DRAWS if mesh.boundary_loops else 1):
+        t0 = time.perf_counter()
+        refined = refine_cut_off_tips(tm, draw)
+        timings["tips"] += time.perf_counter() - t0
+        if refined is None:
+            return tm, cut, counts
+        try:
+            new_tm, new_cut, new_counts = _repaired_cut(mesh, refined, timings)
+        except TilingError:  # the finer claws did not tile: draw again, or keep what did
+            continue
+        if _conformal_p95(new_tm, new_cut, uv_method) >= _conformal_p95(tm, cut, uv_method):
+            return tm, cut, counts
+        return new_tm, new_cut, tuple(a + b for a, b in zip(counts, new_counts, strict=True))
+    return tm, cut, counts
 
 
 @dataclass(frozen=True, eq=False)
@@ -398,6 +405,21 @@ def _new_uv_map(tm, cut, uv_method):
     return vertices, faces, face_source, face_patch, uv, sides
 
 
+def _refuse_smeared(mesh, tm: TextureMesh, dist) -> None:
+    """Raise TilingError when ``BROKEN_AREA`` of the surface or more maps with conformal
+    distortion over ``BROKEN_DISTORTION`` (``dist``: its FaceDistortion): texture triangles laid
+    over a part thinner than the scale, whose patches smear their tiles (the alligator at 0.15,
+    1.15 L tall: 7.9%; every shared mesh at 0.02-0.1: under 0.7%)."""
+    smeared = dist.area[~(dist.conformal <= tol.BROKEN_DISTORTION)].sum() / dist.area.sum()
+    if smeared >= tol.BROKEN_AREA:
+        raise TilingError(
+            f"{mesh.name}: {100 * smeared:.1f}% of the surface maps onto its tiles with "
+            f"distortion above {tol.BROKEN_DISTORTION:g}, its texture triangles wider than the "
+            f"parts under them; use a finer texture scale (edge length below "
+            f"{0.7 * tm.edge_length:.4g})"
+        )
+
+
 def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
                   relaxed):
     from ..metrics.distortion import distortion_summary, face_distortion
@@ -406,6 +428,7 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
     vertices, faces, face_source, face_patch, uv, sides = _uv_map(tm, cut, uv_method)
     timings["parameterize"] = time.perf_counter() - t0
     dist = face_distortion(vertices, faces, uv, tm.edge_length)
+    _refuse_smeared(mesh, tm, dist)
     ov = cut.overlay
     figures = TilingFigures(
         face_ratio=len(faces) / len(mesh.faces),
