@@ -1,9 +1,9 @@
 """Issue 5's figures on every shared mesh: textured end to end at scale 0.03, default tiles.
 
 Coverage, seams and flips are the issue's limits, in the report and by the outside checker on
-the .glb; distortion is held to what was measured (issue 5 asks conformal p95 <= 1.5: reached
-on spot, fandisk, rocker-arm and the bunny, not yet on woody, the alligator and the armadillo,
-whose figures are guarded here so that they do not get worse).
+the .glb; distortion is held to what was measured, +0.03 (issue 5 asks conformal p95 <= 1.5:
+reached on every shared mesh but the alligator, 1.649, whose figure is guarded here so that it
+does not get worse).
 """
 
 import pytest
@@ -14,8 +14,8 @@ from tests.outside_checkers import check_glb
 from tritex import texture
 
 CONFORMAL_P95_MEASURED = {  # at 0.03, harmonic UV, +0.03
-    "spot": 1.45, "woody": 1.56, "alligator": 2.29, "fandisk": 1.47, "rocker-arm": 1.46,
-    "stanford-bunny": 1.53, "armadillo": 1.87,
+    "spot": 1.35, "woody": 1.43, "alligator": 1.68, "fandisk": 1.29, "rocker-arm": 1.33,
+    "stanford-bunny": 1.34, "armadillo": 1.46,
 }
 
 

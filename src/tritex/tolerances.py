@@ -51,8 +51,11 @@ THIN_NEAR = 2.0
 # Once a tiling is valid, input vertices farther than TIP_DISTANCE x L from the texture mesh
 # (and farther than (TIP_NEAR + 1) x L from a boundary loop) are on cut-off tips (claws, ear
 # tips); the farthest, TIP_SPACING x L apart, have the component remeshed at L / TIP_REFINE
-# within TIP_NEAR x L, kept if the tiling's conformal p95 falls; on a surface with holes, up to
-# TIP_DRAWS draws of their resampling (the bunny at 0.05: the first left crossings at a hole).
+# within TIP_NEAR x L, kept if the tiling's conformal p95 falls. A rebuild that does not tile
+# is followed by the next (near, refine) of TIP_ATTEMPTS (a new draw of the holes' resampling
+# each: the bunny at 0.05's first left crossings at a hole); armadillo at 0.05, unrelaxed p95
+# 2.010: (1.5, 3) and (1.5, 2.5), (1.0, 3) left crossings; (2.0, 3) 1.777 with 1314
+# triangles, (1.5, 3.5) 1.552 with 2778 (4.6 times the 598 asked for).
 # Armadillo at 0.03 (16 tips): (near, refine, distance) (1.5, 3, 1.0) p95 1.584 -> 1.433;
 # (1.0, 3, 1.0) 1.463; (1.5, 3, 0.7) 1.395 but 10 repair rounds; (1.5, 2, 1.0) and
 # (2.0, 3, 1.0) left crossings after 12 rounds.
@@ -66,7 +69,7 @@ TIP_DISTANCE = 1.0
 TIP_SPACING = 1.0
 TIP_NEAR = 1.5
 TIP_REFINE = 3.0
-TIP_DRAWS = 3
+TIP_ATTEMPTS = ((TIP_NEAR, TIP_REFINE), (TIP_NEAR, TIP_REFINE), (2.0, 3.0))
 THIN_REPAIR_REFINE = 2.0
 # Rays cast into the solid start this far (x diagonal) inside the surface.
 RAY_OFFSET_REL = 1e-6

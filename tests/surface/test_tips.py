@@ -1,11 +1,14 @@
 """Cut-off tips: a sphere with one vertex pulled out into a spike, under a texture mesh that
 skips the spike, has exactly that tip; the armadillo's claws are remeshed finer there and only
-there; meshes with no tip are left alone."""
+there; meshes with no tip are left alone; tips keep clear of holes, and refining them gets the
+bunny and the armadillo under issue 3's 1.65 at scale 0.05."""
 
 import numpy as np
+import pytest
 import trimesh
 from scipy.spatial import cKDTree
 
+import tritex
 from tests.surface.conftest import make_texture_mesh
 from tritex import tolerances as tol
 from tritex.mesh.mesh import Mesh
@@ -74,3 +77,30 @@ def test_claws_are_remeshed_finer_near_their_tips_only():
 def test_meshes_without_tips_are_left_alone():
     assert refine_cut_off_tips(make_texture_mesh("spot", 0.03)) is None
     assert refine_cut_off_tips(make_texture_mesh("fandisk", 0.05)) is None
+
+
+@pytest.mark.parametrize(("name", "measured"), [("stanford-bunny", 1.462), ("armadillo", 1.604)])
+def test_tips_refined_at_the_coarsest_scale(name, measured):
+    # Bunny at 0.05 (holes): the first rebuild's new draw of the holes left crossings there,
+    # the second tiles (1.721 before); armadillo at 0.05: the first left crossings next to the
+    # claws, the one reaching 2 L tiles (1.893 before). Issue 3 asks <= 1.65 at 0.05.
+    tm = make_texture_mesh(name, 0.05)
+    tiling = tritex.tile_surface(tm.mesh, tm)
+    assert len(tiling.texture_mesh.refined_near) > 0
+    assert tiling.figures.distortion["conformal_p95"] <= measured + 0.02
+
+
+def test_tips_keep_clear_of_holes():
+    tm = make_texture_mesh("stanford-bunny", 0.05)
+    clearance = (tol.TIP_NEAR + 1) * tm.edge_length
+    tips = cut_off_tips(tm, clearance)
+    assert len(tips) >= 4  # measured 8, on the ears
+    rims = tm.mesh.vertices[np.concatenate(tm.mesh.boundary_loops)]
+    assert (cKDTree(rims).query(tips)[0] > clearance).all()
+    # The ear tips are 9.5-11.3 L from the holes: a clearance of 10 L drops one.
+    far = cut_off_tips(tm, 10 * tm.edge_length)
+    assert 0 < len(far) < len(tips)
+    assert (cKDTree(rims).query(far)[0] > 10 * tm.edge_length).all()
+    refined = refine_cut_off_tips(tm, seed=1)
+    assert refined.summary()["boundary_loops"] == {"input": 5, "texture_mesh": 5}
+    assert refined.summary()["euler"]["texture_mesh"] == refined.summary()["euler"]["input"]

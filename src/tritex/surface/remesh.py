@@ -154,9 +154,10 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
     return _rebuilt_components(tm, dense, places)
 
 
-def refine_cut_off_tips(tm: TextureMesh, seed: int = 0) -> TextureMesh | None:
+def refine_cut_off_tips(tm: TextureMesh, near: float = tol.TIP_NEAR,
+                        refine: float = tol.TIP_REFINE, seed: int = 0) -> TextureMesh | None:
     """``tm`` with each component that it cuts a tip off (:func:`cut_off_tips`) remeshed at
-    ``L / TIP_REFINE`` within ``TIP_NEAR x L`` of the tips; None when there is none.
+    ``L / refine`` within ``near x L`` of the tips; None when there is none.
 
     A claw thinner than L is spanned by one texture triangle whose patch wraps the whole claw
     (the armadillo at 0.03: patches of 6-18 times their flat triangle's area hold half of the
@@ -164,8 +165,8 @@ def refine_cut_off_tips(tm: TextureMesh, seed: int = 0) -> TextureMesh | None:
 
     A component with boundary loops is remeshed whole, its loops resampled again (drawn with
     ``seed``) and the vertices near the tips kept (:func:`_resampled_keeping_fine`); tips are
-    only taken farther than ``(TIP_NEAR + 1) x L`` from every loop, so that the fine part
-    never reaches one.
+    only taken farther than ``(near + 1) x L`` from every loop, so that the fine part never
+    reaches one.
 
     Returns
     -------
@@ -174,23 +175,23 @@ def refine_cut_off_tips(tm: TextureMesh, seed: int = 0) -> TextureMesh | None:
     """
     from scipy.spatial import cKDTree
 
-    tips = cut_off_tips(tm)
+    tips = cut_off_tips(tm, (near + 1) * tm.edge_length)
     if not len(tips):
         return None
     places = np.vstack([tm.refined_near, tips])
 
     def dense(part):
-        near = cKDTree(tips).query(part.vertices)[0] <= tol.TIP_NEAR * tm.edge_length
-        return (lambda h: (near, tol.TIP_REFINE)) if near.any() else None
+        fine = cKDTree(tips).query(part.vertices)[0] <= near * tm.edge_length
+        return (lambda h: (fine, refine)) if fine.any() else None
 
     return _rebuilt_components(tm, dense, places, np.random.default_rng(seed))
 
 
-def cut_off_tips(tm: TextureMesh) -> np.ndarray:
+def cut_off_tips(tm: TextureMesh, clearance: float = 0.0) -> np.ndarray:
     """(p, 3) float64: the tips of the parts of ``tm.mesh`` that ``tm`` leaves out, farther
     than ``TIP_DISTANCE x L`` from its triangles (claws, ear tips) and farther than
-    ``(TIP_NEAR + 1) x L`` from the boundary loops: the farthest input vertices, greedily, each
-    at least ``TIP_SPACING x L`` from the others.
+    ``clearance`` (mesh units) from the boundary loops: the farthest input vertices, greedily,
+    each at least ``TIP_SPACING x L`` from the others.
     """
     import igl
     from scipy.spatial import cKDTree
@@ -203,7 +204,7 @@ def cut_off_tips(tm: TextureMesh) -> np.ndarray:
     rims = np.concatenate(mesh.boundary_loops) if mesh.boundary_loops else np.zeros(0, np.int64)
     if len(rims):  # a tip's fine remesh must not reach a hole, which is resampled at L
         clear = cKDTree(mesh.vertices[rims]).query(mesh.vertices[far])[0]
-        far = far[clear > (tol.TIP_NEAR + 1) * length]
+        far = far[clear > clearance]
     far = far[np.argsort(-d[far], kind="stable")]
     tree = cKDTree(mesh.vertices[far])
     taken = np.zeros(len(far), bool)

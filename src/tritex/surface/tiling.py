@@ -196,17 +196,20 @@ def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
     runs once, on the one kept); otherwise the one given. ``(tm, cut, counts)``, counts summed
     over both.
 
-    A surface with holes has them resampled again in the rebuild, a new draw whose repair may
-    not converge there (the bunny at 0.05: seed 0 left 31 crossing edges at its torn holes,
-    seeds 1-3 tiled): up to ``TIP_DRAWS`` draws are tried.
+    Where the rebuild does not tile, the next of ``TIP_ATTEMPTS`` is tried: the armadillo at
+    0.05 leaves crossings where L/3 meets L within 1.5 L of its claws, and tiles with the fine
+    part reaching 2 L. A surface with holes also has them resampled again, a new draw each
+    attempt (the bunny at 0.05: the first left 31 crossing edges at its torn holes).
     """
     from .remesh import refine_cut_off_tips
 
     if _wrapped_area_fraction(tm, cut) < tol.TIP_WRAPPED_AREA:
         return tm, cut, counts
-    for draw in range(tol.TIP_DRAWS if mesh.boundary_loops else 1):
+    for draw, (near, refine) in enumerate(tol.TIP_ATTEMPTS):
+        if draw and not mesh.boundary_loops and (near, refine) == tol.TIP_ATTEMPTS[draw - 1]:
+            continue  # a closed surface rebuilds the same way
         t0 = time.perf_counter()
-        refined = refine_cut_off_tips(tm, draw)
+        refined = refine_cut_off_tips(tm, near, refine, draw)
         timings["tips"] += time.perf_counter() - t0
         if refined is None:
             return tm, cut, counts
