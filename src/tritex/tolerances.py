@@ -53,9 +53,10 @@ THIN_NEAR = 2.0
 # tips); the farthest, TIP_SPACING x L apart, have the component remeshed at L / TIP_REFINE
 # within TIP_NEAR x L, kept if the tiling's conformal p95 falls. A rebuild that does not tile
 # is followed by the next (near, refine) of TIP_ATTEMPTS (a new draw of the holes' resampling
-# each: the bunny at 0.05's first left crossings at a hole); armadillo at 0.05, unrelaxed p95
-# 2.010: (1.5, 3) and (1.5, 2.5), (1.0, 3) left crossings; (2.0, 3) 1.777 with 1314
-# triangles, (1.5, 3.5) 1.552 with 2778 (4.6 times the 598 asked for).
+# each: the bunny at 0.05's first left crossings at a hole). Armadillo at 0.05 with a sideways
+# triangle at a finger (before surface/sideways.py), unrelaxed p95 2.010: (1.5, 3), (1.5, 2.5)
+# and (1.0, 3) left crossings; (2.0, 3) 1.777 with 1314 triangles, (1.5, 3.5) 1.552 with 2778
+# (4.6 times the 598 asked for). Without it, (1.5, 3) tiles: 1.630 relaxed, 968 triangles.
 # Armadillo at 0.03 (16 tips): (near, refine, distance) (1.5, 3, 1.0) p95 1.584 -> 1.433;
 # (1.0, 3, 1.0) 1.463; (1.5, 3, 0.7) 1.395 but 10 repair rounds; (1.5, 2, 1.0) and
 # (2.0, 3, 1.0) left crossings after 12 rounds.
@@ -325,6 +326,13 @@ RELAX_AREA_FLOOR = 0.2
 # Rounds of RELAX_SWEEPS sweeps and a boundary slide (3 x 3 sweeps: bunny 0.03 p95 1.61 for
 # 1.63, 0.02 s more; 3 x 1 or 2 x 3: 0.01-0.03 worse).
 REGULARISE_ROUNDS = 3
+# A collapse or split that removes a texture triangle laid sideways across a thin limb must
+# leave every triangle it makes facing the surface with a cosine over this (surface/sideways.py).
+SIDEWAYS_FIX_FACING = 0.1
+# A sideways triangle is split at the input vertex farthest from it, among those closest to it
+# and within this x its mean edge length (the bunny's ear tip at 0.05 lies 2.5 L out: split
+# there, the three long edges took the edge CV from 0.146 to 0.170).
+SIDEWAYS_TIP_REACH = 1.0
 # Valence flips (at most FLIP_ROUNDS rounds) may not raise the pair's largest MIPS energy
 # beyond FLIP_VALENCE_MAX_MIPS (K = 2); boundary vertices weigh FLIP_BOUNDARY_WEIGHT.
 FLIP_ROUNDS = 10

@@ -6,11 +6,9 @@ import pytest
 from tests.conftest import ALL_MESHES, CLOSED_MESHES, shared_mesh
 from tritex import ParameterError, mesh_from_arrays, texture_mesh
 from tritex.metrics.texture_mesh_quality import facing, triangle_angles_deg
-from tritex.tolerances import FOLDED_FACING, SLIDE_EDGE_RANGE
+from tritex.tolerances import SLIDE_EDGE_RANGE
 
 ON_SURFACE_TOL = 1e-9  # x diagonal
-# Sideways triangles (laid across a limb thinner than L) measured at scale 0.05; none elsewhere.
-SIDEWAYS_KNOWN = {("stanford-bunny", 0.05): 2, ("armadillo", 0.05): 3}
 
 
 def unit_square(n=4):
@@ -112,14 +110,13 @@ def test_invariants_on_shared_meshes(name, scale):
 
     d, _, _ = igl.point_mesh_squared_distance(tm.positions, mesh.vertices, mesh.faces)
     assert np.sqrt(d.max()) <= ON_SURFACE_TOL * mesh.diagonal
-    # No triangle folded over the surface; every one facing the way the surface under it
-    # does, except where the scale is coarser than a limb (known: the bunny's ears and the
-    # armadillo's fingers at 0.05, reported as sideways_triangles).
+    # Every triangle facing the way the surface under it does (the one laid sideways across
+    # the bunny's ear tip and the one across an armadillo finger at 0.05 are split and
+    # collapsed away: surface/sideways.py).
     cos = facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces])
-    assert cos.min() > FOLDED_FACING
+    assert cos.min() > 0
     q = tm.summary()
-    assert q["sideways_triangles"] == int((cos <= 0).sum())
-    assert q["sideways_triangles"] <= SIDEWAYS_KNOWN.get((name, scale), 0)
+    assert q["sideways_triangles"] == 0
     # The bunny's smallest holes are 2.4-5 L round: they take more, shorter boundary edges (down
     # to BOUNDARY_EDGE_MIN x L) so that no arc bulges into the surface; at 0.05 the smallest is
     # 0.9 L across and wiggles, a triangle of 0.61 L sides (0.45 L from its drawn phase).
@@ -131,7 +128,7 @@ def test_invariants_on_shared_meshes(name, scale):
         assert q["edge_length_cv"] <= 0.15
     elif name != "alligator" or scale == 0.02:
         assert q["frac_angle_below_30"] <= 0.03
-        # Measured: bunny 0.127 / 0.148, woody 0.131 / 0.130, alligator 0.155 at 0.02 (its 0.05,
+        # Measured: bunny 0.127 / 0.145, woody 0.131 / 0.130, alligator 0.155 at 0.02 (its 0.05,
         # 82 triangles, is 0.277: the 0.15 is not met there).
         assert q["edge_length_cv"] <= (0.155 if name == "alligator" else 0.15)
 

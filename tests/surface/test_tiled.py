@@ -62,10 +62,14 @@ def test_no_draw_tiles(monkeypatch):
 
 
 def test_a_draw_that_does_not_tile_is_drawn_again():
-    # The alligator at 0.1 with seed 1 does not tile (298 edges still cross); seed 2 does.
-    result = tiled.tiled_surface(shared_mesh("alligator"), scale=0.1, seed=1)
-    assert result.seed == 2 and len(result.failed) == 1
+    # The alligator at 0.1 (L = 102 on a body 176 tall): seed 3 smears 4.9% of the surface
+    # over distortion 10, seed 4 tiles; seed 1 leaves 298 crossing edges.
+    result = tiled.tiled_surface(shared_mesh("alligator"), scale=0.1, seed=3)
+    assert result.seed == 4 and len(result.failed) == 1
+    assert "distortion above 10" in result.failed[0].reason
     assert result.tiling.figures.crossing_chords == 0
+    assert "still cross" in tiled.tiled_surface(shared_mesh("alligator"), scale=0.1,
+                                                seed=1).failed[0].reason
     assert not any(tiled.tiled_surface(shared_mesh("spot"), scale=0.05).notes())
 
 

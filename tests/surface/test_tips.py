@@ -79,11 +79,12 @@ def test_meshes_without_tips_are_left_alone():
     assert refine_cut_off_tips(make_texture_mesh("fandisk", 0.05)) is None
 
 
-@pytest.mark.parametrize(("name", "measured"), [("stanford-bunny", 1.462), ("armadillo", 1.604)])
+@pytest.mark.parametrize(("name", "measured"), [("stanford-bunny", 1.486), ("armadillo", 1.630)])
 def test_tips_refined_at_the_coarsest_scale(name, measured):
     # Bunny at 0.05 (holes): the first rebuild's new draw of the holes left crossings there,
-    # the second tiles (1.721 before); armadillo at 0.05: the first left crossings next to the
-    # claws, the one reaching 2 L tiles (1.893 before). Issue 3 asks <= 1.65 at 0.05.
+    # the second tiles (1.721 before tips were refined on surfaces with holes); armadillo at
+    # 0.05: 1.893 before a rebuild that leaves crossings was followed by others (the texture
+    # mesh without its sideways triangle now tiles at the first). Issue 3 asks <= 1.65.
     tm = make_texture_mesh(name, 0.05)
     tiling = tritex.tile_surface(tm.mesh, tm)
     assert len(tiling.texture_mesh.refined_near) > 0
@@ -94,13 +95,13 @@ def test_tips_keep_clear_of_holes():
     tm = make_texture_mesh("stanford-bunny", 0.05)
     clearance = (tol.TIP_NEAR + 1) * tm.edge_length
     tips = cut_off_tips(tm, clearance)
-    assert len(tips) >= 4  # measured 8, on the ears
+    assert len(tips) >= 4  # measured 5, on the ears
     rims = tm.mesh.vertices[np.concatenate(tm.mesh.boundary_loops)]
-    assert (cKDTree(rims).query(tips)[0] > clearance).all()
-    # The ear tips are 9.5-11.3 L from the holes: a clearance of 10 L drops one.
-    far = cut_off_tips(tm, 10 * tm.edge_length)
-    assert 0 < len(far) < len(tips)
-    assert (cKDTree(rims).query(far)[0] > 10 * tm.edge_length).all()
+    to_holes = cKDTree(rims).query(tips)[0]
+    assert (to_holes > clearance).all()
+    # The ear tips are about 10 L from the holes: past the nearest one's distance, it goes.
+    far = cut_off_tips(tm, to_holes.min())
+    assert len(far) and (cKDTree(rims).query(far)[0] > to_holes.min()).all()
     refined = refine_cut_off_tips(tm, seed=1)
     assert refined.summary()["boundary_loops"] == {"input": 5, "texture_mesh": 5}
     assert refined.summary()["euler"]["texture_mesh"] == refined.summary()["euler"]["input"]

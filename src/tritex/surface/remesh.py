@@ -314,6 +314,7 @@ def _try_length(part: Mesh, length: float, rng, dense):
         on_b[loop] = True
     faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b, tol.IMPROVE_ROUNDS)
     regular = _regularise(part, (faces, bary), g, on_b, length)
+    regular, on_b = _without_sideways(part, regular, on_b, length)
     problem = _problem(part, *regular)
     if problem is None:
         return *regular, on_b, None
@@ -321,6 +322,24 @@ def _try_length(part: Mesh, length: float, rng, dense):
     # as it was before, and keep that one if it is valid.
     problem = _problem(part, faces, bary, g)
     return faces, bary, g, on_b, problem
+
+
+def _without_sideways(part: Mesh, regular, on_b, length: float):
+    """``(regular, on_b)`` with texture triangles laid sideways across thin limbs collapsed or
+    split away (:func:`~tritex.surface.sideways.fix_sideways_triangles`) and the mesh
+    regularised again, when that leaves fewer of them; else as given."""
+    from .sideways import fix_sideways_triangles
+
+    def sideways(faces, bary, g):
+        x = surface_positions(part, faces, bary)
+        return int((facing(x, g, part.face_normals[faces]) <= 0).sum())
+
+    before = sideways(*regular)
+    if before == 0:
+        return regular, on_b
+    faces, bary, g, fixed_b = fix_sideways_triangles(part, *regular, on_b)
+    fixed = _regularise(part, (faces, bary), g, fixed_b, length)
+    return (fixed, fixed_b) if sideways(*fixed) < before else (regular, on_b)
 
 
 def _regularise(part: Mesh, points, g, on_b, length: float):

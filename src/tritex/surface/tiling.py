@@ -196,10 +196,10 @@ def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
     runs once, on the one kept); otherwise the one given. ``(tm, cut, counts)``, counts summed
     over both.
 
-    Where the rebuild does not tile, the next of ``TIP_ATTEMPTS`` is tried: the armadillo at
-    0.05 leaves crossings where L/3 meets L within 1.5 L of its claws, and tiles with the fine
-    part reaching 2 L. A surface with holes also has them resampled again, a new draw each
-    attempt (the bunny at 0.05: the first left 31 crossing edges at its torn holes).
+    Where the rebuild does not tile, the next of ``TIP_ATTEMPTS`` is tried: crossings where L/3
+    meets L next to a claw can go with the fine part reaching 2 L. A surface with holes also
+    has them resampled again, a new draw each attempt (the bunny at 0.05: the first left 31
+    crossing edges at its torn holes).
     """
     from .remesh import refine_cut_off_tips
 
