@@ -11,8 +11,9 @@ class MeshError(TritexError):
 
 
 class TilingError(TritexError):
-    """A texture mesh whose geodesic edges still cross or touch after every repair round (too
-    coarse for the surface somewhere: a thin limb, a torn hole)."""
+    """A texture mesh that does not tile the surface: its geodesic edges still cross or touch
+    after every repair round, or its patches smear their tiles (too coarse for the surface
+    somewhere: a thin limb, a torn hole)."""
 
 
 class TileSetError(TritexError):

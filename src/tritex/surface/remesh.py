@@ -28,7 +28,8 @@ bunny in <= 2 s):
   the pair's MIPS energy (bunny tiling failed: crossing geodesics), a size term in the energy
   (raised p95 by 0.1 for little less edge spread), skipping stars that wrap round a ridge.
   Should regularising fold a star wrapped round a limb thinner than L, the mesh from before it
-  is kept.
+  is kept. A triangle left sideways across such a limb is then collapsed or split away
+  (:mod:`~tritex.surface.sideways`).
 - Where a hole's arcs bulge, points are added only while boundary edges stay over L/2.
 - A component whose texture mesh is invalid at the requested length (the scale is too coarse
   for a thin limb or a handle, so its topology breaks or triangles fold flat against the

@@ -8,8 +8,9 @@ help, its neighbours straddle the limb too. Two moves, the first that works:
 
 - collapse one of its edges (the shortest allowed), which removes it and its neighbour across
   that edge: the armadillo's (the star around the kept vertex then follows the finger);
-- split it in three at the tip it cuts off (the input vertex farthest from it among those
-  closest to it): the bunny's, whose ear tip lies 2.5 L beyond it.
+- split it in three toward the tip it cuts off (the input vertex farthest from it among those
+  closest to it, within 1 L): the bunny's, whose ear tip lies 2.5 L beyond it (split at the
+  tip itself, its three long edges took the edge CV from 0.146 to 0.170).
 """
 
 from __future__ import annotations
@@ -70,7 +71,8 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
         else:
             splits.append(t)
             touched[g[t]] = True
-    new_faces, new_bary, rows = _tip_splits(part, x, g, up, np.asarray(splits, np.int64))
+    new_faces, new_bary, rows = _tip_splits(part, x, g, up, alive,
+                                            np.asarray(splits, np.int64))
     alive[np.asarray(splits, np.int64)[np.isin(splits, rows[:, 3])]] = False
     index = np.r_[np.cumsum(keep) - 1, keep.sum() + np.arange(len(new_faces))]
     g = np.vstack([g[alive], rows[:, :3]])
@@ -78,16 +80,20 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
             np.r_[on_b[keep], np.zeros(len(new_faces), bool)])
 
 
-def _tip_splits(part, x, g, up, tris):
+def _tip_splits(part, x, g, up, alive, tris):
     """The tip of each triangle of ``tris`` as a surface point, and the rows splitting it there:
     ``(faces (s,), bary (s, 3), rows (3s, 4))``, each row three corners (the ``i``-th tip
     numbered ``len(x) + i``) and the triangle it replaces; triangles whose split would not face
-    along the surface are left out."""
+    along the surface are left out. The tip is the input vertex farthest from the triangle
+    among those nearest to it (of the ``alive`` (t,) bool triangles) and within
+    ``SIDEWAYS_TIP_REACH`` times its mean edge."""
     import igl
 
     faces, bary, rows = [], [], []
     if len(tris):
-        d2, nearest, _ = igl.point_mesh_squared_distance(part.vertices, x, g)
+        live = np.flatnonzero(alive)
+        d2, nearest, _ = igl.point_mesh_squared_distance(part.vertices, x, g[live])
+        nearest = live[nearest]
     for t in tris.tolist():
         reach = (tol.SIDEWAYS_TIP_REACH * np.linalg.norm(x[g[t]] - x[np.roll(g[t], 1)],
                                                          axis=1).mean()) ** 2

@@ -131,7 +131,8 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     ParameterError
         A bad ``uv_method``, or a texture mesh that does not lie on ``mesh``.
     TilingError
-        Geodesic edges still invalid after repair (the message gives a finer scale to use;
+        Geodesic edges still invalid after repair, or 2% of the surface mapped with distortion
+        over 10 (the message gives a finer scale to use;
         :func:`~tritex.surface.tiled.tiled_surface` tries other draws and finer scales).
     """
     if uv_method not in UV_METHODS:
