@@ -5,15 +5,17 @@ The public API (shared/DESIGN.md, section 7)::
     mesh = tritex.load_mesh("bunny.obj")
     tm = tritex.texture_mesh(mesh, scale=0.03)
     tiling = tritex.tile_surface(mesh, tm)
+    tiled = tritex.tiled_surface(mesh, scale=0.03)  # both, drawn again where a draw fails
     result = tritex.texture("bunny.obj", "cells", scale=0.03)   # the whole job
     result.save("bunny.glb"); result.render("bunny.png"); result.report
 """
 
 from ._version import __version__
-from .errors import MeshError, ParameterError, TileSetError, TritexError
+from .errors import MeshError, ParameterError, TileSetError, TilingError, TritexError
 from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
 from .pipeline import Result, texture
 from .surface import TextureMesh, Tiling, texture_mesh, tile_surface
+from .surface.tiled import TiledSurface, tiled_surface
 from .tiles import (
     Assignment,
     ConditionSet,
@@ -40,11 +42,14 @@ __all__ = [
     "SurfacePoint",
     "TextureMesh",
     "TileSetError",
+    "TiledSurface",
     "Tiling",
+    "TilingError",
     "TritexError",
     "load_mesh",
     "mesh_from_arrays",
     "texture",
     "texture_mesh",
     "tile_surface",
+    "tiled_surface",
 ]
