@@ -413,7 +413,8 @@ def _refuse_smeared(mesh, tm: TextureMesh, dist) -> None:
     """Raise TilingError when ``BROKEN_AREA`` of the surface or more maps with conformal
     distortion over ``BROKEN_DISTORTION`` (``dist``: its FaceDistortion): texture triangles laid
     over a part thinner than the scale, whose patches smear their tiles (the alligator at 0.15,
-    1.15 L tall: 7.9%; every shared mesh at 0.02-0.1: under 0.7%)."""
+    1.15 L tall: 7.9%; at 0.1: 0.67%; spot and woody at 0.15, the bunny at 0.05: 0.01% or
+    less)."""
     smeared = dist.area[~(dist.conformal <= tol.BROKEN_DISTORTION)].sum() / dist.area.sum()
     if smeared >= tol.BROKEN_AREA:
         raise TilingError(
