@@ -1,6 +1,7 @@
 """Headless renders of a textured mesh: a contact sheet of four views (front, back, left, top)
 with simple lighting and mipmapped trilinear filtering, through moderngl on Mesa's EGL (no
-display, no GPU needed)."""
+display, no GPU needed). A view that would see a flat shape edge on (a sheet in a coordinate
+plane, from its side) turns 35 degrees towards its surface instead of showing a line."""
 
 from __future__ import annotations
 
@@ -134,6 +135,19 @@ def render_views(tm, *, size: int = 512, views=FOUR_VIEWS) -> list[np.ndarray]:
         ctx.release()
 
 
+EDGE_ON = 0.05  # a view this thin (of its width) sees the shape edge on
+EDGE_ON_TILT = 35.0  # degrees such a view turns towards the surface
+
+
+def _view_frame(eye_dir, up):
+    """``(forward, right, up)`` unit vectors of a camera looking from ``eye_dir`` towards the
+    centre, ``up`` (not parallel to it) kept upwards."""
+    f = -np.asarray(eye_dir, np.float64) / np.linalg.norm(eye_dir)
+    r = np.cross(f, up)
+    r /= np.linalg.norm(r)
+    return f, r, np.cross(r, f)
+
+
 def _context():
     try:
         import moderngl
@@ -148,17 +162,26 @@ def _context():
 
 def _camera(points, eye_dir, up):
     """(4, 4) orthographic view-projection framing ``points`` from ``eye_dir``, and the light
-    direction (from the upper left of the camera)."""
+    direction (from the upper left of the camera).
+
+    A view that sees a flat shape edge on (its extent along one screen axis under ``EDGE_ON`` of
+    the other: the left and top views of a sheet in a coordinate plane) is tilted by
+    ``EDGE_ON_TILT`` degrees towards that axis, so that it shows the surface.
+    """
     centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
     radius = float(np.linalg.norm(points - centre, axis=1).max()) or 1.0
-    f = -eye_dir / np.linalg.norm(eye_dir)
-    r = np.cross(f, up)
-    r /= np.linalg.norm(r)
-    u = np.cross(r, f)
+    f, r, u = _view_frame(eye_dir, up)
+    p = points - centre
+    wide, tall = np.ptp(p @ r), np.ptp(p @ u)
+    light_side = 0.4
+    if min(wide, tall) < EDGE_ON * max(wide, tall):  # tilt towards the thin screen axis
+        a = np.radians(EDGE_ON_TILT)
+        f, r, u = _view_frame(-np.cos(a) * f + np.sin(a) * (u if tall < wide else r), up)
+        light_side = 0.0  # a headlight: the surface is seen at a slant
     view = np.eye(4)
     view[0, :3], view[1, :3], view[2, :3] = r, u, -f
     view[:3, 3] = -view[:3, :3] @ centre
     s = 1.0 / (1.05 * radius)
     proj = np.diag([s, s, -1.0 / radius, 1.0])  # depth in [-radius, radius] -> [-1, 1]
-    light = 0.8 * -f + 0.4 * u - 0.4 * r
+    light = 0.8 * -f + light_side * (u - r)
     return proj @ view, light / np.linalg.norm(light)
