@@ -328,7 +328,9 @@ def _try_length(part: Mesh, length: float, rng, dense):
 def _without_sideways(part: Mesh, regular, on_b, length: float):
     """``(regular, on_b)`` with texture triangles laid sideways across thin limbs collapsed or
     split away (:func:`~tritex.surface.sideways.fix_sideways_triangles`) and the mesh
-    regularised again, when that leaves fewer of them; else as given."""
+    regularised again, when that leaves fewer of them; else as given. More than
+    ``SIDEWAYS_MAX_FRACTION`` of them say the scale is too coarse for the component (the
+    bunny at 0.15), which :func:`_problem` then refines: they are left for it to see."""
     from .sideways import fix_sideways_triangles
 
     def sideways(faces, bary, g):
@@ -336,7 +338,7 @@ def _without_sideways(part: Mesh, regular, on_b, length: float):
         return int((facing(x, g, part.face_normals[faces]) <= 0).sum())
 
     before = sideways(*regular)
-    if before == 0:
+    if before == 0 or before > tol.SIDEWAYS_MAX_FRACTION * len(regular[2]):
         return regular, on_b
     faces, bary, g, fixed_b = fix_sideways_triangles(part, *regular, on_b)
     fixed = _regularise(part, (faces, bary), g, fixed_b, length)
