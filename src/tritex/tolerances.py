@@ -150,6 +150,8 @@ REPAIR_MIN_BISECT = 0.125
 # BROKEN_DISTORTION smears its tiles (surface/tiling.py): it fails like crossing geodesics.
 BROKEN_DISTORTION = 10.0
 BROKEN_AREA = 0.02
+# A tiling that fails suggests an edge length this many times the one it had.
+TILING_FINER_HINT = 0.7
 # A texture mesh draw that does not tile is followed by TILING_SEED_TRIES - 1 other seeds, then
 # the same at REFINE_FACTOR times finer lengths, at most TILING_FINER_TRIES times
 # (surface/tiled.py; the bunny at 0.06 tiles with seeds 0 and 3, not 1 and 2).
@@ -352,3 +354,10 @@ SLIDE_EDGE_RANGE = (0.8, 1.2)
 # 0.127 / 0.148, and p95 at 0.03 1.500 -> 1.496; the flipped UV face once seen at 0.7 was a
 # face flat along a patch side, split open since).
 BOUNDARY_EDGE_MIN = 0.7
+
+# Pictures (render/). The patch picture's views are as wide as the shape, up to
+# PATCHES_MAX_ASPECT view heights. A contact-sheet view whose extent along one screen axis is
+# under EDGE_ON of the other sees a flat shape edge on, and turns EDGE_ON_TILT degrees towards it.
+PATCHES_MAX_ASPECT = 4.0
+EDGE_ON = 0.05
+EDGE_ON_TILT = 35.0

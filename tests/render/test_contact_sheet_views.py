@@ -4,7 +4,8 @@ see a flat shape edge on turns towards its surface."""
 import numpy as np
 import pytest
 
-from tritex.render.contact_sheet import EDGE_ON_TILT, VIEWS, _camera
+from tritex.render.contact_sheet import VIEWS, _camera
+from tritex.tolerances import EDGE_ON_TILT
 
 
 def projected_extents(points, view):

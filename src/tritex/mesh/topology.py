@@ -351,6 +351,12 @@ def _grouped_kernel(keys, n):
     return ptr, order
 
 
+def csr_row_ids(ptr: np.ndarray) -> np.ndarray:
+    """(k,) int64 the row of every entry of a CSR layout with offsets ``ptr`` ((r + 1,) int):
+    the path of every path point, the group of every grouped index."""
+    return np.repeat(np.arange(len(ptr) - 1), np.diff(ptr))
+
+
 def csr_rows(ptr: np.ndarray, rows: np.ndarray) -> np.ndarray:
     """(k,) int64 positions ``ptr[r]:ptr[r + 1]`` of every row ``r`` of ``rows`` ((q,) int),
     one row after another: the entries of those rows of a CSR layout with offsets ``ptr``."""

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import tolerances as tol
 from ..errors import ParameterError, TritexError, check_range
 
 # Camera directions (from the object's centre towards the camera) and up vectors per view.
@@ -135,10 +136,6 @@ def render_views(tm, *, size: int = 512, views=FOUR_VIEWS) -> list[np.ndarray]:
         ctx.release()
 
 
-EDGE_ON = 0.05  # a view this thin (of its width) sees the shape edge on
-EDGE_ON_TILT = 35.0  # degrees such a view turns towards the surface
-
-
 def _view_frame(eye_dir, up):
     """``(forward, right, up)`` unit vectors of a camera looking from ``eye_dir`` towards the
     centre, ``up`` (not parallel to it) kept upwards."""
@@ -174,8 +171,8 @@ def _camera(points, eye_dir, up):
     p = points - centre
     wide, tall = np.ptp(p @ r), np.ptp(p @ u)
     light_side = 0.4
-    if min(wide, tall) < EDGE_ON * max(wide, tall):  # tilt towards the thin screen axis
-        a = np.radians(EDGE_ON_TILT)
+    if min(wide, tall) < tol.EDGE_ON * max(wide, tall):  # tilt towards the thin screen axis
+        a = np.radians(tol.EDGE_ON_TILT)
         f, r, u = _view_frame(-np.cos(a) * f + np.sin(a) * (u if tall < wide else r), up)
         light_side = 0.0  # a headlight: the surface is seen at a slant
     view = np.eye(4)

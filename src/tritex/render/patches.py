@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from .. import tolerances as tol
 from ..errors import check_range
 from ..io_atomic import atomic_path
-
-MAX_ASPECT = 4.0  # widest view, in view heights, for long shapes
+from ..mesh.topology import csr_row_ids
 
 
 def patch_colors(n: int) -> np.ndarray:
@@ -57,13 +57,13 @@ def render_patches(tiling, path, *, size: int = 800) -> Path:
     right, up, forward = axes[0], axes[1], axes[2]
     colors = patch_colors(int(tiling.face_patch.max()) + 1)[tiling.face_patch]
     sides = tiling.sides
-    path_id = np.repeat(np.arange(len(sides.ptr) - 1), np.diff(sides.ptr))
+    path_id = csr_row_ids(sides.ptr)
     same = path_id[1:] == path_id[:-1]
     segments = np.stack([sides.node[:-1][same], sides.node[1:][same]], axis=1)
     p = v - centre
     # Views as wide as the shape (up to 4 x size), stacked across its long side.
     aspect = np.ptp(p @ right) / max(np.ptp(p @ up), 1e-300)
-    width = int(round(size * min(max(aspect, 1.0), MAX_ASPECT)))
+    width = int(round(size * min(max(aspect, 1.0), tol.PATCHES_MAX_ASPECT)))
     views = [
         _render_view(v, tiling.faces, colors, segments, centre, right, up, forward, size, width),
         _render_view(v, tiling.faces, colors, segments, centre, -right, up, -forward, size,

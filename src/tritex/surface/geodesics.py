@@ -22,6 +22,7 @@ from ..errors import ParameterError
 from ..mesh import Mesh
 from ..mesh.topology import (
     boundary_loops,
+    csr_row_ids,
     csr_rows,
     edge_topology,
     face_components,
@@ -474,7 +475,7 @@ def _to_input_nodes(mesh: Mesh, insertion: Insertion, refined: Mesh, ptr, kind, 
     t = ta + s[is_edge] * (tb - ta)
     node = elem.copy()
     node[is_edge] = -1 - np.arange(int(is_edge.sum()))
-    path_id = np.repeat(np.arange(len(ptr) - 1), np.diff(ptr))
+    path_id = csr_row_ids(ptr)
     node, path_id = node[keep], path_id[keep]
     node_ptr = np.r_[0, np.cumsum(np.bincount(path_id, minlength=len(ptr) - 1))]
     return node_ptr, node, np.c_[e_in.astype(np.float64), t]

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..mesh.topology import index_of
+from ..mesh.topology import csr_row_ids, index_of
 from .face_triangulation import EDGE, FACE, edge_faces, triangulate_faces
 from .geodesics import GeodesicPaths
 
@@ -82,7 +82,7 @@ def cut_along_paths(mesh, paths: GeodesicPaths, texture_nodes: np.ndarray) -> Ov
     n = len(mesh.vertices)
     nodes = paths.nodes
     n_nodes = n + len(nodes.kind)
-    path_id = np.repeat(np.arange(len(paths.ptr) - 1), np.diff(paths.ptr))
+    path_id = csr_row_ids(paths.ptr)
     seg = np.flatnonzero(path_id[1:] == path_id[:-1])
     a, b = paths.node[seg], paths.node[seg + 1]
     seg_path = path_id[seg]

@@ -300,9 +300,9 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dens
 def _try_length(part: Mesh, length: float, rng, dense):
     fine, factor = (None, 1.0) if dense is None else dense(length)
     if fine is not None and fine.any():
-        u, g = _remesh_denser(part, length, fine, factor)
+        u, g, kept = _remesh_denser(part, length, fine, factor)
         if part.boundary_loops:
-            u, g = _resampled_keeping_fine(part, u, g, length, fine, rng)
+            u, g = _resampled_keeping_fine(u, g, length, kept, rng)
     else:
         u, g = _remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS)
         if part.boundary_loops:
@@ -424,6 +424,9 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
 
     Only the faces within ``length`` of a marked vertex are remeshed finely (their outer rim
     kept), and the result is sewn back into the rest of ``part`` before the coarse pass.
+
+    Returns ``(u (n', 3) float64, g (m', 3) int64, kept (k, 3) float64)``: the mesh and the
+    positions of the fine vertices it kept.
     """
     from scipy.spatial import cKDTree
 
@@ -433,21 +436,21 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
     _, nearest = cKDTree(part.vertices).query(fine_u)
     keep = fine[nearest]
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
-        return fine_u, fine_g
-    return _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS, feature=np.flatnonzero(keep))
+        return fine_u, fine_g, fine_u
+    u, g = _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS, feature=np.flatnonzero(keep))
+    return u, g, fine_u[keep]
 
 
-def _resampled_keeping_fine(part: Mesh, u, g, length: float, fine: np.ndarray, rng):
+def _resampled_keeping_fine(u, g, length: float, kept: np.ndarray, rng):
     """The boundary loops of a denser remesh resampled at ``length``, and the interior next to
-    them settled again, the vertices of the fine parts kept where they are."""
+    them settled again, its vertices at the fine positions ``kept`` (k, 3) staying where they
+    are."""
     from scipy.spatial import cKDTree
 
-    _, nearest = cKDTree(part.vertices).query(u)
-    marked = u[fine[nearest]]
     u, g = resample_boundary_loops(u, g, length, rng)
-    dist, _ = cKDTree(marked).query(u) if len(marked) else (np.full(len(u), np.inf), None)
-    keep = np.flatnonzero(dist == 0.0)
-    return _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS, feature=keep)
+    dist, _ = cKDTree(kept).query(u) if len(kept) else (np.full(len(u), np.inf), None)
+    return _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS,
+                   feature=np.flatnonzero(dist == 0.0))
 
 
 def _spliced_remesh(part: Mesh, inside: np.ndarray, length: float):

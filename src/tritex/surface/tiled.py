@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from .. import tolerances as tol
 from ..errors import TilingError
 from .texture_mesh import TextureMesh, resolve_edge_length, texture_mesh
-from .tiling import Tiling, tile_surface
+from .tiling import FINER_SCALE, Tiling, tile_surface
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class TiledSurface:
         finer = used < first.edge_length
         what = (f"edge length {used:.4g} instead of {first.edge_length:.4g}" if finer
                 else f"seed {self.seed} instead of {first.seed}")
-        why = first.reason.split(": ", 1)[-1].split("; use a finer")[0]
+        why = first.reason.split(": ", 1)[-1].split(f"; {FINER_SCALE}")[0]
         return [f"the texture mesh was drawn {len(self.failed) + 1} times ({what}): the first "
                 f"did not tile ({why})"]
 

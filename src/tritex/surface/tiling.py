@@ -181,8 +181,7 @@ def _repaired_cut(mesh, tm: TextureMesh, timings):
         if repaired is None:
             raise TilingError(
                 f"{mesh.name}: {len(bad_edges)} geodesic texture edges still cross or touch "
-                f"after {rounds} repair rounds; use a finer texture scale (edge length below "
-                f"{0.7 * given.edge_length:.4g})"
+                f"after {rounds} repair rounds; {_finer_scale_hint(given.edge_length)}"
             )
         rebuilt = len(repaired.refined_near) > len(tm.refined_near)
         before = None if rebuilt else _traced_before(cut, tm, repaired)
@@ -409,6 +408,14 @@ def _new_uv_map(tm, cut, uv_method):
     return vertices, faces, face_source, face_patch, uv, sides
 
 
+FINER_SCALE = "use a finer texture scale"
+
+
+def _finer_scale_hint(length: float) -> str:
+    """The fix a :class:`TilingError` message ends with, for a texture mesh at ``length``."""
+    return f"{FINER_SCALE} (edge length below {tol.TILING_FINER_HINT * length:.4g})"
+
+
 def _refuse_smeared(mesh, tm: TextureMesh, dist) -> None:
     """Raise TilingError when ``BROKEN_AREA`` of the surface or more maps with conformal
     distortion over ``BROKEN_DISTORTION`` (``dist``: its FaceDistortion): texture triangles laid
@@ -420,8 +427,7 @@ def _refuse_smeared(mesh, tm: TextureMesh, dist) -> None:
         raise TilingError(
             f"{mesh.name}: {100 * smeared:.1f}% of the surface maps onto its tiles with "
             f"distortion above {tol.BROKEN_DISTORTION:g}, its texture triangles wider than the "
-            f"parts under them; use a finer texture scale (edge length below "
-            f"{0.7 * tm.edge_length:.4g})"
+            f"parts under them; {_finer_scale_hint(tm.edge_length)}"
         )
 
 

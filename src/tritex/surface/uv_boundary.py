@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..mesh.topology import csr_rows
+from ..mesh.topology import csr_row_ids, csr_rows
 
 #: (3, 2) float64 tile corners c0, c1, c2 (shared/DESIGN.md section 2).
 TILE_CORNERS = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, np.sqrt(3.0) / 2.0]])
@@ -49,14 +49,27 @@ def side_parameters(vertices: np.ndarray, ptr: np.ndarray, node: np.ndarray) -> 
         Path nodes.
     """
     seg = np.linalg.norm(vertices[node[1:]] - vertices[node[:-1]], axis=1)
-    cum = np.r_[0.0, np.cumsum(seg)]
-    path = np.repeat(np.arange(len(ptr) - 1), np.diff(ptr))
+    return SideParameters(ptr=ptr, node=node, s=unit_parameters(np.r_[0.0, np.cumsum(seg)], ptr))
+
+
+def unit_parameters(cum: np.ndarray, ptr: np.ndarray) -> np.ndarray:
+    """(p,) float64 ``cum`` rescaled along each path to run from exactly 0 at its first point
+    to exactly 1 at its last.
+
+    Parameters
+    ----------
+    cum : (p,) float64
+        Non-decreasing along each path (a running sum over all paths: only differences within
+        a path count).
+    ptr : (e + 1,) int64
+        Path offsets.
+    """
+    path = csr_row_ids(ptr)
     from_start = cum - cum[ptr[:-1]][path]
-    total = (cum[ptr[1:] - 1] - cum[ptr[:-1]])[path]
-    s = from_start / total
+    s = from_start / (cum[ptr[1:] - 1] - cum[ptr[:-1]])[path]
     s[ptr[:-1]] = 0.0
     s[ptr[1:] - 1] = 1.0
-    return SideParameters(ptr=ptr, node=node, s=s)
+    return s
 
 
 def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_vertices: int):

@@ -34,7 +34,8 @@ from dataclasses import replace
 import numpy as np
 
 from .. import tolerances as tol
-from .uv_boundary import TILE_CORNERS, SideParameters, side_points
+from ..mesh.topology import csr_row_ids
+from .uv_boundary import TILE_CORNERS, SideParameters, side_points, unit_parameters
 from .uv_free_side import conformal_gradients, conformal_points
 
 
@@ -69,7 +70,7 @@ def conformal_side_parameters(vertices: np.ndarray, faces: np.ndarray, face_patc
     """
     nv = len(vertices)
     pts = side_points(sides, triangles, triangle_edges, edges, nv)
-    path = _path_of(sides)[pts.index]
+    path = csr_row_ids(sides.ptr)[pts.index]
     inner = (pts.index != sides.ptr[:-1][path]) & (pts.index != sides.ptr[1:][path] - 1)
     n = len(sides.s)
     count = np.bincount(pts.index[inner], minlength=n)
@@ -124,21 +125,9 @@ def distorted_patches(vertices: np.ndarray, faces: np.ndarray, face_patch: np.nd
     return (shape > tol.SIDE_REPARAM_SHAPE) | ~(off <= tol.SIDE_REPARAM_AREA)
 
 
-def _path_of(sides: SideParameters) -> np.ndarray:
-    """(p,) int64 path of each path point."""
-    return np.repeat(np.arange(len(sides.ptr) - 1), np.diff(sides.ptr))
-
-
 def _strictly_increasing(s: np.ndarray, sides: SideParameters) -> np.ndarray:
     """(p,) float64 ``s`` made to rise along each path by at least ``SIDE_MIN_STEP`` times its
     arc-length step, rescaled to run from exactly 0 to exactly 1."""
-    start = sides.ptr[:-1]
     step = np.maximum(np.diff(s, prepend=0.0), tol.SIDE_MIN_STEP * np.diff(sides.s, prepend=0.0))
-    step[start] = 0.0
-    cum = np.cumsum(step)
-    path = _path_of(sides)
-    rise = cum - cum[start][path]
-    out = rise / rise[sides.ptr[1:] - 1][path]
-    out[start] = 0.0
-    out[sides.ptr[1:] - 1] = 1.0
-    return out
+    step[sides.ptr[:-1]] = 0.0
+    return unit_parameters(np.cumsum(step), sides.ptr)
