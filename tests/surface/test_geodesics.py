@@ -57,6 +57,24 @@ def test_paths_on_a_curved_mesh_lie_on_the_surface():
     assert (paths.length >= chord - 1e-12).all()
 
 
+def test_paths_on_a_small_mesh_far_from_the_origin_are_the_unit_ones_scaled():
+    """geometry-central's tolerances are absolute: spot a ten-thousandth of its size, a
+    thousand units out, once gave paths 0.03 edge lengths off the mesh (and a traceback)."""
+    from dataclasses import replace
+
+    from tritex.mesh import Mesh
+
+    tm = make_texture_mesh("spot", 0.05)
+    scale, offset = 1e-4, np.array([1e3, -2e3, 5e2])
+    far = Mesh(tm.mesh.vertices * scale + offset, tm.mesh.faces, "far spot")
+    tm_far = replace(tm, mesh=far, edge_length=tm.edge_length * scale)
+    _, paths = trace(tm)
+    _, paths_far = trace(tm_far)
+    assert np.array_equal(paths.ptr, paths_far.ptr)
+    assert np.array_equal(paths.node, paths_far.node)
+    assert np.allclose(paths_far.length, paths.length * scale, rtol=1e-6)
+
+
 @pytest.mark.parametrize("region", [2.0, 0.3], ids=["local", "rim-reached"])
 def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkeypatch):
     """A repair round keeps the paths of edges whose ends did not move and traces the others on

@@ -210,6 +210,17 @@ def test_thin_parts_near_given_points_are_refined_once():
     assert refine_thin_parts_near(thick, thick.positions[:1]) is None
 
 
+def test_a_thin_part_no_denser_remesh_makes_valid_is_left_for_other_repairs(monkeypatch):
+    """A squashed spot's rim, sharper than every denser remesh tried, once raised "the
+    component is degenerate or self-intersecting" from inside the tiling's repair."""
+    from tritex.surface import remesh
+    from tritex.surface.remesh import refine_thin_parts_near
+
+    tm = texture_mesh(torus(1.0, 0.1), edge_length=0.1)
+    monkeypatch.setattr(remesh, "_try_length", lambda *a: (None,) * 4 + ("folded",))
+    assert refine_thin_parts_near(tm, tm.positions[:1]) is None
+
+
 def test_a_small_wiggly_hole_is_walked_from_the_phase_with_the_longest_short_chord():
     from tritex.surface.remesh import _equal_chords, _shortest_chord, equal_chord_parameters
 

@@ -117,14 +117,14 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
     GeodesicPaths
     """
 
-    refined = Mesh(insertion.vertices, insertion.faces)
+    refined = Mesh(_unit_frame(insertion.vertices), insertion.faces)
     ends = insertion.vertex_of_texture[texture_edges]
     reused = _reusable(before, texture_edges, boundary_edges)
     trace = np.flatnonzero(~boundary_edges & (reused < 0))
     traced, kind, elem, s, err = _trace(refined, ends, trace, len(texture_edges),
                                         repair_round=before is not None)
     worst = float(err.max()) if len(err) else 0.0
-    if worst > tol.PATH_POINT_REL * mesh.diagonal:
+    if worst > tol.PATH_POINT_REL * refined.diagonal:
         raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
     ptr = np.r_[0, np.cumsum(_path_counts(traced, trace, len(texture_edges)))]
     node_ptr, node, key = _to_input_nodes(mesh, insertion, refined, ptr, kind, elem, s)
@@ -147,6 +147,15 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
         ptr=node_ptr, node=node, nodes=all_nodes, length=length,
         on_boundary=boundary_edges.copy(),
     )
+
+
+def _unit_frame(vertices: np.ndarray) -> np.ndarray:
+    """(v, 3) float64 ``vertices`` moved to the origin and scaled to a unit bounding-box
+    diagonal: geometry-central's tolerances are absolute, and on a mesh far from the origin
+    or a thousandth of a unit across its paths came out up to a tenth of an edge off it."""
+    low = vertices.min(axis=0)
+    size = float(np.linalg.norm(vertices.max(axis=0) - low))
+    return (vertices - low) / (size if size > 0 else 1.0)
 
 
 def _path_counts(traced, trace, n_edges):

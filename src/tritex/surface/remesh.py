@@ -221,7 +221,9 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None):
     """``tm`` with each component for which ``dense(part)`` gives a rule (see
     :func:`_component_texture_mesh`) remeshed by it, the others as they are; None when no
     component is rebuilt. ``rng`` draws the resampling of the rebuilt components' boundary
-    loops."""
+    loops. A component that no denser remesh makes valid (a rim sharper than the finest try:
+    spot squashed to a quarter of its depth) keeps its texture mesh: the caller's other
+    repairs, or another draw, must do."""
     mesh = tm.mesh
     vertex_comp = mesh.face_components[tm.faces]
     parts, refinements, rebuilt = [], list(tm.refinements), False
@@ -229,14 +231,17 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
         rule = dense(part)
-        if rule is not None:
+        try:
+            if rule is None:
+                raise MeshError("not rebuilt")
             f, b, t, on_b, refined = _component_texture_mesh(part, tm.edge_length, rng, comp,
                                                              rule)
-            parts.append((face_ids[f], b, t, on_b))
-            refinements += [refined] if refined is not None else []
-            rebuilt = True
-        else:
+        except MeshError:
             parts.append(_texture_part(tm, vertex_comp == comp))
+            continue
+        parts.append((face_ids[f], b, t, on_b))
+        refinements += [refined] if refined is not None else []
+        rebuilt = True
     if not rebuilt:
         return None
     return replace(tm, **_joined(parts), refinements=tuple(refinements), refined_near=places)
