@@ -75,6 +75,24 @@ def test_paths_on_a_small_mesh_far_from_the_origin_are_the_unit_ones_scaled():
     assert np.allclose(paths_far.length, paths.length * scale, rtol=1e-6)
 
 
+def test_a_path_ending_across_a_sliver_face_reaches_its_end_vertex():
+    """The end vertex T lies 1e-11 beyond the edge the path reaches it through, the apex of a
+    sliver face on the far side: the path's last point matches that edge first, and only its
+    repeated copy (``_end_repeated``) reaches T."""
+    from tritex.mesh import Mesh
+    from tritex.surface.geodesics import _end_repeated, _recover_paths
+
+    eps = 1e-11
+    v = np.array([[0.0, 0, 0], [2, -1, 0], [2, 1, 0], [2 + eps, 0, 0]])
+    refined = Mesh(v, np.array([[0, 1, 2], [1, 3, 2]]))
+    ends, trace = np.array([[0, 3]]), np.array([0])
+    plain = [np.array([v[0], v[3]])]
+    kind, elem, _, _ = _recover_paths(refined, plain, ends, trace, 1)
+    assert kind[-1] == 1  # the edge 1-2, not the end: the path would not join its ends
+    kind, elem, _, _ = _recover_paths(refined, [_end_repeated(plain[0])], ends, trace, 1)
+    assert kind.tolist() == [0, 1, 0] and elem[-1] == 3
+
+
 @pytest.mark.parametrize("region", [2.0, 0.3], ids=["local", "rim-reached"])
 def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkeypatch):
     """A repair round keeps the paths of edges whose ends did not move and traces the others on

@@ -7,13 +7,12 @@ import tritex
 from tests.conftest import shared_mesh
 from tests.surface.conftest import make_texture_mesh
 from tritex.surface.repair import (
-    _apart_from_vertices,
     _corner_angles,
     _flip_non_delaunay,
     _path_point,
     repair_texture_mesh,
 )
-from tritex.surface.texture_mesh import TextureMesh
+from tritex.surface.texture_mesh import TextureMesh, apart_from_vertices
 
 
 def test_corner_angles_of_an_equilateral_and_a_flat_triangle():
@@ -158,16 +157,16 @@ def test_repair_never_puts_two_texture_vertices_at_one_place():
         tritex.tile_surface(mesh, tm)
 
 
-def test_places_apart_from_vertices():
+def test_placesapart_from_vertices():
     tm = make_texture_mesh("spot", 0.05)
     x, gap = tm.positions, 0.01 * tm.edge_length  # REPAIR_MIN_GAP
     points = np.stack([x[3], x[3] + [0.5 * gap, 0, 0], x[7] + [3 * gap, 0, 0],
                        x[7] + [3 * gap, 0, 0.2 * gap]])
-    assert _apart_from_vertices(tm, points, np.zeros(0, np.int64)).tolist() == [
+    assert apart_from_vertices(tm, points, np.zeros(0, np.int64)).tolist() == [
         False, False, False, False]  # on a vertex, near one, and two points on one another
-    assert _apart_from_vertices(tm, points[:3], np.array([3, 3, 7])).tolist() == [
+    assert apart_from_vertices(tm, points[:3], np.array([3, 3, 7])).tolist() == [
         False, False, True]  # the vertex moving there does not count, but both can't go
-    assert _apart_from_vertices(tm, points[[0, 2]], np.array([3, 7])).tolist() == [True, True]
+    assert apart_from_vertices(tm, points[[0, 2]], np.array([3, 7])).tolist() == [True, True]
 
 
 def test_path_point_at_a_fraction_of_the_length():

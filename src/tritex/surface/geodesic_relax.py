@@ -32,10 +32,11 @@ from numba import njit
 
 from .. import tolerances as tol
 from ..mesh.closest import closest_surface_points
+from ..mesh.surface_point import surface_positions
 from ..mesh.topology import grouped
 from .conformal_relax import star_newton, tangent_frames
 from .geodesics import GeodesicPaths
-from .texture_mesh import TextureMesh
+from .texture_mesh import TextureMesh, apart_from_vertices
 
 
 def triangle_shape_distortion(lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -138,7 +139,13 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
     move_it &= ok
     target = tm.positions[move_it] + tol.GEODESIC_RELAX_STEP * step[move_it]
     faces, bary, _ = closest_surface_points(tm.mesh, target)
-    return _with_points(tm, move_it, faces, bary)
+    # A step onto (nearly) another vertex would leave an edge without a path (squashed spot at
+    # 0.01: two vertices projected onto one rim point).
+    movers = np.flatnonzero(move_it)
+    apart = apart_from_vertices(tm, surface_positions(tm.mesh, faces, bary), movers)
+    if not apart.any():
+        return None
+    return _with_points(tm, movers[apart], faces[apart], bary[apart])
 
 
 def edge_log_vectors(tm: TextureMesh, paths: GeodesicPaths) -> np.ndarray:

@@ -202,7 +202,8 @@ def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
     if len(missing):
         solver = pp3d.EdgeFlipGeodesicSolver(refined.vertices, refined.faces)
         for i in missing.tolist():
-            traced[i] = solver.find_geodesic_path(int(pairs[i, 0]), int(pairs[i, 1]))
+            traced[i] = _end_repeated(solver.find_geodesic_path(int(pairs[i, 0]),
+                                                                int(pairs[i, 1])))
     return (traced, *_recover_paths(refined, traced, ends, trace, len(ends)))
 
 
@@ -330,10 +331,18 @@ def _paths_on(vertices, faces, ends):
 
     try:
         solver = pp3d.EdgeFlipGeodesicSolver(vertices, faces)
-        return [solver.find_geodesic_path(int(p), int(q)) if p >= 0 else None
+        return [_end_repeated(solver.find_geodesic_path(int(p), int(q))) if p >= 0 else None
                 for p, q in ends.tolist()]
     except (RuntimeError, ValueError):
         return None
+
+
+def _end_repeated(path: np.ndarray) -> np.ndarray:
+    """(q + 1, 3) ``path`` with its last point twice. Recovery drops the copy where the end
+    was matched to its vertex; where it was matched to an edge through the end (a sliver face
+    with the end vertex on its far side: squashed spot at 0.01), the copy reaches the vertex
+    from there."""
+    return np.vstack([path, path[-1:]])
 
 
 _SHARED_REFINED = None  # the refined mesh, for forked workers to read without a copy

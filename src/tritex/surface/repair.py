@@ -33,7 +33,7 @@ from .face_triangulation import EDGE, edge_faces
 from .geodesics import GeodesicPaths
 from .patches import left_triangles
 from .remesh import refine_thin_parts_near
-from .texture_mesh import TextureMesh
+from .texture_mesh import TextureMesh, apart_from_vertices
 
 
 def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.ndarray,
@@ -68,7 +68,7 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
     """
     vertex, node = _boundary_slides(tm, paths, bad_edges)
     faces, bary = _node_surface_points(tm.mesh, paths.nodes, node)
-    apart = _apart_from_vertices(tm, surface_positions(tm.mesh, faces, bary), vertex)
+    apart = apart_from_vertices(tm, surface_positions(tm.mesh, faces, bary), vertex)
     vertex, node, faces, bary = vertex[apart], node[apart], faces[apart], bary[apart]
     target = [(v, _place(f, b)) for v, f, b in zip(vertex.tolist(), faces, bary, strict=True)]
     back = np.array([t in visited for t in target], bool)
@@ -309,7 +309,7 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     # vertex that bisected it) or on another midpoint would make two vertices one: split there
     # off the middle instead.
     for frac in tol.REPAIR_OFF_MIDDLE:
-        near = np.flatnonzero(has_path & ~_apart_from_vertices(tm, mid, np.zeros(0, np.int64)))
+        near = np.flatnonzero(has_path & ~apart_from_vertices(tm, mid, np.zeros(0, np.int64)))
         if not len(near):
             break
         mid[near] = [_path_point(pos, paths.path(e), frac) for e in old_index[split][near]]
@@ -344,23 +344,6 @@ def _path_point(pos, path, frac: float = 0.5):
     i = max(i, 0)
     a = (at - cum[i]) / seg[i] if seg[i] > 0 else 0.0
     return p[i] + a * (p[i + 1] - p[i])
-
-
-def _apart_from_vertices(tm: TextureMesh, points: np.ndarray, own: np.ndarray) -> np.ndarray:
-    """(m,) bool: which of the new texture vertex places ``points`` (m, 3) lie at least
-    ``REPAIR_MIN_GAP x L`` from every texture vertex (but ``own[i]``, the vertex that moves
-    there, if any) and from every other point of ``points``."""
-    from scipy.spatial import cKDTree
-
-    gap = tol.REPAIR_MIN_GAP * tm.edge_length
-    ok = np.ones(len(points), bool)
-    if not len(points):
-        return ok
-    for i, near in enumerate(cKDTree(tm.positions).query_ball_point(points, gap)):
-        ok[i] = all(v == own[i] for v in near) if len(own) else not near
-    for i, j in cKDTree(points).query_pairs(gap):
-        ok[i] = ok[j] = False
-    return ok
 
 
 def _split_triangles(triangles, tri_edges, mid_vertex):

@@ -8,6 +8,7 @@ from functools import cached_property
 
 import numpy as np
 
+from .. import tolerances as tol
 from ..errors import ParameterError, check_range
 from ..mesh import Mesh
 from ..mesh.surface_point import SurfacePoint, surface_positions
@@ -163,3 +164,29 @@ def texture_mesh(
     length = resolve_edge_length(mesh, edge_length=edge_length, scale=scale, patches=patches)
     check_range("seed", seed, 0, 2**32 - 1, integer=True)
     return remesh_texture_mesh(mesh, length, seed, refine_thin=bool(refine_thin))
+
+
+def apart_from_vertices(tm: TextureMesh, points: np.ndarray, own: np.ndarray) -> np.ndarray:
+    """(m,) bool: which of the new texture vertex places ``points`` (m, 3) lie at least
+    ``REPAIR_MIN_GAP x L`` from every vertex of ``tm`` (but ``own[i]``, the vertex that moves
+    there, if any) and from every other point of ``points``: a repair or relaxation move
+    that would put two texture vertices (nearly) at one place is not made.
+
+    Parameters
+    ----------
+    tm : TextureMesh
+    points : (m, 3) float64
+    own : (m,) int64
+        The vertex moving to each point, or an empty array for new vertices.
+    """
+    from scipy.spatial import cKDTree
+
+    gap = tol.REPAIR_MIN_GAP * tm.edge_length
+    ok = np.ones(len(points), bool)
+    if not len(points):
+        return ok
+    for i, near in enumerate(cKDTree(tm.positions).query_ball_point(points, gap)):
+        ok[i] = all(v == own[i] for v in near) if len(own) else not near
+    for i, j in cKDTree(points).query_pairs(gap):
+        ok[i] = ok[j] = False
+    return ok
