@@ -187,14 +187,14 @@ def test_cli_says_when_the_texture_mesh_was_drawn_again(tmp_path, capsys):
     from tests.conftest import shared_mesh_path
     from tritex.cli import main
 
-    # The alligator at 0.1 with seed 3 does not tile; seed 4 does (tests/surface/test_tiled.py).
-    rc = main(["texture", str(shared_mesh_path("alligator")), "--scale", "0.1", "--seed", "3",
+    # The alligator at 0.12 with seed 1 does not tile; seed 2 does (tests/surface/test_tiled.py).
+    rc = main(["texture", str(shared_mesh_path("alligator")), "--scale", "0.12", "--seed", "1",
                "--tile-size", "64", "-o", str(tmp_path / "a.glb"),
                "--report", str(tmp_path / "a.json")])
     assert rc == 0
     notes = [line for line in capsys.readouterr().err.splitlines() if "drawn 2 times" in line]
-    assert len(notes) == 1 and "seed 4 instead of 3" in notes[0]
+    assert len(notes) == 1 and "seed 2 instead of 1" in notes[0]
     tm = json.loads((tmp_path / "a.json").read_text())["texture_mesh"]
-    assert tm["seed"] == 4 and tm["failed_draws"][0]["seed"] == 3
+    assert tm["seed"] == 2 and tm["failed_draws"][0]["seed"] == 1
     v = validate_gltf(tmp_path / "a.glb")
     assert v["errors"] == 0 and v["warnings"] == 0, v["messages"]

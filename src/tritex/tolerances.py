@@ -37,6 +37,21 @@ BOUNDARY_BULGE_MAX = 0.15
 # (surface/remesh.py). The three points farthest apart instead (0.62 L on the bunny's smallest
 # hole at 0.05) raised its p95 from 1.92 to 1.98, 1.89 to 1.96 with seed 1.
 HOLE_EDGE_MIN = 0.5
+# Outer boundary loops are sampled by dynamic programming (surface/boundary_samples.py):
+# candidates every BOUNDARY_CANDIDATE_STEP x L, chords within BOUNDARY_CHORD_RANGE x L (arcs up to
+# BOUNDARY_ARC_REACH x the longest), edges
+# costing (chord / L - 1)^2 plus BOUNDARY_OUT_WEIGHT x (bulge out / L)^2 and BOUNDARY_IN_WEIGHT x
+# (inward bulge past BOUNDARY_BULGE_MAX x chord / L)^2, corners BOUNDARY_ANGLE_WEIGHT x (their
+# per-triangle angle's offset from 60 degrees / 60)^2, the best of BOUNDARY_STARTS starts.
+# Alligator / woody harmonic p95 means at 0.02-0.05 against out weights 3 / 5 / 8 and angle
+# weights 0.5 / 1 / 2: 5 and 0.5 lowest on both but for 0.05 (within 0.04 of the best).
+BOUNDARY_CANDIDATE_STEP = 0.1
+BOUNDARY_CHORD_RANGE = (0.6, 1.5)
+BOUNDARY_ARC_REACH = 1.5
+BOUNDARY_OUT_WEIGHT = 5.0
+BOUNDARY_IN_WEIGHT = 5.0
+BOUNDARY_ANGLE_WEIGHT = 0.5
+BOUNDARY_STARTS = 3
 HOLE_PHASES = 8
 # Texture meshes refined on thin parts (texture_mesh(refine_thin=True)): parts thinner than
 # THIN_THICKNESS x L keep the vertices of a remesh at L / THIN_REFINE (armadillo at 0.02-0.05:

@@ -6,6 +6,7 @@ import pytest
 import tritex
 from tests.conftest import shared_mesh
 from tests.surface.conftest import make_texture_mesh
+from tritex import tolerances as tol
 from tritex.surface.repair import (
     _corner_angles,
     _flip_non_delaunay,
@@ -145,16 +146,19 @@ def test_defective_edges_too_short_to_bisect_leave_nothing_to_repair(monkeypatch
     assert len(repair_texture_mesh(tm, longer, bad)[0].faces) > len(tm.faces)  # bisected
 
 
-def test_repair_never_puts_two_texture_vertices_at_one_place():
-    # Alligator at 0.1, seed 1: a boundary vertex's geodesic hugs the rim up to the next
-    # boundary vertex, whose place the slide then took (a broken texture mesh, refused as a
-    # bad 'texture_mesh' parameter). Now the slide is dropped and the draw fails as a tiling.
-    from tritex.errors import TilingError
+@pytest.mark.parametrize("seed", [0, 1])
+def test_repair_never_puts_two_texture_vertices_at_one_place(seed):
+    # The alligator at 0.1 (L = 102 on a body 176 tall) takes 4 repair rounds: with equal
+    # boundary chords, seed 1 once had a slide put a boundary vertex on the next one (its
+    # geodesic hugged the rim up to it), a broken texture mesh refused as a bad parameter.
+    from scipy.spatial import cKDTree
 
     mesh = shared_mesh("alligator")
-    tm = tritex.texture_mesh(mesh, scale=0.1, seed=1)
-    with pytest.raises(TilingError, match="repair rounds"):
-        tritex.tile_surface(mesh, tm)
+    tiling = tritex.tile_surface(mesh, tritex.texture_mesh(mesh, scale=0.1, seed=seed))
+    assert tiling.figures.repair_rounds > 0
+    x = tiling.texture_mesh.positions
+    gap = cKDTree(x).query(x, k=2)[0][:, 1].min()
+    assert gap >= tol.REPAIR_MIN_GAP * tiling.texture_mesh.edge_length
 
 
 def test_placesapart_from_vertices():

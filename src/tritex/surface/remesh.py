@@ -63,6 +63,7 @@ from ..mesh.mesh import vertex_normals
 from ..mesh.surface_point import surface_positions
 from ..mesh.topology import boundary_loops, face_components
 from ..metrics.texture_mesh_quality import facing
+from .boundary_samples import boundary_sample_parameters
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
 from .improve import improve_texture_mesh
@@ -307,11 +308,11 @@ def _try_length(part: Mesh, length: float, rng, dense):
     if fine is not None and fine.any():
         u, g, kept = _remesh_denser(part, length, fine, factor)
         if part.boundary_loops:
-            u, g = _resampled_keeping_fine(u, g, length, kept, rng)
+            u, g = _resampled_keeping_fine(part, u, g, length, kept, rng)
     else:
         u, g = _remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS)
         if part.boundary_loops:
-            u, g = resample_boundary_loops(u, g, length, rng)
+            u, g = resample_boundary_loops(part, u, g, length, rng)
             u, g = _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS)
         u, g = _calibrate_count(part, u, g, length)
     faces, bary, _ = closest_surface_points(part, u)
@@ -446,13 +447,13 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
     return u, g, fine_u[keep]
 
 
-def _resampled_keeping_fine(u, g, length: float, kept: np.ndarray, rng):
+def _resampled_keeping_fine(part: Mesh, u, g, length: float, kept: np.ndarray, rng):
     """The boundary loops of a denser remesh resampled at ``length``, and the interior next to
     them settled again, its vertices at the fine positions ``kept`` (k, 3) staying where they
     are."""
     from scipy.spatial import cKDTree
 
-    u, g = resample_boundary_loops(u, g, length, rng)
+    u, g = resample_boundary_loops(part, u, g, length, rng)
     dist, _ = cKDTree(kept).query(u) if len(kept) else (np.full(len(u), np.inf), None)
     return _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS,
                    feature=np.flatnonzero(dist == 0.0))
@@ -494,16 +495,22 @@ def _calibrate_count(part: Mesh, u, g, length):
     return u, g
 
 
-def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
-    """Resample every boundary loop of a triangle mesh at spacing close to ``length``.
+def resample_boundary_loops(part: Mesh, u: np.ndarray, g: np.ndarray, length: float, rng):
+    """Resample every boundary loop of a remesh of ``part`` at spacing close to ``length``.
 
-    Vertices stay on the loops' polylines: long edges are split, vertices nearest to evenly
-    spaced arc-length targets are kept and moved onto them, the rest are collapsed into their
-    nearest kept neighbour along the loop.
+    Vertices stay on the loops' polylines: long edges are split, vertices nearest to target
+    arc lengths (:func:`equal_chord_parameters` around holes, else
+    :func:`~tritex.surface.boundary_samples.boundary_sample_parameters`) are kept and moved onto
+    them, the rest are collapsed into their nearest kept neighbour along the loop.
 
     Parameters
     ----------
+    part : Mesh
+        The input component: whether a loop is a hole is judged on it (the remesh's normals next
+        to a loop are those of triangles L across, and tilted: one of the bunny's holes turned
+        +0.35 turns about them at 0.05, -1.00 about the input's).
     u : (n, 3) float64
+        The remesh, its boundary vertices on ``part``'s boundary.
     g : (m, 3) int64
     length : float
     rng : numpy.random.Generator
@@ -518,13 +525,15 @@ def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
     u, g = _split_long_boundary_edges(u, g, length)
     u = u.copy()
     normals = vertex_normals(u, g)
+    hole_of = _hole_vertices(part)
     merges = []
     for loop in boundary_loops(g):
         p = u[loop]
         s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
-        hole = _turning(p, normals[loop]) < 0  # the surface lies outside the loop
-        targets = equal_chord_parameters(p, s, length, rng.uniform(),
-                                         normals[loop] if hole else None)
+        if hole_of(p).mean() > 0.5:  # a hole: the surface lies outside the loop
+            targets = equal_chord_parameters(p, s, length, rng.uniform(), normals[loop])
+        else:
+            targets = boundary_sample_parameters(p, s, normals[loop], length, rng.uniform())
         gap = _circular(s[:-1, None] - targets[None, :], s[-1])
         kept, first = np.unique(np.argmin(np.abs(gap), axis=0), return_index=True)
         if len(kept) < 3:
@@ -547,6 +556,22 @@ def resample_boundary_loops(u: np.ndarray, g: np.ndarray, length: float, rng):
     g = _collapse_boundary_vertices(u, g, merges)
     used, inverse = np.unique(g, return_inverse=True)
     return u[used], inverse.reshape(-1, 3)
+
+
+def _hole_vertices(part: Mesh):
+    """A function of points (k, 3) on ``part``'s boundary: (k,) bool, whether the nearest
+    boundary vertex's loop is a hole (the surface outside it: negative turning about the
+    input's normals)."""
+    from scipy.spatial import cKDTree
+
+    loops = part.boundary_loops
+    if not loops:
+        return lambda points: np.zeros(len(points), bool)
+    normals = vertex_normals(part.vertices, part.faces)
+    flags = np.concatenate([np.full(len(lp), _turning(part.vertices[lp], normals[lp]) < 0)
+                            for lp in loops])
+    tree = cKDTree(part.vertices[np.concatenate(loops)])
+    return lambda points: flags[tree.query(points)[1]]
 
 
 def _turning(p: np.ndarray, normals: np.ndarray) -> float:
