@@ -51,10 +51,15 @@ def split_flat_faces(vertices: np.ndarray, faces: np.ndarray, face_source: np.nd
     side_key = np.minimum(faces, nxt) * nv + np.maximum(faces, nxt)  # (f, 3)
     chosen = np.unique(side_key[rows, side])
     hit = np.isin(side_key, chosen)
-    # An edge whose faces would be split twice waits for the next call.
-    clash = np.unique(side_key[hit.sum(axis=1) > 1])
-    hit &= ~np.isin(side_key, clash)
-    chosen = np.setdiff1d(chosen, clash)
+    # A face with two chosen edges keeps the first (least key) and the other edge waits for
+    # the next call: the least key of a clash always goes, so every call splits something (two
+    # flat faces across one edge, each choosing another edge, once waited for ever: a scan's
+    # ragged hole, a flipped face left).
+    twice = np.flatnonzero(hit.sum(axis=1) > 1)
+    keys = np.where(hit[twice], side_key[twice], np.iinfo(np.int64).max)
+    later = hit[twice] & (keys > keys.min(axis=1, keepdims=True))
+    chosen = np.setdiff1d(chosen, side_key[twice][later])
+    hit = np.isin(side_key, chosen)
     f, j = np.nonzero(hit)
     mid = nv + np.searchsorted(chosen, side_key[f, j])
     u, w, x = faces[f, j], nxt[f, j], faces[f, (j + 2) % 3]
