@@ -113,3 +113,18 @@ def test_a_corner_between_two_free_sides_is_free_and_a_blunt_tip_maps_conformall
                           weights=face_distortion(vertices, faces, arc, SCALE).area)
                - np.sqrt(3.0)) <= 1e-9
     assert np.abs(face_distortion(vertices, faces, free, SCALE).conformal - 1).max() <= 1e-6
+
+
+def test_a_patch_every_map_of_which_is_bad_keeps_the_one_with_fewest_flat_faces():
+    from tritex.surface.uv_free_side import _best_maps
+
+    positions = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 0], [0, 1, 0]]],
+                         float)
+    good = [[0.2, 0.1], [0.4, 0.1], [0.3, 0.25]]
+    flat = [[0.2, 0.1], [0.3, 0.1], [0.4, 0.1]]
+    out = [[0.2, -0.01], [0.4, 0.1], [0.3, 0.25]]  # 0.01 below the tile's edge 0
+    one = np.zeros(2, np.int64)
+    maps = [np.array(m, float) for m in ([flat, flat], [flat, good], [out, good])]
+    assert _best_maps(positions, maps, one, 1).tolist() == [2]  # none flat, a little outside
+    maps[1] = np.array([good, good], float)
+    assert _best_maps(positions, maps, one, 1).tolist() == [1]  # the one good map

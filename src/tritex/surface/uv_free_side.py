@@ -305,17 +305,29 @@ def _normal_kernel(dx, dy, corner, width, first, along, offset, ptr, order, m):
 def _best_maps(positions, maps, face_patch, n_patches) -> np.ndarray:
     """(t,) int64 index, per patch, of the map in ``maps`` (each (f, 3, 2) UV, the first the
     arc-length one) with the least area-weighted mean conformal distortion among those that flip
-    no face and stay in the tile; ``positions`` (f, 3, 3) are the faces' corners."""
+    no face and stay in the tile; ``positions`` (f, 3, 3) are the faces' corners. Where every
+    map flips or leaves the tile, the one that flips fewest faces, then the one that leaves it
+    least (a patch of a ragged hole with an interior vertex whose neighbours all lie on one
+    free side: 4 flat faces arc-length, 1 free)."""
     from ..metrics.distortion import face_distortion
 
     faces = np.arange(3 * len(positions)).reshape(-1, 3)
-    scores = []
+    scores, fallbacks = [], []
     for m in maps:
         d = face_distortion(positions.reshape(-1, 3), faces, m, 1.0)
         a, b = m[:, 1] - m[:, 0], m[:, 2] - m[:, 0]
         area2 = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
         outside = -tile_edge_distance(m.reshape(-1, 2)).min(axis=1).reshape(-1, 3).min(axis=1)
-        bad = (area2 <= tol.FLAT_FACE_UV_AREA) | (outside > tol.FREE_SIDE_OUTSIDE)
+        flat = area2 <= tol.FLAT_FACE_UV_AREA
+        bad = flat | (outside > tol.FREE_SIDE_OUTSIDE)
         score = np.bincount(face_patch, d.area * np.where(bad, 0.0, d.conformal), n_patches)
         scores.append(np.where(np.bincount(face_patch, bad, n_patches) > 0, np.inf, score))
-    return np.argmin(np.stack(scores), axis=0)
+        most_out = np.zeros(n_patches)
+        np.maximum.at(most_out, face_patch, outside)
+        # Outside by under a tile's width, so the count of flat faces decides first.
+        fallbacks.append(np.bincount(face_patch, flat, n_patches) + np.clip(most_out, 0.0, 0.5))
+    scores = np.stack(scores)
+    best = np.argmin(scores, axis=0)
+    stuck = ~np.isfinite(scores.min(axis=0))
+    best[stuck] = np.argmin(np.stack(fallbacks)[:, stuck], axis=0)
+    return best
