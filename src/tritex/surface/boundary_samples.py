@@ -68,10 +68,12 @@ def boundary_sample_parameters(p: np.ndarray, s: np.ndarray, normals: np.ndarray
     total = float(s[-1])
     cand = _candidates(s, tol.BOUNDARY_CANDIDATE_STEP * length, phase)
     first = (phase + np.arange(tol.BOUNDARY_STARTS)) * length / tol.BOUNDARY_STARTS
+    ext_p, ext_s = extended_loop(p, s)
+    ext = (ext_p, ext_s, extended_loop(normals, s)[0])
     best, best_cost = None, np.inf
     for t0 in np.unique(cand[np.searchsorted(cand, first) % len(cand)]):
         rolled = np.r_[cand[cand >= t0], cand[cand < t0] + total, t0 + total]
-        chain, cost = _cheapest_chain(p, s, normals, length, rolled)
+        chain, cost = _cheapest_chain(ext, length, rolled)
         if len(chain) >= 3 and cost < best_cost:
             best, best_cost = rolled[chain], cost
     if best is None:
@@ -89,15 +91,20 @@ def _candidates(s: np.ndarray, step: float, phase: float) -> np.ndarray:
     return np.unique(np.r_[grid[grid < total], s[:-1][first]])
 
 
-def _cheapest_chain(p, s, normals, length, t):
+def extended_loop(p: np.ndarray, s: np.ndarray):
+    """The closed polyline ``p`` (k, d) run twice, (2k + 1, d), with its arc lengths
+    (2k + 1,) from the cumulative ones ``s`` (k + 1,): a walk round it from any start stays in
+    one array."""
+    total = s[-1]
+    return np.vstack([p, p, p[:1]]), np.r_[s[:-1], s[:-1] + total, 2 * total]
+
+
+def _cheapest_chain(ext, length, t):
     """Indices into ``t`` (c,) of the cheapest chain from its first candidate to its last (the
     first again, a perimeter on), without the last, and the chain's cost; an empty chain if
-    there is none."""
-    total = float(s[-1])
-    ext_p = np.vstack([p, p, p[:1]])
-    ext_s = np.r_[s[:-1], s[:-1] + total, 2 * total]
-    ext_n = np.vstack([normals, normals, normals[:1]])
-    return _chain_kernel(ext_p, ext_s, ext_n, t, float(length), *tol.BOUNDARY_CHORD_RANGE,
+    there is none. ``ext``: the loop's positions, arc lengths and normals run twice
+    (:func:`extended_loop`)."""
+    return _chain_kernel(*ext, t, float(length), *tol.BOUNDARY_CHORD_RANGE,
                          tol.BOUNDARY_ARC_REACH, tol.BOUNDARY_OUT_WEIGHT, tol.BOUNDARY_IN_WEIGHT,
                          tol.BOUNDARY_BULGE_MAX, tol.BOUNDARY_ANGLE_WEIGHT)
 

@@ -63,7 +63,7 @@ from ..mesh.mesh import vertex_normals
 from ..mesh.surface_point import surface_positions
 from ..mesh.topology import boundary_loops, face_components
 from ..metrics.texture_mesh_quality import facing
-from .boundary_samples import boundary_sample_parameters
+from .boundary_samples import boundary_sample_parameters, extended_loop
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
 from .improve import improve_texture_mesh
@@ -232,14 +232,16 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
         rule = dense(part)
-        try:
-            if rule is None:
-                raise MeshError("not rebuilt")
-            f, b, t, on_b, refined = _component_texture_mesh(part, tm.edge_length, rng, comp,
-                                                             rule)
-        except MeshError:
+        built = None
+        if rule is not None:
+            try:
+                built = _component_texture_mesh(part, tm.edge_length, rng, comp, rule)
+            except MeshError:  # no denser remesh makes it valid: it stays as it is
+                pass
+        if built is None:
             parts.append(_texture_part(tm, vertex_comp == comp))
             continue
+        f, b, t, on_b, refined = built
         parts.append((face_ids[f], b, t, on_b))
         refinements += [refined] if refined is not None else []
         rebuilt = True
@@ -730,7 +732,7 @@ def _max_bulge(p, s, normals, params) -> float:
 def _chord_walk(p, s, n, start):
     """Bisect the chord ``D`` of an ``n``-point equal-chord walk from arc length ``start``."""
     total = s[-1]
-    ext_p, ext_s = _extended_loop(p, s)
+    ext_p, ext_s = extended_loop(p, s)
     lo, hi = 0.0, total / n
     best = None
     for _ in range(30):
@@ -749,16 +751,10 @@ def _chord_walk(p, s, n, start):
     return best
 
 
-def _extended_loop(p, s):
-    """The closed polyline ``p`` (k, 3) run twice, (2k + 1, 3), with its arc lengths."""
-    total = s[-1]
-    return np.vstack([p, p, p[:1]]), np.r_[s[:-1], s[:-1] + total, 2 * total]
-
-
 def _walk(ext_p, ext_s, n, start, d, total):
     """Parameters of ``n`` points, each the first at chord ``d`` after the previous, and the
     closing chord from the last back to the first; ``(None, nan)`` when the loop (run twice:
-    :func:`_extended_loop`) runs out first."""
+    :func:`~tritex.surface.boundary_samples.extended_loop`) runs out first."""
     from .._numba import njit
 
     params, ok, closing = njit(_walk_kernel)(ext_p, ext_s, n, start, d, total)
