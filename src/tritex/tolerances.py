@@ -24,6 +24,12 @@ REMESH_CALIBRATION_ROUNDS = 3
 # texture triangle (surface/proxy.py; armadillo at 400k faces, scale 0.01: 9.8 s -> 3.8 s).
 PROXY_MIN_FACES = 200_000
 PROXY_FACES_PER_TRIANGLE = 3.0
+# The remesher splits no edge with a boundary or feature vertex at an end, so a source edge
+# longer than SOURCE_MAX_EDGE x the target length is split first (a CAD part's few long faces).
+# Harmonic p95 at scale 0.03 for 0.7 / 1.0 / 1.4 / 2.0: 12-face box 1.43 / 1.41 / 1.44 / 1.48,
+# thin disc 1.72 / 1.40 / 1.40 / 1.39, 1 x 1 x 0.02 sheet 1.64 / 1.59 / 1.42 / 1.54, flat
+# hexagon at L = 0.1 1.43 / 1.43 / 1.57 / 1.57 (not split: 1.39, sheet and disc fail).
+SOURCE_MAX_EDGE = 1.0
 # A texture triangle whose normal has at most this cosine with the surface normals under its
 # corners is folded flat over the surface (a remeshing fold-over): the texture mesh is invalid.
 # Between this and 0 it is "sideways" (laid across a limb thinner than L): reported.
@@ -105,6 +111,9 @@ SLIVER_SINE = 1e-12
 POINT_ON_SIDE_BARY = 1e-9
 # Geodesic path points are matched to mesh vertices and edges within this (x diagonal).
 PATH_POINT_REL = 1e-9
+# A path point matched farther than this (x diagonal) from its edge means the matching failed;
+# potpourri3d's points lie up to 2e-9 off on a disc's caps fanned into 96 slivers.
+PATH_POINT_OFF_REL = 1e-7
 # Repair rounds trace their few new edges on the faces within this many chord lengths of each
 # edge's midpoint (surface/geodesics.py), not on the whole mesh.
 GEODESIC_REGION = 2.0

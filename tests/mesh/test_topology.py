@@ -1,12 +1,15 @@
 """Fans around vertices: bow-ties and cones touching at their apex split, manifold ones kept."""
 
 import numpy as np
+import pytest
 
 from tritex.mesh.topology import (
     csr_rows,
     edge_topology,
     grouped,
+    red_green_closure,
     split_nonmanifold_vertices,
+    split_triangles,
     unique_pairs,
     unique_rows,
 )
@@ -70,3 +73,30 @@ def test_grouped_is_a_stable_sort_by_key():
     assert ptr.tolist() == [0, 2, 3, 6, 6]
     assert order.tolist() == [1, 4, 3, 0, 2, 5]
     assert csr_rows(ptr, np.array([2, 0])).tolist() == [3, 4, 5, 0, 1]
+
+
+def test_split_triangles_by_hand():
+    # Two triangles sharing edge 1-2; edges in edge_topology's order (rows sorted).
+    faces = np.array([[0, 1, 2], [2, 1, 3]])
+    edges, face_edges = edge_topology(faces)
+    assert edges.tolist() == [[0, 1], [0, 2], [1, 2], [1, 3], [2, 3]]
+    mid = np.full(len(edges), -1)
+    mid[2] = 4  # the shared edge: each face in two, in order, turning the same way
+    assert split_triangles(faces, face_edges, mid).tolist() == [
+        [1, 4, 0], [4, 2, 0], [2, 4, 3], [4, 1, 3]]
+    mid[[0, 1]] = [5, 6]  # the first face's three sides: four faces, the middle one last
+    assert split_triangles(faces, face_edges, mid).tolist() == [
+        [0, 5, 6], [5, 1, 4], [6, 4, 2], [5, 4, 6], [2, 4, 3], [4, 1, 3]]
+
+
+def test_two_marked_sides_are_closed_to_three_and_refused_unclosed():
+    faces = np.array([[0, 1, 2], [2, 1, 3]])
+    edges, face_edges = edge_topology(faces)
+    marked = np.zeros(len(edges), bool)
+    marked[[0, 1]] = True  # two sides of the first face
+    closed = red_green_closure(marked, face_edges)
+    assert closed.tolist() == [True, True, True, False, False]
+    mid = np.where(marked, 4 + np.arange(len(edges)), -1)
+    with pytest.raises(ValueError, match="two sides"):
+        split_triangles(faces, face_edges, mid)
+

@@ -8,7 +8,7 @@ from tritex import texture_mesh
 from tritex import tolerances as tol
 from tritex.mesh.topology import edge_topology
 from tritex.metrics.texture_mesh_quality import facing
-from tritex.surface.proxy import remesh_source
+from tritex.surface.proxy import remesh_source, split_long_edges
 
 
 @pytest.fixture
@@ -83,3 +83,40 @@ def test_closed_manifold_check_on_a_tetrahedron():
     assert not _is_closed_manifold(v, f[:3], 1)  # open: a hole where face 3 was
     assert not _is_closed_manifold(v, np.vstack([f[:3], f[3, ::-1]]), 2)  # one face turned
     assert not _is_closed_manifold(np.eye(5, 3), f, 2)  # an unused vertex
+
+
+def hexagon():
+    """A flat regular hexagon of radius 1 as 6 faces fanned from its centre (a CAD-like open
+    part: every vertex but the centre on its boundary)."""
+    from tritex import mesh_from_arrays
+
+    a = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    v = np.r_[[[0.0, 0.0, 0.0]], np.c_[np.cos(a), np.sin(a), np.zeros(6)]]
+    f = np.c_[np.zeros(6, int), 1 + np.arange(6), 1 + (np.arange(6) + 1) % 6]
+    return mesh_from_arrays(v, f, name="hexagon")
+
+
+def test_split_long_edges_by_hand():
+    # A right triangle with legs 1: all three sides over 0.8, so one red split, whose sides
+    # (0.5 and 0.71) are short enough.
+    v = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    u, g = split_long_edges(v, np.array([[0, 1, 2]]), 0.8)
+    assert len(u) == 6 and len(g) == 4
+    assert np.array_equal(u[:3], v)
+    assert sorted(map(tuple, u[3:].tolist())) == [(0, 0.5, 0), (0.5, 0, 0), (0.5, 0.5, 0)]
+    e = u[g[:, [1, 2, 0]]] - u[g]
+    assert np.linalg.norm(e, axis=2).max() <= 0.8
+    normal = np.cross(e[:, 0], -e[:, 2])
+    assert np.allclose(normal[:, 2], 0.25)  # each a quarter of the area, facing +z
+
+
+def test_open_part_of_few_long_faces_is_split_for_the_remesher():
+    # The remesher splits no edge at a boundary vertex: from the 6 faces as they are, the
+    # texture mesh was 60 triangles fanned from the centre (600 nominal).
+    part = hexagon()
+    v, f = remesh_source(part, 0.1)
+    e = v[f[:, [1, 2, 0]]] - v[f]
+    assert np.linalg.norm(e, axis=2).max() <= tol.SOURCE_MAX_EDGE * 0.1
+    q = texture_mesh(part, edge_length=0.1).summary()
+    assert abs(q["count_ratio"] - 1.0) <= 0.10
+    assert q["edge_length_cv"] <= 0.15

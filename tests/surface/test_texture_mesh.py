@@ -55,10 +55,12 @@ def test_unit_square_hand_computed():
 
 def test_tetrahedron_hand_computed():
     mesh = regular_tetrahedron()  # edge length 2 sqrt 2, area 8 sqrt 3
-    tm = texture_mesh(mesh, edge_length=1.0)
+    tm = texture_mesh(mesh, edge_length=0.7)
     assert tm.as_mesh().component_euler().tolist() == [2]
-    # 8 sqrt(3) / (sqrt(3) / 4) = 32 equilateral triangles of edge 1 cover it.
-    assert abs(len(tm.triangles) / 32 - 1) <= 0.25
+    assert not tm.refinements
+    # 8 sqrt(3) / (sqrt(3) / 4 x 0.49) = 65.3 equilateral triangles of edge 0.7 cover it (at
+    # L = 1 triangles fold over its corners and it is refined).
+    assert abs(len(tm.triangles) / 65.3 - 1) <= 0.25
     assert (facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces]) > 0).all()
     # Every vertex lies on one of the four planes |x| + ... : check via barycentrics.
     assert np.allclose(tm.bary.sum(axis=1), 1.0) and (tm.bary >= 0).all()

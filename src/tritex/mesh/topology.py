@@ -232,6 +232,59 @@ def edge_topology(faces: np.ndarray):
     return edges, inverse.reshape(-1, 3)
 
 
+def red_green_closure(marked: np.ndarray, face_edges: np.ndarray) -> np.ndarray:
+    """(e,) bool ``marked`` edges with the third side of every face that has two marked added,
+    until none has: each face then has none, one or three sides to split
+    (:func:`split_triangles`)."""
+    marked = marked.copy()
+    while True:
+        two = marked[face_edges].sum(axis=1) == 2
+        if not two.any():
+            return marked
+        marked[face_edges[two]] = True
+
+
+def split_triangles(faces: np.ndarray, face_edges: np.ndarray, mid_vertex: np.ndarray):
+    """Faces split at the midpoint vertices of their marked sides, red-green style: a face with
+    one marked side in two, one with three in four (its corners' and the middle one), each in
+    its place in the order of ``faces`` and with its orientation.
+
+    Parameters
+    ----------
+    faces : (m, 3) int64
+    face_edges : (m, 3) int64
+        Edge of each face side (side k from corner k to corner k+1).
+    mid_vertex : (e,) int64
+        Midpoint vertex of each edge to split, -1 for the others; no face may have exactly two
+        (:func:`red_green_closure`).
+
+    Returns
+    -------
+    (m', 3) int64
+    """
+    mid = mid_vertex[face_edges]
+    marked = mid >= 0
+    count = marked.sum(axis=1)
+    if (count == 2).any():
+        raise ValueError("a face has two sides marked to split; close the marking first")
+    pieces = np.choose(count, [1, 2, 0, 4])
+    start = np.r_[0, np.cumsum(pieces)[:-1]]
+    out = np.zeros((int(pieces.sum()), 3), np.int64)
+    keep = count == 0
+    out[start[keep]] = faces[keep]
+    one = np.flatnonzero(count == 1)
+    j = np.argmax(marked[one], axis=1)
+    a, b, c = (faces[one, (j + k) % 3] for k in range(3))
+    m = mid[one, j]
+    out[start[one]] = np.stack([a, m, c], axis=1)
+    out[start[one] + 1] = np.stack([m, b, c], axis=1)
+    three = np.flatnonzero(count == 3)
+    (a, b, c), (mab, mbc, mca) = faces[three].T, mid[three].T
+    for k, tri in enumerate(((a, mab, mca), (mab, b, mbc), (mca, mbc, c), (mab, mbc, mca))):
+        out[start[three] + k] = np.stack(tri, axis=1)
+    return out
+
+
 def unique_pairs(lo: np.ndarray, hi: np.ndarray):
     """Unique pairs ``(lo[i], hi[i])`` of a vertex and a few values each (its edges' other
     ends, its patches), like :func:`unique_rows` but by a counting sort on ``lo``, then a sort

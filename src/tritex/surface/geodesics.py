@@ -124,7 +124,7 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
     traced, kind, elem, s, err = _trace(refined, ends, trace, len(texture_edges),
                                         repair_round=before is not None)
     worst = float(err.max()) if len(err) else 0.0
-    if worst > tol.PATH_POINT_REL * refined.diagonal:
+    if worst > tol.PATH_POINT_OFF_REL * refined.diagonal:
         raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
     ptr = np.r_[0, np.cumsum(_path_counts(traced, trace, len(texture_edges)))]
     node_ptr, node, key = _to_input_nodes(mesh, insertion, refined, ptr, kind, elem, s)
@@ -204,6 +204,8 @@ def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
         for i in missing.tolist():
             traced[i] = _end_repeated(solver.find_geodesic_path(int(pairs[i, 0]),
                                                                 int(pairs[i, 1])))
+    for path, end in zip(traced, pairs[:, 1].tolist(), strict=True):
+        path[-1] = refined.vertices[end]  # the copy :func:`_end_repeated` made, exactly there
     return (traced, *_recover_paths(refined, traced, ends, trace, len(ends)))
 
 
@@ -340,8 +342,9 @@ def _paths_on(vertices, faces, ends):
 def _end_repeated(path: np.ndarray) -> np.ndarray:
     """(q + 1, 3) ``path`` with its last point twice. Recovery drops the copy where the end
     was matched to its vertex; where it was matched to an edge through the end (a sliver face
-    with the end vertex on its far side: squashed spot at 0.01), the copy reaches the vertex
-    from there."""
+    with the end vertex on its far side: squashed spot at 0.01), the copy, put exactly on the
+    vertex by :func:`_trace`, reaches the vertex from there (potpourri3d's last point can lie
+    2e-9 off it: a disc's caps fanned into 96 slivers)."""
     return np.vstack([path, path[-1:]])
 
 

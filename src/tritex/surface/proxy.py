@@ -13,6 +13,15 @@ promise to keep the topology, so a copy that is not a closed, consistently orien
 of the input's Euler characteristic is discarded for libigl's, which does keep it.
 Components with boundary keep the input: their loops are resampled on the input's own
 boundary polyline.
+
+The remesher splits only edges between two vertices that are neither on a boundary nor
+features (gpytoolbox's ``split_edges_until_bound``), so a CAD part's few long faces, every vertex
+of which is on its boundary, came out as they went in (a flat hexagon of 6 faces: 60 texture
+triangles fanned from its centre, conformal p50 7 at L = radius / 10), and the denser remesh of
+a thin part (whose rim it keeps) had no face to remesh on a disc 1 across and L / 3 thick: the
+remesher crashed. So the source is split, red-green, until no edge is longer than
+``SOURCE_MAX_EDGE x L`` (:func:`split_long_edges`; measured choices in ``tolerances``). A scan's
+or a sculpt's faces, shorter than ``L``, are left as they are.
 """
 
 from __future__ import annotations
@@ -21,7 +30,7 @@ import numpy as np
 
 from .. import tolerances as tol
 from ..mesh import Mesh
-from ..mesh.topology import edge_topology
+from ..mesh.topology import edge_topology, red_green_closure, split_triangles
 
 
 def remesh_source(part: Mesh, length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -38,14 +47,15 @@ def remesh_source(part: Mesh, length: float) -> tuple[np.ndarray, np.ndarray]:
     -------
     vertices : (n, 3) float64
     faces : (m, 3) int64
-        ``part``'s own arrays, or a copy with ``PROXY_FACES_PER_TRIANGLE`` faces per texture
-        triangle when ``part`` is closed, has at least ``PROXY_MIN_FACES`` faces and at least
-        twice that many, and the copy keeps its Euler characteristic.
+        ``part``'s own arrays, edges longer than ``SOURCE_MAX_EDGE x length`` split; or a
+        copy with ``PROXY_FACES_PER_TRIANGLE`` faces per texture triangle when ``part`` is
+        closed, has at least ``PROXY_MIN_FACES`` faces and at least twice that many, and the
+        copy keeps its Euler characteristic.
     """
     triangles = part.area / (np.sqrt(3) / 4 * length * length)
     n_faces = int(tol.PROXY_FACES_PER_TRIANGLE * triangles)
     if part.boundary_loops or len(part.faces) < max(tol.PROXY_MIN_FACES, 2 * n_faces):
-        return part.vertices, part.faces
+        return split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length)
     import fast_simplification
     import gpytoolbox
 
@@ -58,6 +68,34 @@ def remesh_source(part: Mesh, length: float) -> tuple[np.ndarray, np.ndarray]:
     if _is_closed_manifold(u, g, euler):
         return np.asarray(u, np.float64), np.asarray(g, np.int64)
     return part.vertices, part.faces
+
+
+def split_long_edges(vertices: np.ndarray, faces: np.ndarray, max_length: float):
+    """The mesh with every edge longer than ``max_length`` split at its midpoint, red-green,
+    round after round until none is.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float64
+    faces : (m, 3) int64
+    max_length : float
+
+    Returns
+    -------
+    vertices : (n', 3) float64
+        The given ones first, then the midpoints.
+    faces : (m', 3) int64
+    """
+    while True:
+        edges, face_edges = edge_topology(faces)
+        long_edges = np.linalg.norm(vertices[edges[:, 1]] - vertices[edges[:, 0]], axis=1)
+        split = np.flatnonzero(red_green_closure(long_edges > max_length, face_edges))
+        if not len(split):
+            return vertices, faces
+        mid = np.full(len(edges), -1, np.int64)
+        mid[split] = len(vertices) + np.arange(len(split))
+        vertices = np.vstack([vertices, 0.5 * vertices[edges[split]].sum(axis=1)])
+        faces = split_triangles(faces, face_edges, mid)
 
 
 def _is_closed_manifold(vertices: np.ndarray, faces: np.ndarray, euler: int) -> bool:

@@ -61,13 +61,18 @@ from ..mesh import Mesh
 from ..mesh.closest import closest_surface_points
 from ..mesh.mesh import vertex_normals
 from ..mesh.surface_point import surface_positions
-from ..mesh.topology import boundary_loops, face_components
+from ..mesh.topology import (
+    boundary_loops,
+    edge_topology,
+    face_components,
+    split_nonmanifold_vertices,
+)
 from ..metrics.texture_mesh_quality import facing
 from .boundary_samples import boundary_sample_parameters, extended_loop
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
 from .improve import improve_texture_mesh
-from .proxy import remesh_source
+from .proxy import remesh_source, split_long_edges
 from .texture_mesh import TextureMesh
 from .valence_flips import flip_valence
 
@@ -430,23 +435,45 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
     ``length / factor`` (fixed as feature vertices), so that texture edges there stay short
     enough for their geodesics not to cut across the limb and cross.
 
-    Only the faces within ``length`` of a marked vertex are remeshed finely (their outer rim
-    kept), and the result is sewn back into the rest of ``part`` before the coarse pass.
+    Only the faces near a marked vertex (:func:`_faces_near`) are remeshed finely (their outer
+    rim kept), and the result is sewn back into the rest of ``part`` before the coarse pass.
+    Edges longer than ``SOURCE_MAX_EDGE`` times the fine length are split first
+    (:func:`~tritex.surface.proxy.split_long_edges`), the new vertices marked like the input
+    vertex nearest to them.
 
     Returns ``(u (n', 3) float64, g (m', 3) int64, kept (k, 3) float64)``: the mesh and the
     positions of the fine vertices it kept.
     """
     from scipy.spatial import cKDTree
 
-    near = cKDTree(part.vertices[fine]).query(part.vertices, distance_upper_bound=length)[0]
-    fine_u, fine_g = _spliced_remesh(part, (near <= length)[part.faces].all(axis=1),
-                                     length / factor)
-    _, nearest = cKDTree(part.vertices).query(fine_u)
+    u, g = split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length / factor)
+    fine = fine[cKDTree(part.vertices).query(u)[1]]
+    fine_u, fine_g = _spliced_remesh(u, g, _faces_near(u, g, fine, length), length / factor)
+    _, nearest = cKDTree(u).query(fine_u)
     keep = fine[nearest]
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
         return fine_u, fine_g, fine_u
     u, g = _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS, feature=np.flatnonzero(keep))
     return u, g, fine_u[keep]
+
+
+def _faces_near(u: np.ndarray, g: np.ndarray, marked: np.ndarray, length: float) -> np.ndarray:
+    """(m,) bool faces ``g`` (m, 3) of vertices ``u`` (n, 3) with every corner within
+    ``length`` of a ``marked`` (n,) bool vertex, and the faces round any vertex where those
+    touch only at that vertex: the remesher crashes on such a (bow-tie) vertex."""
+    from scipy.spatial import cKDTree
+
+    near = cKDTree(u[marked]).query(u, distance_upper_bound=length)[0] <= length
+    inside = near[g].all(axis=1)
+    while inside.any():
+        sub = g[inside]
+        edges, face_edges = edge_topology(sub)
+        _, source = split_nonmanifold_vertices(sub, face_edges, len(edges))
+        bowtie = np.flatnonzero(np.bincount(source) > 1)
+        if not len(bowtie):
+            break
+        inside |= np.isin(g, bowtie).any(axis=1)
+    return inside
 
 
 def _resampled_keeping_fine(part: Mesh, u, g, length: float, kept: np.ndarray, rng):
@@ -461,21 +488,25 @@ def _resampled_keeping_fine(part: Mesh, u, g, length: float, kept: np.ndarray, r
                    feature=np.flatnonzero(dist == 0.0))
 
 
-def _spliced_remesh(part: Mesh, inside: np.ndarray, length: float):
-    """``part`` with its faces ``inside`` (f,) bool remeshed at ``length`` and the rest as they
-    are: ``(u (n', 3) float64, g (m', 3) int64)``. The remesher keeps the rim of the inside
-    faces where it is (its first vertices, in order), so both sides share it exactly."""
-    used, local = np.unique(part.faces[inside], return_inverse=True)
-    u, g = _remesh(part.vertices[used], local.reshape(-1, 3), length, tol.REMESH_ITERATIONS)
+def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray,
+                    length: float):
+    """The mesh ``vertices`` (n, 3), ``faces`` (m, 3) with its faces ``inside`` (m,) bool
+    remeshed at ``length`` and the rest as they are: ``(u (n', 3) float64, g (m', 3) int64)``.
+    The remesher keeps the rim of the inside faces where it is (its first vertices, in order),
+    so both sides share it exactly."""
+    if not inside.any():  # the remesher crashes on an empty mesh
+        return vertices, faces
+    used, local = np.unique(faces[inside], return_inverse=True)
+    u, g = _remesh(vertices[used], local.reshape(-1, 3), length, tol.REMESH_ITERATIONS)
     if inside.all():
         return u, g
     rim = used[np.unique(np.concatenate(boundary_loops(local.reshape(-1, 3))))]
-    outside = part.faces[~inside]
+    outside = faces[~inside]
     kept = np.setdiff1d(np.unique(outside), rim)
-    index = np.full(len(part.vertices), -1, np.int64)
+    index = np.full(len(vertices), -1, np.int64)
     index[rim] = np.arange(len(rim))  # the remesher's first vertices, in the same order
     index[kept] = len(u) + np.arange(len(kept))
-    return np.vstack([u, part.vertices[kept]]), np.vstack([g, index[outside]])
+    return np.vstack([u, vertices[kept]]), np.vstack([g, index[outside]])
 
 
 def _calibrate_count(part: Mesh, u, g, length):

@@ -28,7 +28,7 @@ import numpy as np
 
 from .. import tolerances as tol
 from ..mesh.surface_point import surface_positions
-from ..mesh.topology import match_rows
+from ..mesh.topology import match_rows, red_green_closure, split_triangles
 from .face_triangulation import EDGE, edge_faces
 from .geodesics import GeodesicPaths
 from .patches import left_triangles
@@ -272,7 +272,7 @@ def _split_boundary_edges(tm: TextureMesh, edges: np.ndarray, faces: np.ndarray,
     mid_vertex[edges] = len(tm.faces) + np.arange(len(edges))
     return _with(
         tm, np.r_[tm.faces, faces[first]], np.concatenate([tm.bary, bary[first]]),
-        _split_triangles(tm.triangles, tm.triangle_edges, mid_vertex),
+        split_triangles(tm.triangles, tm.triangle_edges, mid_vertex),
         np.r_[tm.on_boundary, np.ones(len(edges), bool)],
     )
 
@@ -289,15 +289,7 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
     tri_edges = inverse.reshape(-1, 3)
     old_index = match_rows(edges, tm.edges)
-    marked = np.zeros(len(edges), bool)
-    marked[np.isin(old_index, edges_to_split)] = True
-    while True:
-        count = marked[tri_edges].sum(axis=1)
-        two = count == 2
-        if not two.any():
-            break
-        marked[tri_edges[two]] = True
-    split = np.flatnonzero(marked)
+    split = np.flatnonzero(red_green_closure(np.isin(old_index, edges_to_split), tri_edges))
     # Midpoints: halfway along the old edge's geodesic (new edges from flips: the chord).
     mesh = tm.mesh
     positions = tm.positions
@@ -323,7 +315,7 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     mid_vertex = np.full(len(edges), -1, np.int64)
     mid_vertex[split] = k + np.arange(len(split))
     boundary_edge = np.bincount(tri_edges.ravel(), minlength=len(edges)) == 1
-    new_triangles = _split_triangles(triangles, tri_edges, mid_vertex)
+    new_triangles = split_triangles(triangles, tri_edges, mid_vertex)
     return _with(
         tm, np.r_[tm.faces, face], np.concatenate([tm.bary, bary]),
         new_triangles, np.r_[tm.on_boundary, boundary_edge[split]],
@@ -344,22 +336,3 @@ def _path_point(pos, path, frac: float = 0.5):
     i = max(i, 0)
     a = (at - cum[i]) / seg[i] if seg[i] > 0 else 0.0
     return p[i] + a * (p[i + 1] - p[i])
-
-
-def _split_triangles(triangles, tri_edges, mid_vertex):
-    """Split each triangle by the midpoints of its marked sides (none, one, or all three)."""
-    out = []
-    for tri, te in zip(triangles, tri_edges, strict=True):
-        m = mid_vertex[te]
-        marked = np.flatnonzero(m >= 0)
-        if len(marked) == 0:
-            out.append(tri)
-        elif len(marked) == 1:
-            j = int(marked[0])
-            a, b, c = tri[j], tri[(j + 1) % 3], tri[(j + 2) % 3]
-            out += [(a, m[j], c), (m[j], b, c)]
-        else:
-            a, b, c = tri
-            mab, mbc, mca = m
-            out += [(a, mab, mca), (mab, b, mbc), (mca, mbc, c), (mab, mbc, mca)]
-    return np.asarray(out, np.int64)

@@ -106,7 +106,8 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     at = index_of(bkey, point_key, presorted=True)
     free_key, free_edge = _free_side_points(sides, free, triangle_edges, nv)
     on = index_of(free_key, point_key, presorted=True)
-    side = np.where(on >= 0, free_edge[np.maximum(on, 0)], -1)  # tile edge of a free point
+    side = np.full(len(on), -1, np.int64)  # tile edge of a free point (straight sides have none)
+    side[on >= 0] = free_edge[on[on >= 0]]
     fixed_uv = np.where(((at >= 0) & (side < 0))[:, None], buv[np.maximum(at, 0)], np.nan)
     grad = (*conformal_gradients(vertices, sub_faces), corner)
     patch = point_key // nv

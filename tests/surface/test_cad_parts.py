@@ -1,0 +1,51 @@
+"""CAD-like parts: few, long faces, every vertex on a boundary or a sharp rim thinner than L.
+
+Each of these failed before: the remesher splits no edge at a boundary or kept vertex, so the
+flat hexagon's texture mesh was 60 triangles fanned from its centre (conformal p95 8.96), and
+the thin disc's denser remesh of its rim asked the remesher to remesh no face at all (a
+segmentation fault).
+"""
+
+import numpy as np
+import trimesh
+
+import tritex
+from tests.surface.test_proxy import hexagon
+from tritex.surface.remesh import _faces_near
+
+# Tolerances: the harmonic p95 target of issue 3 at 0.02-0.03; no flipped UV face. The disc's
+# rim, L / 3 high, is straddled by patches that wrap it: 1.80 tiled at L (1.40 where rounding
+# its coordinates to an OBJ's 9 digits makes the remesh refine it to L / 2).
+P95_MAX = 1.5
+P95_THIN_RIM_MAX = 1.9
+
+
+def tile(mesh, **size):
+    return tritex.tile_surface(mesh, tritex.texture_mesh(mesh, **size))
+
+
+def test_flat_hexagon_of_six_faces_tiles_like_a_fine_mesh():
+    d = tile(hexagon(), edge_length=0.1).figures.distortion
+    assert d["flipped_faces"] == 0
+    assert d["conformal_p95"] <= P95_MAX
+
+
+def test_thin_disc_with_fan_caps_tiles():
+    # Radius 1, 0.03 thick (L / 3 at scale 0.03), caps of 96 faces as long as the radius.
+    c = trimesh.creation.cylinder(radius=1.0, height=0.03, sections=96)
+    disc = tritex.mesh_from_arrays(c.vertices, c.faces, name="disc")
+    d = tile(disc, scale=0.03).figures.distortion
+    assert d["flipped_faces"] == 0
+    assert d["conformal_p95"] <= P95_THIN_RIM_MAX
+
+
+def test_faces_near_marked_vertices_grow_past_a_bow_tie():
+    # A fan of 6 around vertex 0; faces 0 and 3 alone have every corner marked and touch only
+    # at the centre, which the remesher cannot take: the fan is taken whole.
+    a = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    u = np.r_[[[0.0, 0, 0]], np.c_[np.cos(a), np.sin(a), np.zeros(6)]]
+    g = np.c_[np.zeros(6, int), 1 + np.arange(6), 1 + (np.arange(6) + 1) % 6]
+    marked = np.isin(np.arange(7), [0, 1, 2, 4, 5])
+    assert _faces_near(u, g, marked, 1e-9).all()
+    marked[0] = False
+    assert not _faces_near(u, g, marked, 1e-9).any()
