@@ -14,7 +14,7 @@ from tests.outside_checkers import check_glb
 from tritex import texture
 
 CONFORMAL_P95_MEASURED = {  # at 0.03, harmonic UV, +0.03
-    "spot": 1.35, "woody": 1.41, "alligator": 1.55, "fandisk": 1.29, "rocker-arm": 1.33,
+    "spot": 1.35, "woody": 1.43, "alligator": 1.55, "fandisk": 1.33, "rocker-arm": 1.33,
     "stanford-bunny": 1.34, "armadillo": 1.46,
 }
 

@@ -90,10 +90,10 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
 @pytest.mark.parametrize("name, before, after", [
     # Measured with shared sides reparameterised (uv_sides); arc-length sides gave 1.498 ->
     # 1.406, 1.602 -> 1.463 and 1.841 -> 1.696. The remesher's source split at L (proxy.py)
-    # moved fandisk from 1.412 -> 1.262 and the armadillo from 1.557 -> 1.433.
-    ("fandisk", 1.43, 1.30),  # measured 1.449 -> 1.285
+    # moved fandisk from 1.412 -> 1.262.
+    ("fandisk", 1.42, 1.31),  # measured 1.436 -> 1.299
     ("stanford-bunny", 1.47, 1.33),  # measured 1.483 -> 1.314
-    ("armadillo", 1.51, 1.42),  # measured 1.529 -> 1.402 (claw tips refined first)
+    ("armadillo", 1.54, 1.45),  # measured 1.557 -> 1.433 (claw tips refined first)
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)

@@ -437,16 +437,18 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
 
     Only the faces near a marked vertex (:func:`_faces_near`) are remeshed finely (their outer
     rim kept), and the result is sewn back into the rest of ``part`` before the coarse pass.
-    Edges longer than ``SOURCE_MAX_EDGE`` times the fine length are split first
+    Edges longer than ``SOURCE_MAX_EDGE x length`` are split first
     (:func:`~tritex.surface.proxy.split_long_edges`), the new vertices marked like the input
-    vertex nearest to them.
+    vertex nearest to them: a disc 0.4 L thick with caps of faces longer than L had none with
+    every corner near its rim. (Split at the fine length instead, the armadillo at 0.02 did not
+    tile.)
 
     Returns ``(u (n', 3) float64, g (m', 3) int64, kept (k, 3) float64)``: the mesh and the
     positions of the fine vertices it kept.
     """
     from scipy.spatial import cKDTree
 
-    u, g = split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length / factor)
+    u, g = split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length)
     fine = fine[cKDTree(part.vertices).query(u)[1]]
     fine_u, fine_g = _spliced_remesh(u, g, _faces_near(u, g, fine, length), length / factor)
     _, nearest = cKDTree(u).query(fine_u)
