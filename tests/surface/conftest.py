@@ -56,6 +56,17 @@ def texture_mesh_factory():
     return make_texture_mesh
 
 
+def hexagon():
+    """A flat regular hexagon of radius 1 as 6 faces fanned from its centre (a CAD-like open
+    part: every vertex but the centre on its boundary)."""
+    from tritex import mesh_from_arrays
+
+    a = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    v = np.r_[[[0.0, 0.0, 0.0]], np.c_[np.cos(a), np.sin(a), np.zeros(6)]]
+    f = np.c_[np.zeros(6, int), 1 + np.arange(6), 1 + (np.arange(6) + 1) % 6]
+    return mesh_from_arrays(v, f, name="hexagon")
+
+
 def grid_square(n: int = 8):
     """The unit square in z = 0 as an n x n grid of quads, two triangles each (a Mesh)."""
     from tritex import mesh_from_arrays

@@ -10,7 +10,7 @@ import numpy as np
 import trimesh
 
 import tritex
-from tests.surface.test_proxy import hexagon
+from tests.surface.conftest import hexagon
 from tritex.surface.remesh import _faces_near
 
 # Tolerances: the harmonic p95 target of issue 3 at 0.02-0.03; no flipped UV face. The disc's
@@ -40,12 +40,14 @@ def test_thin_disc_with_fan_caps_tiles():
 
 
 def test_faces_near_marked_vertices_grow_past_a_bow_tie():
-    # A fan of 6 around vertex 0; faces 0 and 3 alone have every corner marked and touch only
-    # at the centre, which the remesher cannot take: the fan is taken whole.
-    a = np.linspace(0, 2 * np.pi, 6, endpoint=False)
-    u = np.r_[[[0.0, 0, 0]], np.c_[np.cos(a), np.sin(a), np.zeros(6)]]
-    g = np.c_[np.zeros(6, int), 1 + np.arange(6), 1 + (np.arange(6) + 1) % 6]
-    marked = np.isin(np.arange(7), [0, 1, 2, 4, 5])
+    # In the hexagon's fan of 6, two opposite faces, sharing only the centre, alone have every
+    # corner marked: the remesher cannot take that vertex, so the fan is taken whole.
+    h = hexagon()
+    u, g = h.vertices, h.faces
+    other = g[3]
+    assert len(np.intersect1d(other, g[0])) == 1  # opposite: the fan as built, in order
+    marked = np.isin(np.arange(len(u)), np.r_[g[0], other])
     assert _faces_near(u, g, marked, 1e-9).all()
-    marked[0] = False
+    centre = np.intersect1d(g[0], other)
+    marked[centre] = False
     assert not _faces_near(u, g, marked, 1e-9).any()

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from tests.conftest import shared_mesh
+from tests.surface.conftest import hexagon
 from tritex import texture_mesh
 from tritex import tolerances as tol
 from tritex.mesh.topology import edge_topology
@@ -83,17 +84,6 @@ def test_closed_manifold_check_on_a_tetrahedron():
     assert not _is_closed_manifold(v, f[:3], 1)  # open: a hole where face 3 was
     assert not _is_closed_manifold(v, np.vstack([f[:3], f[3, ::-1]]), 2)  # one face turned
     assert not _is_closed_manifold(np.eye(5, 3), f, 2)  # an unused vertex
-
-
-def hexagon():
-    """A flat regular hexagon of radius 1 as 6 faces fanned from its centre (a CAD-like open
-    part: every vertex but the centre on its boundary)."""
-    from tritex import mesh_from_arrays
-
-    a = np.linspace(0, 2 * np.pi, 6, endpoint=False)
-    v = np.r_[[[0.0, 0.0, 0.0]], np.c_[np.cos(a), np.sin(a), np.zeros(6)]]
-    f = np.c_[np.zeros(6, int), 1 + np.arange(6), 1 + (np.arange(6) + 1) % 6]
-    return mesh_from_arrays(v, f, name="hexagon")
 
 
 def test_split_long_edges_by_hand():
