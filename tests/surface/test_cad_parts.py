@@ -7,6 +7,7 @@ segmentation fault).
 """
 
 import numpy as np
+import pytest
 import trimesh
 
 import tritex
@@ -37,6 +38,21 @@ def test_thin_disc_with_fan_caps_tiles():
     d = tile(disc, scale=0.03).figures.distortion
     assert d["flipped_faces"] == 0
     assert d["conformal_p95"] <= P95_THIN_RIM_MAX
+
+
+@pytest.mark.parametrize("name, make", [
+    # Before: p95 2.49 (a washer, genus 1, 0.1 thick); "a geodesic path point lies 1.4e-09
+    # off" (a rod 0.1 across, under 2 L); 13577 edges crossing after 12 repair rounds (a
+    # 2 x 0.2 x 1 beam of 12 faces).
+    ("washer", lambda: trimesh.creation.annulus(r_min=0.5, r_max=1.0, height=0.1, sections=64)),
+    ("rod", lambda: trimesh.creation.cylinder(radius=0.05, height=2.0, sections=24)),
+    ("beam", lambda: trimesh.creation.box((2.0, 0.2, 1.0))),
+])
+def test_thin_cad_parts_tile_at_the_default_scale(name, make):
+    m = make()
+    d = tile(tritex.mesh_from_arrays(m.vertices, m.faces, name=name), scale=0.03).figures
+    assert d.distortion["flipped_faces"] == 0 and d.crossing_chords == 0
+    assert d.distortion["conformal_p95"] <= P95_MAX
 
 
 def test_faces_near_marked_vertices_grow_past_a_bow_tie():
