@@ -28,7 +28,8 @@ PROXY_FACES_PER_TRIANGLE = 3.0
 # longer than SOURCE_MAX_EDGE x the target length is split first (a CAD part's few long faces).
 # Harmonic p95 at scale 0.03 for 0.7 / 1.0 / 1.4 / 2.0: 12-face box 1.43 / 1.41 / 1.44 / 1.48,
 # thin disc 1.72 / 1.40 / 1.40 / 1.39, 1 x 1 x 0.02 sheet 1.64 / 1.59 / 1.42 / 1.54, flat
-# hexagon at L = 0.1 1.43 / 1.43 / 1.57 / 1.57 (not split: 1.39, sheet and disc fail).
+# hexagon at L = 0.1 1.43 / 1.43 / 1.57 / 1.57 (without the split: box 1.39, the sheet and the
+# disc fail, the hexagon 8.96).
 SOURCE_MAX_EDGE = 1.0
 # A texture triangle whose normal has at most this cosine with the surface normals under its
 # corners is folded flat over the surface (a remeshing fold-over): the texture mesh is invalid.

@@ -449,7 +449,8 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
     from scipy.spatial import cKDTree
 
     u, g = split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length)
-    fine = fine[cKDTree(part.vertices).query(u)[1]]
+    if len(u) > len(fine):  # the midpoints, appended after the input's vertices
+        fine = np.r_[fine, fine[cKDTree(part.vertices).query(u[len(fine):])[1]]]
     fine_u, fine_g = _spliced_remesh(u, g, _faces_near(u, g, fine, length), length / factor)
     _, nearest = cKDTree(u).query(fine_u)
     keep = fine[nearest]
