@@ -204,6 +204,22 @@ FLAT_FACE_UV_AREA = 1e-12
 # 0.02-0.05); a patch still outside keeps another map.
 FREE_SIDE_OUTSIDE = 1e-12
 FREE_SIDE_SOLVES = 5
+# Every patch's UVs are then refined by MIPS (surface/uv_mips.py): Gauss-Seidel sweeps of one
+# Newton step per point (or per shared side point, gliding), halved up to MIPS_BACKTRACKS
+# times, until a sweep lowers the energy by under MIPS_SWEEP_GAIN of it or after MIPS_SWEEPS;
+# no face of a moved point's star falls below MIPS_AREA_FLOOR x its UV area at the start of
+# the sweep; a point stops when Newton's predicted decrease is below MIPS_DECREMENT x its
+# star's energy, and moves only with a face of distortion above MIPS_ACTIVE around it.
+# Alligator p95 at 0.03 / 0.05 after 10, 20, 40-50 sweeps: 1.418 / 1.676, 1.396 / 1.615,
+# 1.378 / 1.518-1.537 (the gain of 1e-4 stops it at 16 / 49). The bunny at 0.02 stops after a
+# few: p95 1.303 -> 1.270 / 1.275 / 1.287 with active 1.1 / 1.2 / 1.3, for 0.9 / 0.5 / 0.5 s
+# (0.3 s of it setting up); the alligator at 0.03 1.402 / 1.408 / 1.423.
+MIPS_SWEEPS = 60
+MIPS_BACKTRACKS = 10
+MIPS_AREA_FLOOR = 0.2
+MIPS_DECREMENT = 1e-6
+MIPS_ACTIVE = 1.2
+MIPS_SWEEP_GAIN = 1e-4
 # Shared sides reparameterised (surface/uv_sides.py): each step along a side at least
 # SIDE_MIN_STEP times its arc-length step, so that the boundary stays strictly monotone (0.3 and
 # 0.6 measured the same: armadillo at 0.03 1.574 / 1.564, bunny at 0.05 1.632 / 1.634).

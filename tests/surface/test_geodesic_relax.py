@@ -88,12 +88,12 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
 
 
 @pytest.mark.parametrize("name, before, after", [
-    # Measured with shared sides reparameterised (uv_sides); arc-length sides gave 1.498 ->
-    # 1.406, 1.602 -> 1.463 and 1.841 -> 1.696. The remesher's source split at L (proxy.py)
-    # moved fandisk from 1.412 -> 1.262.
-    ("fandisk", 1.42, 1.31),  # measured 1.436 -> 1.299
-    ("stanford-bunny", 1.47, 1.33),  # measured 1.483 -> 1.314
-    ("armadillo", 1.54, 1.45),  # measured 1.557 -> 1.433 (claw tips refined first)
+    # Measured with the MIPS refinement (uv_mips); before it, with shared sides reparameterised
+    # by LSCM alone: 1.436 -> 1.299, 1.483 -> 1.314, 1.557 -> 1.433; with arc-length sides
+    # 1.498 -> 1.406, 1.602 -> 1.463 and 1.841 -> 1.696.
+    ("fandisk", 1.40, 1.28),  # measured 1.411 -> 1.270
+    ("stanford-bunny", 1.41, 1.29),  # measured 1.419 -> 1.282
+    ("armadillo", 1.48, 1.39),  # measured 1.493 -> 1.384 (claw tips refined first)
 ])
 def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
     mesh = shared_mesh(name)

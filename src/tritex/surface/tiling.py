@@ -90,8 +90,9 @@ class Tiling:
         Each texture edge's path (output vertices, from ``edges[i, 0]`` to ``edges[i, 1]``) with
         its tile-edge parameter ``s``, computed once: the patch that runs side ``i`` forwards
         puts a path vertex at ``s`` and the other at ``1 - s``. ``s`` is normalised arc length,
-        or with ``uv_method="harmonic"``, near distorted patches, the mean of what the two
-        patches' sliding conformal maps put there (``uv_sides``).
+        or with ``uv_method="harmonic"`` where the MIPS refinement glided it (``uv_mips``),
+        starting near distorted patches from the mean of what the two patches' sliding
+        conformal maps put there (``uv_sides``).
     figures : TilingFigures
     """
 
@@ -118,7 +119,8 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     uv_method : {"harmonic", "geodesic"}
         Interior of each patch: a mean-value map with the boundary fixed (sides of distorted
         patches reparameterised for conformality, see ``uv_sides``; on patches with a side on
-        the input's boundary, that side free where a conformal map does better), or the
+        the input's boundary, that side free where a conformal map does better), then refined
+        by MIPS with the shared sides gliding along their tile edges (``uv_mips``); or the
         paper's geodesic distances to the three sides as barycentric coordinates, with
         arc-length sides.
 
@@ -437,6 +439,14 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
 
     t0 = time.perf_counter()
     vertices, faces, face_source, face_patch, uv, sides = _uv_map(tm, cut, uv_method)
+    if uv_method == "harmonic":
+        # Refined once, on the tiling kept: the repair, tip and relaxation rounds compare the
+        # maps before it (the same choices, a quarter of the time on the armadillo at 0.03).
+        from .uv_mips import mips_uv
+
+        free = cut.paths.on_boundary[tm.triangle_edges]
+        uv, sides = mips_uv(vertices, faces, face_patch, uv, sides, free, tm.triangles,
+                            tm.triangle_edges, tm.edges)
     timings["parameterize"] = time.perf_counter() - t0
     dist = face_distortion(vertices, faces, uv, tm.edge_length)
     _refuse_smeared(mesh, tm, dist)

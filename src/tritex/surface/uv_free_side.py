@@ -104,7 +104,7 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     point_key, corner = np.unique(face_patch[in_free, None] * nv + sub_faces, return_inverse=True)
     corner = corner.reshape(-1, 3)
     at = index_of(bkey, point_key, presorted=True)
-    free_key, free_edge = _free_side_points(sides, free, triangle_edges, nv)
+    free_key, free_edge = free_side_points(sides, free, triangle_edges, nv)
     on = index_of(free_key, point_key, presorted=True)
     side = np.full(len(on), -1, np.int64)  # tile edge of a free point (straight sides have none)
     side[on >= 0] = free_edge[on[on >= 0]]
@@ -121,7 +121,7 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     return out_uv
 
 
-def _free_side_points(sides: SideParameters, free, triangle_edges, nv):
+def free_side_points(sides: SideParameters, free, triangle_edges, nv):
     """Points of free sides, their ends excluded: sorted ``patch * nv + vertex`` keys (k,)
     int64 and the tile edge (k,) int64 of the side each lies on."""
     patch, j = np.nonzero(free)
