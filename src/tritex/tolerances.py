@@ -209,16 +209,23 @@ FREE_SIDE_SOLVES = 5
 # times, until a sweep lowers the energy by under MIPS_SWEEP_GAIN of it or after MIPS_SWEEPS;
 # no face of a moved point's star falls below MIPS_AREA_FLOOR x its UV area at the start of
 # the sweep; a point stops when Newton's predicted decrease is below MIPS_DECREMENT x its
-# star's energy, and moves only with a face of distortion above MIPS_ACTIVE around it.
+# star's energy, and moves only with a face of distortion above MIPS_ACTIVE around it, in a
+# patch with a face above MIPS_PATCH_ACTIVE (the other patches are not even set up).
 # Alligator p95 at 0.03 / 0.05 after 10, 20, 40-50 sweeps: 1.418 / 1.676, 1.396 / 1.615,
 # 1.378 / 1.518-1.537 (the gain of 1e-4 stops it at 16 / 49). The bunny at 0.02 stops after a
-# few: p95 1.303 -> 1.270 / 1.275 / 1.287 with active 1.1 / 1.2 / 1.3, for 0.9 / 0.5 / 0.5 s
-# (0.3 s of it setting up); the alligator at 0.03 1.402 / 1.408 / 1.423.
+# few: p95 1.303 -> 1.270 / 1.275 / 1.287 with active 1.1 / 1.2 / 1.3 (every patch), for 0.9 /
+# 0.5 / 0.5 s. Patch bars 1.2 / 1.4 / 1.5 / 1.6 / 2.0 (active 1.2): bunny at 0.02 1.277 / 1.287 /
+# 1.292 / 1.295 / 1.301 in 0.38 / 0.18 / 0.2 / 0.10 / 0.07 s, alligator at 0.03 1.408 / 1.412 /
+# 1.418 / 1.420 / 1.453, at 0.05 1.543 / 1.546 / 1.547 / 1.545 / 1.613, armadillo at 0.03
+# 1.388 / 1.391 / 1.395 / 1.398 / 1.408, the armadillo subdivided to 400k faces at 0.01 (957k
+# output faces; 1.250 before) 1.226 / 1.235 / 1.239 / 1.243 / 1.247 in 3.1 / 2.3 / 1.7 / 1.5 /
+# 0.9 s.
 MIPS_SWEEPS = 60
 MIPS_BACKTRACKS = 10
 MIPS_AREA_FLOOR = 0.2
 MIPS_DECREMENT = 1e-6
 MIPS_ACTIVE = 1.2
+MIPS_PATCH_ACTIVE = 1.5
 MIPS_SWEEP_GAIN = 1e-4
 # Shared sides reparameterised (surface/uv_sides.py): each step along a side at least
 # SIDE_MIN_STEP times its arc-length step, so that the boundary stays strictly monotone (0.3 and

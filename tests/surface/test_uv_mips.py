@@ -1,6 +1,7 @@
 """MIPS refinement: hand cases whose minimum is known (a regular star, a symmetric pair of
-patches gliding along their shared side), a free point whose minimum lies beyond the tile, and
-the whole tiling of the alligator (boundary patches, slits) refined without a flip."""
+patches gliding along their shared side), a star below the bar that moves points, a free point
+whose minimum lies beyond the tile, and the whole tiling of the alligator (boundary patches,
+slits) refined without a flip, inside the tile, its seams exact."""
 
 import numpy as np
 import pytest
@@ -110,13 +111,30 @@ def test_a_free_point_whose_minimum_is_beyond_the_tile_stops_inside_it():
     assert mips_energy(positions, corner, out) < mips_energy(positions, corner, points)
 
 
-def test_the_alligator_tiling_is_refined_without_a_flip_and_inside_the_tile():
+def test_the_alligator_tiling_is_refined_without_a_flip_inside_the_tile_seams_exact():
     from tritex import texture_mesh, tile_surface
+    from tritex.mesh.topology import index_of
+    from tritex.surface.uv_boundary import boundary_uv
+    from tritex.surface.uv_free_side import free_side_points
 
     mesh = shared_mesh("alligator")
     tiling = tile_surface(mesh, texture_mesh(mesh, scale=0.03))
     d = face_distortion(tiling.vertices, tiling.faces, tiling.uv, 1.0)
     assert not d.flipped.any()
     assert tile_edge_distance(tiling.uv.reshape(-1, 2)).min() >= -1e-12
+    # Every point of a shared side and every corner sits exactly where the glided parameters
+    # put it, in both patches: the seams agree bit for bit.
+    tm, nv = tiling.texture_mesh, len(tiling.vertices)
+    bkey, buv = boundary_uv(tiling.sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+    # Free sides (one patch: texture edges on the input's boundary) may leave their edge.
+    one_patch = np.bincount(tm.triangle_edges.ravel(), minlength=len(tm.edges)) == 1
+    free_key, _ = free_side_points(tiling.sides, one_patch[tm.triangle_edges], tm.triangle_edges,
+                                   nv)
+    free = np.isin(bkey, free_key)
+    key = tiling.face_patch[:, None] * nv + tiling.faces
+    at = index_of(bkey, key, presorted=True)
+    shared = (at >= 0) & ~free[np.maximum(at, 0)]
+    assert shared.sum() > 1000
+    assert np.array_equal(tiling.uv[shared], buv[at[shared]])
     # Seeded regression: 1.523 with the sides' LSCM parameters and the free-side LSCM alone.
-    assert tiling.figures.distortion["conformal_p95"] <= 1.43
+    assert tiling.figures.distortion["conformal_p95"] <= 1.44

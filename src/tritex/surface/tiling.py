@@ -441,7 +441,7 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
     vertices, faces, face_source, face_patch, uv, sides = _uv_map(tm, cut, uv_method)
     if uv_method == "harmonic":
         # Refined once, on the tiling kept: the repair, tip and relaxation rounds compare the
-        # maps before it (the same choices, a quarter of the time on the armadillo at 0.03).
+        # maps before it (refining each round's made the armadillo at 0.03 1.5 x slower).
         from .uv_mips import mips_uv
 
         free = cut.paths.on_boundary[tm.triangle_edges]

@@ -19,14 +19,30 @@ gradient and Hessian of a sum of quadratic-over-linear terms, convex where the U
 positive), halved until the energy falls and every face keeps at least ``MIPS_AREA_FLOOR`` of
 its area at the start of the sweep. Corners never move.
 
-MEASURED
+It runs once, on the tiling that the repair, tip and relaxation rounds kept: they compare the
+maps before it, so the texture mesh and the cut are what they were, and the cost is paid once
+(refining every round's map made the armadillo at 0.03 1.5 x slower). Only patches with a face
+distorted above ``MIPS_PATCH_ACTIVE`` (1.5, the figure's bar) are set up at all: every patch
+gave lower figures (bunny at 0.02 1.277, alligator at 0.03 1.408) for 2-4 x the time (the
+armadillo subdivided to 400k faces, at 0.01: 3.1 s against 1.7 s). Measured with
+``benchmarks/bench_tile_surface.py`` in one run against the maps before it (harmonic conformal
+p95 at 0.02 / 0.03 / 0.05, seed 0): alligator 1.484 / 1.523 / 1.816 -> 1.386 / 1.418 / 1.547
+(seeds 0-7: mean 1.487 / 1.557 / 1.806 -> 1.395 / 1.437 / 1.561, worst
+1.405 / 1.470 / 1.609), armadillo 1.326 / 1.433 / 1.630 -> 1.308 / 1.395 / 1.472, bunny 1.303 /
+1.314 / 1.486 -> 1.292 / 1.299 / 1.448, fandisk 1.303 / 1.299 / 1.428 -> 1.300 / 1.293 / 1.404,
+rocker arm 1.276 / 1.280 / 1.419 -> 1.273 / 1.274 / 1.401, spot 1.307 / 1.304 / 1.379 -> 1.304
+/ 1.298 / 1.344, woody 1.359 / 1.396 / 1.481 -> 1.358 / 1.370 / 1.437; the 400k armadillo at
+0.01 1.250 -> 1.239. No flipped face, seams as before (mean colour error 0.23-0.24 of 255 at
+0.03). Moving only the free-side patches' points, their sides fixed, gave the alligator at
+0.03 1.507: the sides' glide is most of the gain; the interior points alone with every side
+fixed, 0.00-0.03 (``uv_harmonic``).
 """
 
 from __future__ import annotations
 
-import numpy as np
-
 from dataclasses import replace
+
+import numpy as np
 
 from .. import tolerances as tol
 from .._numba import njit
@@ -252,30 +268,37 @@ def mips_uv(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, uv:
     Returns
     -------
     uv : (f, 3, 2) float64
-        A patch with a flat face, or a point outside the tile, is left as it was, and so are
-        the sides it shares.
+        Patches with no face distorted above ``MIPS_PATCH_ACTIVE``, and those with a flat face
+        or a point outside the tile, are left as they were, and so are the sides they share.
     sides : SideParameters
         With the shared sides' new parameters (free sides keep theirs).
     """
+    from ..metrics.distortion import face_distortion
+
+    # Only patches with a distorted face are refined (the others' faces are not even set up).
+    hot = np.bincount(face_patch, face_distortion(vertices, faces, uv, 1.0).conformal
+                      > tol.MIPS_PATCH_ACTIVE, len(triangles)) > 0
+    sub = np.flatnonzero(hot[face_patch])
     nv = len(vertices)
-    key, corner = np.unique(face_patch[:, None] * nv + faces, return_inverse=True)
+    key, corner = np.unique(face_patch[sub, None] * nv + faces[sub], return_inverse=True)
     corner = corner.reshape(-1, 3)
     points = np.empty((len(key), 2))
-    points[corner] = uv
-    valid = _valid_patches(points, corner, face_patch, len(triangles))[key // nv]
+    points[corner] = uv[sub]
+    valid = _valid_patches(points, corner, face_patch[sub], len(triangles))[key // nv]
     pts = side_points(sides, triangles, triangle_edges, edges, nv)
-    at = index_of(key, pts.key, presorted=True)
+    at = index_of(key, pts.key, presorted=True)  # -1: a patch not refined
     moves = np.ones(len(key), bool)  # interior points, and the free sides' (corners too)
-    moves[at] = False
+    moves[at[at >= 0]] = False
     freed = index_of(key, free_side_points(sides, free, triangle_edges, nv)[0], presorted=True)
     moves[freed[freed >= 0]] = True
     pair = _shared_side_pairs(pts, sides, free, triangle_edges, len(edges))
+    pair = pair[(at[pair] >= 0).all(axis=1)]
     pair = pair[valid[at[pair]].all(axis=1)]
     c0 = TILE_CORNERS[pts.tile_edge[pair]]
     c1 = TILE_CORNERS[(pts.tile_edge[pair] + 1) % 3]
     direction = np.where(pts.forward[pair][..., None], c1 - c0, c0 - c1)
     glides = (2 * np.arange(len(pair) + 1), at[pair].ravel(), direction.reshape(-1, 2))
-    points, shift = mips_points(vertices[faces], corner, points, moves & valid, glides)
+    points, shift = mips_points(vertices[faces[sub]], corner, points, moves & valid, glides)
     s = sides.s.copy()
     s[pts.index[pair[:, 0]]] += shift
     sides = replace(sides, s=s)
@@ -283,7 +306,9 @@ def mips_uv(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, uv:
     bkey, buv = boundary_uv(sides, triangles, triangle_edges, edges, nv)
     glided = at[pair].ravel()
     points[glided] = buv[index_of(bkey, key[glided], presorted=True)]
-    return points[corner], sides
+    out = uv.copy()
+    out[sub] = points[corner]
+    return out, sides
 
 
 def _shared_side_pairs(pts, sides: SideParameters, free, triangle_edges, n_edges) -> np.ndarray:
