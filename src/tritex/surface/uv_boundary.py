@@ -95,6 +95,13 @@ def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_verti
         Its tile-space position.
     """
     pts = side_points(sides, triangles, triangle_edges, edges, n_vertices)
+    key, first = np.unique(pts.key, return_index=True)
+    return key, side_point_uv(sides, pts)[first]
+
+
+def side_point_uv(sides: SideParameters, pts: SidePoints) -> np.ndarray:
+    """(q, 2) float64 tile-space position of each of ``pts`` (:func:`side_points`) at its
+    parameter in ``sides``: both patches of a shared side read one ``s``, bit for bit."""
     s = sides.s[pts.index]
     p = np.where(pts.forward, s, 1.0 - s)
     c0, c1 = TILE_CORNERS[pts.tile_edge], TILE_CORNERS[(pts.tile_edge + 1) % 3]
@@ -102,8 +109,7 @@ def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_verti
     # The corners exactly (the ends of every side).
     uv[p == 0.0] = c0[p == 0.0]
     uv[p == 1.0] = c1[p == 1.0]
-    key, first = np.unique(pts.key, return_index=True)
-    return key, uv[first]
+    return uv
 
 
 @dataclass(frozen=True, eq=False)

@@ -316,10 +316,7 @@ def _best_maps(positions, maps, face_patch, n_patches) -> np.ndarray:
     scores, fallbacks = [], []
     for m in maps:
         d = face_distortion(positions.reshape(-1, 3), faces, m, 1.0)
-        a, b = m[:, 1] - m[:, 0], m[:, 2] - m[:, 0]
-        area2 = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-        outside = -tile_edge_distance(m.reshape(-1, 2)).min(axis=1).reshape(-1, 3).min(axis=1)
-        flat = area2 <= tol.FLAT_FACE_UV_AREA
+        flat, outside = uv_face_defects(m)
         bad = flat | (outside > tol.FREE_SIDE_OUTSIDE)
         score = np.bincount(face_patch, d.area * np.where(bad, 0.0, d.conformal), n_patches)
         scores.append(np.where(np.bincount(face_patch, bad, n_patches) > 0, np.inf, score))
@@ -332,3 +329,13 @@ def _best_maps(positions, maps, face_patch, n_patches) -> np.ndarray:
     stuck = ~np.isfinite(scores.min(axis=0))
     best[stuck] = np.argmin(np.stack(fallbacks)[:, stuck], axis=0)
     return best
+
+
+def uv_face_defects(uv: np.ndarray) -> tuple:
+    """``(flat, outside)``: (f,) bool faces of per-corner tile-space ``uv`` (f, 3, 2) with
+    doubled area at most ``FLAT_FACE_UV_AREA`` (clockwise or degenerate), and (f,) float64 how
+    far the corner farthest outside the tile lies beyond its edge lines (negative inside)."""
+    a, b = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    flat = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0] <= tol.FLAT_FACE_UV_AREA
+    outside = -tile_edge_distance(uv.reshape(-1, 2)).min(axis=1).reshape(-1, 3).min(axis=1)
+    return flat, outside

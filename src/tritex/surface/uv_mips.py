@@ -47,14 +47,8 @@ import numpy as np
 from .. import tolerances as tol
 from .._numba import njit
 from ..mesh.topology import csr_row_ids, grouped, index_of
-from .uv_boundary import (
-    TILE_CORNERS,
-    SideParameters,
-    boundary_uv,
-    side_points,
-    tile_edge_distance,
-)
-from .uv_free_side import free_side_points
+from .uv_boundary import TILE_CORNERS, SideParameters, side_point_uv, side_points
+from .uv_free_side import free_side_points, uv_face_defects
 
 
 def mips_points(positions: np.ndarray, corner: np.ndarray, points: np.ndarray,
@@ -284,7 +278,7 @@ def mips_uv(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, uv:
     corner = corner.reshape(-1, 3)
     points = np.empty((len(key), 2))
     points[corner] = uv[sub]
-    valid = _valid_patches(points, corner, face_patch[sub], len(triangles))[key // nv]
+    valid = _valid_patches(uv[sub], face_patch[sub], len(triangles))[key // nv]
     pts = side_points(sides, triangles, triangle_edges, edges, nv)
     at = index_of(key, pts.key, presorted=True)  # -1: a patch not refined
     moves = np.ones(len(key), bool)  # interior points, and the free sides' (corners too)
@@ -303,9 +297,7 @@ def mips_uv(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, uv:
     s[pts.index[pair[:, 0]]] += shift
     sides = replace(sides, s=s)
     # Both patches read the side's points from its one parameter, bit for bit.
-    bkey, buv = boundary_uv(sides, triangles, triangle_edges, edges, nv)
-    glided = at[pair].ravel()
-    points[glided] = buv[index_of(bkey, key[glided], presorted=True)]
+    points[at[pair]] = side_point_uv(sides, pts)[pair]
     out = uv.copy()
     out[sub] = points[corner]
     return out, sides
@@ -322,10 +314,7 @@ def _shared_side_pairs(pts, sides: SideParameters, free, triangle_edges, n_edges
     return at[np.argsort(pts.index[at], kind="stable")].reshape(-1, 2)
 
 
-def _valid_patches(points, corner, face_patch, n_patches) -> np.ndarray:
-    """(t,) bool: patches whose faces all have tile-space area and points in the tile."""
-    uv = points[corner]
-    a, b = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
-    flat = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0] <= tol.FLAT_FACE_UV_AREA
-    out = (tile_edge_distance(points).min(axis=1) < -tol.FREE_SIDE_OUTSIDE)[corner].any(axis=1)
-    return np.bincount(face_patch, flat | out, n_patches) == 0
+def _valid_patches(uv, face_patch, n_patches) -> np.ndarray:
+    """(t,) bool: patches whose faces all have tile-space area and corners in the tile."""
+    flat, outside = uv_face_defects(uv)
+    return np.bincount(face_patch, flat | (outside > tol.FREE_SIDE_OUTSIDE), n_patches) == 0
