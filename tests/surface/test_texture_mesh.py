@@ -124,18 +124,17 @@ def test_invariants_on_shared_meshes(name, scale):
     # 0.9 L across and wiggles, a triangle of 0.61 L sides (0.45 L from its drawn phase).
     assert q["min_angle_deg"] >= 15.0
     assert q["boundary_edge_min_over_L"] is None or q["boundary_edge_min_over_L"] >= 0.5
-    # The alligator at 0.05 (jaws narrower than L / 2) takes more boundary vertices than the
-    # toes and slits of a 55 L outline leave room for at L: 1.12 x the nominal count, where
-    # the issue asks 1.10 (boundary_samples.py).
-    assert abs(q["count_ratio"] - 1) <= (0.13 if (name, scale) == ("alligator", 0.05) else 0.10)
+    assert abs(q["count_ratio"] - 1) <= 0.10
     if name in CLOSED_MESHES:
         assert q["frac_angle_below_30"] <= 0.01
         assert q["edge_length_cv"] <= 0.15
-    elif name != "alligator" or scale == 0.02:
+    else:
         assert q["frac_angle_below_30"] <= 0.03
-        # Measured: bunny 0.127 / 0.145, woody 0.131 / 0.133, alligator 0.143 at 0.02 (its 0.05,
-        # 86 triangles, is 0.269: the issue's 0.15 is not met there).
-        assert q["edge_length_cv"] <= 0.15
+        # Measured: bunny 0.127 / 0.150, woody 0.129 / 0.133, alligator 0.140 / 0.184. The
+        # alligator at 0.05 (L = 51, its jaw and tail 25-35 wide, 74 triangles) keeps edges of
+        # 1.3-1.4 L where its body is 2.4 L tall and holds one row of interior vertices: the
+        # issue's 0.15 is not met there (surface/density.py; it was 0.269 before).
+        assert q["edge_length_cv"] <= (0.19 if (name, scale) == ("alligator", 0.05) else 0.15)
 
 
 def test_boundary_vertices_lie_on_input_boundary():

@@ -29,7 +29,8 @@ alligator 1.522 / 1.729 / 2.096 -> 1.487 / 1.557 / 1.806 (arcs up to 3 x the lon
 1.500 / 1.687 / 2.117); woody (seeds 0-3) 1.427 / 1.404 / 1.591 -> 1.392 / 1.382 / 1.511.
 The price, on the alligator at 0.05 (its jaws narrower than L / 2): more boundary vertices, so
 1.12 x the nominal triangle count (was 1.07) and 94% of triangles with every angle over 30
-degrees (was 98%). Around holes the phase-walked equal chords stay: on the bunny's smallest
+degrees (was 98%), which the density step (surface/density.py) then brings to 0.96 and 100%.
+Around holes the phase-walked equal chords stay: on the bunny's smallest
 hole (1.9 L round) this sampler left a 0.5 L chord and the tiling at 0.05 failed.
 """
 

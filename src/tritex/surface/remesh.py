@@ -71,6 +71,7 @@ from ..metrics.texture_mesh_quality import facing
 from .boundary_samples import boundary_sample_parameters, extended_loop
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
+from .density import rebalanced_density
 from .improve import improve_texture_mesh
 from .proxy import remesh_source, split_long_edges
 from .texture_mesh import TextureMesh
@@ -328,6 +329,10 @@ def _try_length(part: Mesh, length: float, rng, dense):
         on_b[loop] = True
     faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b, tol.IMPROVE_ROUNDS)
     regular = _regularise(part, (faces, bary), g, on_b, length)
+    if part.boundary_loops:
+        *regular, on_b = rebalanced_density(
+            part, *regular, on_b, length, lambda f, b, t, o: _regularise(
+                part, (f, b), t, o, length, tol.DENSITY_REGULARISE_ROUNDS), _hole_vertices(part))
     regular, on_b = _without_sideways(part, regular, on_b, length)
     problem = _problem(part, *regular)
     if problem is None:
@@ -358,9 +363,9 @@ def _without_sideways(part: Mesh, regular, on_b, length: float):
     return (fixed, fixed_b) if sideways(*fixed) < before else (regular, on_b)
 
 
-def _regularise(part: Mesh, points, g, on_b, length: float):
-    """Valence flips, then ``REGULARISE_ROUNDS`` rounds of conformal relaxation of the interior
-    vertices and slides of the boundary ones.
+def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.REGULARISE_ROUNDS):
+    """Valence flips, then ``rounds`` rounds of conformal relaxation of the interior vertices and
+    slides of the boundary ones.
 
     Parameters
     ----------
@@ -381,7 +386,7 @@ def _regularise(part: Mesh, points, g, on_b, length: float):
     g = flip_valence(surface_positions(part, faces, bary), g, part.face_normals[faces], on_b)
     loops = boundary_loops(g)
     path = BoundaryPath(part) if loops else None
-    for _ in range(tol.REGULARISE_ROUNDS):
+    for _ in range(rounds):
         faces, bary = relax_conformal(part, faces, bary, g, on_b, tol.RELAX_SWEEPS)
         if loops:
             faces, bary = slide_boundary(part, (faces, bary), g, (loops, path), length)

@@ -59,7 +59,7 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
         if touched[g[t]].any():
             continue  # its neighbourhood changed: judged again on the next call
         for a, b in _edges_shortest_first(x, g[t]):
-            move = _collapse(x, g, up, on_b, start, star, alive, a, b)
+            move = collapse_move(x, g, up, on_b, start, star, alive, a, b)
             if move is None:
                 continue
             moved, rows, dead = move
@@ -125,13 +125,13 @@ def _edges_shortest_first(x, tri):
     return [q for a, b in pairs for q in ((a, b), (b, a))]
 
 
-def _collapse(x, g, up, on_b, start, star, alive, a, b):
+def collapse_move(x, g, up, on_b, start, star, alive, a, b):
     """``(moved triangles, their new rows, deleted triangles)`` for collapsing ``b`` onto
     ``a``, or None if that is not allowed."""
     if on_b[b]:
         return None
-    star_a = _alive_star(start, star, alive, a)
-    star_b = _alive_star(start, star, alive, b)
+    star_a = alive_star(start, star, alive, a)
+    star_b = alive_star(start, star, alive, b)
     shared = np.intersect1d(star_a, star_b)
     if len(shared) != 2:
         return None
@@ -147,6 +147,6 @@ def _collapse(x, g, up, on_b, start, star, alive, a, b):
     return moved, rows, shared
 
 
-def _alive_star(start, star, alive, v):
+def alive_star(start, star, alive, v):
     tris = star[start[v]:start[v + 1]] // 3
     return tris[alive[tris]]
