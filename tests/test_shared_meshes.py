@@ -1,9 +1,8 @@
 """Issue 5's figures on every shared mesh: textured end to end at scale 0.03, default tiles.
 
 Coverage, seams and flips are the issue's limits, in the report and by the outside checker on
-the .glb; distortion is held to what was measured, +0.03 (issue 5 asks conformal p95 <= 1.5:
-reached on every shared mesh but the alligator, 1.523, whose figure is guarded here so that it
-does not get worse).
+the .glb; distortion is held to what was measured, +0.03 (issue 5 asks conformal p95 <= 1.5,
+reached on every shared mesh).
 """
 
 import pytest
@@ -14,7 +13,7 @@ from tests.outside_checkers import check_glb
 from tritex import texture
 
 CONFORMAL_P95_MEASURED = {  # at 0.03, harmonic UV, +0.03
-    "spot": 1.35, "woody": 1.43, "alligator": 1.55, "fandisk": 1.33, "rocker-arm": 1.33,
+    "spot": 1.35, "woody": 1.39, "alligator": 1.38, "fandisk": 1.33, "rocker-arm": 1.33,
     "stanford-bunny": 1.34, "armadillo": 1.46,
 }
 

@@ -104,12 +104,9 @@ def test_side_parameters_shared_exactly(tiling):
 def test_harmonic_figures(tiling):
     fig = tiling.figures
     assert fig.distortion["flipped_faces"] == 0
-    # Issue 3 asks 1.5 (scale 0.02-0.03) to 1.65 (0.05); most of it is the texture mesh's shape.
-    # The alligator (a flat open sheet, two thirds of its area in boundary patches) measures
-    # 1.78 at 0.03 with its boundary sides free (2.26 fixed): not reached there yet, held from
-    # getting worse.
-    limit = 1.82 if tiling.texture_mesh.mesh.name.endswith("alligator.obj") else 1.75
-    assert fig.distortion["conformal_p95"] <= limit
+    # Issue 3 asks 1.5 at scales 0.02-0.03 and 1.65 at 0.05; these cases measure 1.29-1.36 (the
+    # alligator, a flat open sheet with two thirds of its area in boundary patches, 1.348).
+    assert fig.distortion["conformal_p95"] <= 1.5
     assert 1.0 < fig.face_ratio < 10.0
 
 

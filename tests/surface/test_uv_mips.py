@@ -136,5 +136,6 @@ def test_the_alligator_tiling_is_refined_without_a_flip_inside_the_tile_seams_ex
     shared = (at >= 0) & ~free[np.maximum(at, 0)]
     assert shared.sum() > 1000
     assert np.array_equal(tiling.uv[shared], buv[at[shared]])
-    # Seeded regression: 1.523 with the sides' LSCM parameters and the free-side LSCM alone.
-    assert tiling.figures.distortion["conformal_p95"] <= 1.44
+    # Seeded regression: 1.523 with the sides' LSCM parameters and the free-side LSCM alone,
+    # 1.418 with MIPS on the texture mesh before the density step, 1.348 now.
+    assert tiling.figures.distortion["conformal_p95"] <= 1.37
