@@ -361,6 +361,10 @@ PHOTO_TRANSITION_WINDOW = 0.15
 PHOTO_TRANSITION_REACH = 0.3
 PHOTO_MATERIAL_DISK = 0.3
 
+# A texture triangle is poor, worth improving (surface/improve.py) and its star crowded
+# (surface/density.py), with an angle under this (issue 2 counts triangles with every angle at
+# least 30 degrees); improve.py also counts one with an angle over 180 - 2 x this.
+POOR_ANGLE_DEG = 30.0
 # Regular texture triangles (surface/remesh.py, conformal_relax.py, valence_flips.py,
 # boundary_slide.py). Flip + relax rounds of the clean-up of poor triangles before the conformal
 # relaxation, which does the rest (4 rounds left the same figures; 1 left a fold on a thin torus).

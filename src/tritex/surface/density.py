@@ -36,9 +36,6 @@ from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import vertex_stars
 from .sideways import alive_star, collapse_move
 
-# The angle under which a star is poor, as in surface/improve.py.
-_POOR_ANGLE_DEG = 30.0
-
 
 def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, hole_of):
     """Collapse crowded interior texture vertices and split long edges, in rounds.
@@ -74,15 +71,14 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
     margin = tol.DENSITY_COUNT_MARGIN
     folds = _folded(part, faces, bary, g)
     for _ in range(tol.DENSITY_ROUNDS):
-        before, changes = (faces, bary, g, on_b), 0
-        faces, bary, g, on_b, n = collapsed_crowded_vertices(
+        before = faces, bary, g, on_b
+        faces, bary, g, on_b, collapsed = collapsed_crowded_vertices(
             part, faces, bary, g, on_b, length, int(max(len(g) - (1 - margin) * target, 0) // 2),
             _outline(part, faces, bary, on_b, hole_of))
-        changes += n
-        faces, bary, g, on_b, n = split_long_texture_edges(
+        faces, bary, g, on_b, split = split_long_texture_edges(
             part, faces, bary, g, on_b, length, int(max((1 + margin) * target - len(g), 0) // 2),
             _outline(part, faces, bary, on_b, hole_of))
-        if not changes + n:
+        if not collapsed + split:
             break
         faces, bary, g = regularise(faces, bary, g, on_b)
         if _folded(part, faces, bary, g) > folds:  # a relaxed star folded round a limb
@@ -121,7 +117,7 @@ def collapsed_crowded_vertices(part, faces, bary, g, on_b, length: float, room: 
     for b in _crowded_first(x, g, on_b, on_b if ends is None else ends, angle, length):
         if touched[b]:
             continue
-        poor = angle[alive_star(start, star, alive, b)].min() < _POOR_ANGLE_DEG
+        poor = angle[alive_star(start, star, alive, b)].min() < tol.POOR_ANGLE_DEG
         if not poor and room <= 0:
             continue
         best = _best_collapse(x, g, up, on_b, (start, star, alive), angle, b, length)
@@ -142,7 +138,7 @@ def _crowded_first(x, g, on_b, ends, angle, length):
     ``DENSITY_SHORT x L`` or a star triangle under 30 degrees, the most crowded (least of min
     angle / 60 and shortest edge / L) first."""
     tri_score = np.minimum(angle / 60.0, _edge_lengths(x, g).min(axis=1) / length)
-    tri_score[(angle >= _POOR_ANGLE_DEG) & (tri_score >= tol.DENSITY_SHORT)] = np.inf
+    tri_score[(angle >= tol.POOR_ANGLE_DEG) & (tri_score >= tol.DENSITY_SHORT)] = np.inf
     score = np.full(len(x), np.inf)
     np.minimum.at(score, g.ravel(), np.repeat(tri_score, 3))
     score[on_b | ~_next_to_boundary(g, ends)] = np.inf
@@ -176,7 +172,7 @@ def _best_collapse(x, g, up, on_b, stars, angle, b, length):
         new_angle = triangle_angles_deg(x[rows]).min()
         new_off = np.abs(lengths - 1.0).max()
         if (lengths.max() >= tol.DENSITY_LONG
-                or new_angle < min(old_angle, _POOR_ANGLE_DEG)
+                or new_angle < min(old_angle, tol.POOR_ANGLE_DEG)
                 or (new_angle <= old_angle and new_off >= old_off)):
             continue
         key = (new_angle, -new_off)

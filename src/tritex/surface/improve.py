@@ -5,12 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import tolerances as tol
 from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
 from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
-
-# A triangle is worth improving when an angle is below this or above 180 - 2x this.
-_POOR_ANGLE_DEG = 30.0
 
 
 def improve_texture_mesh(part, faces, bary, g, on_b, rounds: int = 4):
@@ -49,8 +47,8 @@ def improve_texture_mesh(part, faces, bary, g, on_b, rounds: int = 4):
 def poor_triangles(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
     """(t,) bool: triangles with an angle under 30 or over 120 degrees, or folded over."""
     ang = triangle_angles_deg(x[g])
-    too_small = ang.min(axis=1) < _POOR_ANGLE_DEG
-    bad_angle = too_small | (ang.max(axis=1) > 180.0 - 2 * _POOR_ANGLE_DEG)
+    too_small = ang.min(axis=1) < tol.POOR_ANGLE_DEG
+    bad_angle = too_small | (ang.max(axis=1) > 180.0 - 2 * tol.POOR_ANGLE_DEG)
     return bad_angle | (facing(x, g, up) <= 0)
 
 
@@ -160,5 +158,5 @@ def _worse_triangles(part, old, new, g) -> np.ndarray:
     a0 = triangle_angles_deg(x0[g]).min(axis=1)
     a1 = triangle_angles_deg(x1[g]).min(axis=1)
     was_fine = f0 > 0
-    return was_fine & ((f1 <= 0) | (a1 < np.minimum(a0, _POOR_ANGLE_DEG)))
+    return was_fine & ((f1 <= 0) | (a1 < np.minimum(a0, tol.POOR_ANGLE_DEG)))
 
