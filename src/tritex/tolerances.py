@@ -387,16 +387,22 @@ SIDEWAYS_FIX_FACING = 0.1
 # and within this x its mean edge length (the bunny's ear tip at 0.05 lies 2.5 L out: split
 # there, the three long edges took the edge CV from 0.146 to 0.170).
 SIDEWAYS_TIP_REACH = 1.0
-# Density next to boundary loops (surface/density.py): interior vertices with an edge under
+# Density next to outlines (surface/density.py): interior vertices with an edge under
 # DENSITY_SHORT x L are collapsed and edges over DENSITY_LONG x L split, in at most
-# DENSITY_ROUNDS rounds (the alligator at 0.05 takes 3); short edges are collapsed only while
-# the triangle count is over (1 - DENSITY_COUNT_MARGIN), long ones split while under
-# (1 + DENSITY_COUNT_MARGIN) x area / (sqrt(3)/4 L^2) (issue 2 allows 10%).
+# DENSITY_ROUNDS rounds (the alligator at 0.05, seeds 0-7, needs 4); short edges are collapsed
+# only while the triangle count is over (1 - DENSITY_COUNT_MARGIN), long ones split while under
+# (1 + DENSITY_COUNT_MARGIN) x area / (sqrt(3)/4 L^2) (issue 2 allows 10%). Scanned on the
+# alligator at 0.05, seeds 0-7: DENSITY_SHORT 0.6-0.75 changes nothing; DENSITY_LONG 1.25-1.35
+# splits more and raises the mean edge CV (0.183 -> 0.187-0.201); a margin of 0.08 lowers it to
+# 0.178 but lets the count reach 1.08.
 DENSITY_SHORT = 0.65
 DENSITY_LONG = 1.45
-DENSITY_ROUNDS = 6
+DENSITY_ROUNDS = 4
 DENSITY_COUNT_MARGIN = 0.05
+# After each round, DENSITY_REGULARISE_ROUNDS relaxation rounds (1 left a triangle under 30
+# degrees on the alligator at 0.05, seed 3) within DENSITY_BAND_RINGS rings of the outlines.
 DENSITY_REGULARISE_ROUNDS = 2
+DENSITY_BAND_RINGS = 3
 # Valence flips (at most FLIP_ROUNDS rounds) may not raise the pair's largest MIPS energy
 # beyond FLIP_VALENCE_MAX_MIPS (K = 2); boundary vertices weigh FLIP_BOUNDARY_WEIGHT.
 FLIP_ROUNDS = 10

@@ -21,7 +21,10 @@ collapses that mend a triangle under 30 degrees may take the count below (1 -
 ``DENSITY_COUNT_MARGIN``) of ``area / (sqrt(3)/4 L^2)``, and splits stop at (1 + it). A round
 whose relaxation folds a star round a limb is undone, and the rounds end. The alligator at 0.05,
 seeds 0-7, then has 74-79 triangles, edge CV 0.17-0.19 and none under 30 degrees, in 0.1 s
-more; at 0.02 it is all but unchanged (500 triangles for 502, CV 0.142 for 0.143).
+more; at 0.02 it is all but unchanged (500 triangles for 502, CV 0.142 for 0.143). Each round's
+regularisation is held to the band of ``DENSITY_BAND_RINGS`` rings along the outlines; at
+0.0025 (30k triangles) the step takes 1.5 s of 6.5 (3.4 s of 7.9 relaxing everything, with
+numpy's set routines in the collapse checks and six rounds; four reach the same figures at 0.05).
 """
 
 from __future__ import annotations
@@ -54,7 +57,10 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
     length : float
         Target edge length ``L``.
     regularise : callable
-        ``regularise(faces, bary, g, on_b) -> (faces, bary, g)``, run after each change.
+        ``regularise(faces, bary, g, on_b, band) -> (faces, bary, g)``, run after each round
+        that changed something, ``band`` (k,) bool the vertices within ``DENSITY_BAND_RINGS``
+        rings of an outline: only those need to move, and relaxing the whole of a fine texture
+        mesh each round cost the alligator at 0.0025 (30k triangles) 3.4 s of 7.9.
     hole_of : callable
         ``hole_of(points (b, 3)) -> (b,) bool``: whether boundary points lie on a hole (the
         surface outside the loop). Only outlines are worked next to: the arcs round holes are
@@ -80,7 +86,8 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
             _outline(part, faces, bary, on_b, hole_of))
         if not collapsed + split:
             break
-        faces, bary, g = regularise(faces, bary, g, on_b)
+        band = _rings(g, _outline(part, faces, bary, on_b, hole_of), tol.DENSITY_BAND_RINGS)
+        faces, bary, g = regularise(faces, bary, g, on_b, band)
         if _folded(part, faces, bary, g) > folds:  # a relaxed star folded round a limb
             return before
     return faces, bary, g, on_b
@@ -91,6 +98,14 @@ def _outline(part, faces, bary, on_b, hole_of):
     outline = on_b.copy()
     outline[on_b] = ~hole_of(surface_positions(part, faces[on_b], bary[on_b]))
     return outline
+
+
+def _rings(g, seed, rings: int):
+    """(k,) bool: ``seed`` (k,) bool grown by ``rings`` rings of triangles ``g``."""
+    near = seed.copy()
+    for _ in range(rings):
+        near[g[near[g].any(axis=1)].ravel()] = True
+    return near
 
 
 def _folded(part, faces, bary, g) -> int:

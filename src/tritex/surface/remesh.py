@@ -331,8 +331,9 @@ def _try_length(part: Mesh, length: float, rng, dense):
     regular = _regularise(part, (faces, bary), g, on_b, length)
     if part.boundary_loops:
         *regular, on_b = rebalanced_density(
-            part, *regular, on_b, length, lambda f, b, t, o: _regularise(
-                part, (f, b), t, o, length, tol.DENSITY_REGULARISE_ROUNDS), _hole_vertices(part))
+            part, *regular, on_b, length, lambda f, b, t, o, band: _regularise(
+                part, (f, b), t, o, length, tol.DENSITY_REGULARISE_ROUNDS, band),
+            _hole_vertices(part))
     regular, on_b = _without_sideways(part, regular, on_b, length)
     problem = _problem(part, *regular)
     if problem is None:
@@ -363,9 +364,11 @@ def _without_sideways(part: Mesh, regular, on_b, length: float):
     return (fixed, fixed_b) if sideways(*fixed) < before else (regular, on_b)
 
 
-def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.REGULARISE_ROUNDS):
-    """Valence flips, then ``rounds`` rounds of conformal relaxation of the interior vertices and
-    slides of the boundary ones.
+def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.REGULARISE_ROUNDS,
+                band=None):
+    """Valence flips, then ``rounds`` rounds of conformal relaxation of the interior vertices
+    and slides of the boundary ones; flips and relaxation only within ``band`` (k,) bool, when
+    given.
 
     Parameters
     ----------
@@ -376,6 +379,10 @@ def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.RE
     on_b : (k,) bool
     length : float
         Target edge length ``L``.
+    rounds : int
+        Relaxation and slide rounds.
+    band : (k,) bool, optional
+        The vertices that flips and relaxation may touch; all when not given.
 
     Returns
     -------
@@ -383,11 +390,13 @@ def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.RE
         The vertices moved on the surface, and the triangles after the flips.
     """
     faces, bary = points
-    g = flip_valence(surface_positions(part, faces, bary), g, part.face_normals[faces], on_b)
+    g = flip_valence(surface_positions(part, faces, bary), g, part.face_normals[faces], on_b,
+                     band)
     loops = boundary_loops(g)
     path = BoundaryPath(part) if loops else None
     for _ in range(rounds):
-        faces, bary = relax_conformal(part, faces, bary, g, on_b, tol.RELAX_SWEEPS)
+        faces, bary = relax_conformal(part, faces, bary, g, on_b if band is None else on_b | ~band,
+                                      tol.RELAX_SWEEPS)
         if loops:
             faces, bary = slide_boundary(part, (faces, bary), g, (loops, path), length)
     return faces, bary, g

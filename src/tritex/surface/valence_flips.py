@@ -12,7 +12,8 @@ from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import mips_energy
 
 
-def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray):
+def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray,
+                 movable: np.ndarray | None = None):
     """Flip interior edges where that brings vertex valences closer to their targets.
 
     The target is 6 edges at an interior vertex and ``round(angle / 60 deg) + 1`` at a boundary
@@ -28,6 +29,8 @@ def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray)
     g : (t, 3) int64
     up : (k, 3) float64
     on_b : (k,) bool
+    movable : (k,) bool, optional
+        Only edges of quads with every corner movable are flipped; all when not given.
 
     Returns
     -------
@@ -42,6 +45,9 @@ def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray)
         valence = np.bincount(g.ravel(), minlength=n) + on_b
         dev = valence - target
         f, h, a, b, c, d = _interior_quads(g, n)
+        if movable is not None:
+            inside = movable[a] & movable[b] & movable[c] & movable[d]
+            f, h, a, b, c, d = (v[inside] for v in (f, h, a, b, c, d))
         up_one, down_one = weight * (2 * dev + 1), weight * (1 - 2 * dev)
         change = down_one[a] + down_one[b] + up_one[c] + up_one[d]
         old = np.stack([np.stack([a, b, c], 1), np.stack([b, a, d], 1)])
