@@ -417,6 +417,10 @@ SLIDE_NEAREST = 8
 SLIDE_MAX_SEGMENTS = 64
 # A slide keeps each boundary edge within this range x L (or no further out than it was).
 SLIDE_EDGE_RANGE = (0.8, 1.2)
+# Nor raise the ratio of the boundary's arc length to a boundary edge above this (or above what
+# it was): slides had walked the alligator's tail-tip vertex 0.36 L back, its last edge cutting
+# off a rounded tip 1.9 x its length, whose patch then shrank the texture 7 x there.
+SLIDE_MAX_ARC_RATIO = 1.25
 # Where a hole's arcs bulge (surface/remesh.py), points are added only while the boundary
 # edges stay longer than this x L (bunny edge CV at 0.02 / 0.05: 0.5 -> 0.139 / 0.170, 0.7 ->
 # 0.127 / 0.148, and p95 at 0.03 1.500 -> 1.496; the flipped UV face once seen at 0.7 was a

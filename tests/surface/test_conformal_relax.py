@@ -101,3 +101,25 @@ def test_slide_evens_out_a_boundary_vertex_and_stays_on_the_side():
     b = loops[0]
     assert ((y[b, :2] == 0.0) | (y[b, :2] == 1.0)).any(axis=1).all()
     assert (y[:, 2] == 0.0).all() and (facing(y, f, np.tile([0.0, 0, 1], (len(y), 1))) > 0).all()
+
+
+def test_boundary_path_arc_between_goes_the_shorter_way_round():
+    v, f = union_jack()  # the unit square: a loop of 16 segments of 0.25
+    path = BoundaryPath(mesh_from_arrays(v, f))
+    seg, along = path.locate(np.array([[0.25, 0.0, 0.0], [0.0, 0.75, 0.0], [1.0, 0.5, 0.0]]))
+    arc = path.arc_between(seg[[0, 0]], along[[0, 0]], seg[[1, 2]], along[[1, 2]])
+    np.testing.assert_allclose(arc, [1.0, 1.25], atol=EXACT)
+    assert not path.on_hole.any()
+
+
+def test_slides_keep_the_alligators_tail_tip():
+    # Slides had walked the vertex on the tail's tip 0.36 L back at 0.05 (seed 0: to x = 982 of
+    # 1000.5), the last edge cutting off a rounded tip whose patch shrank the texture 7 x.
+    from tests.conftest import shared_mesh
+    from tritex import texture_mesh
+
+    mesh = shared_mesh("alligator")
+    for seed in (0, 1):
+        tm = texture_mesh(mesh, scale=0.05, seed=seed)
+        tip = tm.positions[tm.on_boundary][:, 0].max()
+        assert mesh.vertices[:, 0].max() - tip <= 0.1 * tm.edge_length  # measured 0.06 L

@@ -57,6 +57,16 @@ def slide_boundary(part, points, g, boundary, length):
         lo, hi = (r * length for r in tol.SLIDE_EDGE_RANGE)
         edge = np.linalg.norm(cand[:, :, None] - x[ends][:, None], axis=3)
         keeps = ((edge >= np.minimum(now, lo)) & (edge <= np.maximum(now, hi))).all(axis=2)
+        # Along outlines, nor may the boundary between it and a neighbour bulge away from their
+        # edge more than SLIDE_MAX_ARC_RATIO (or than it does): that slid tips off (alligator
+        # tail). Holes are left as they were: held so, the bunny's smallest no longer tiled.
+        end_seg, end_along = path.locate(x[ends].reshape(-1, 3))
+        arc = path.arc_between(seg[:, None, None], along[:, None, None] + offsets[None, :, None],
+                               end_seg.reshape(-1, 1, 2), end_along.reshape(-1, 1, 2))
+        ratio = arc / np.maximum(edge, 1e-300)
+        mid = ratio[:, tol.SLIDE_CANDIDATES][:, None]
+        bulges = (ratio > np.maximum(mid, tol.SLIDE_MAX_ARC_RATIO)).any(axis=2)
+        keeps &= ~bulges | path.on_hole[seg][:, None]
         best = _best_candidates(x, g, movers, cand, part.face_normals[faces], keeps)
         f2, b2, _ = closest_surface_points(part, cand[np.arange(len(movers)), best])
         new_faces, new_bary = faces.copy(), bary.copy()
@@ -104,9 +114,10 @@ def _twice_area(y, ref):
 
 
 class BoundaryPath:
-    """The input's boundary loops as one list of segments, with arc-length positions."""
+    """The input's boundary loops as one list of segments, with arc-length positions; ``holes``
+    (loops,) bool, given, marks the loops that are holes (the surface outside them)."""
 
-    def __init__(self, part):
+    def __init__(self, part, holes=None):
         from scipy.spatial import cKDTree
 
         loops = part.boundary_loops
@@ -117,7 +128,17 @@ class BoundaryPath:
         self.first = np.repeat(np.cumsum(sizes) - sizes, sizes)  # first segment of its loop
         self.size = np.repeat(sizes, sizes)
         self.seg_len = np.linalg.norm(self.b - self.a, axis=1)
+        starts = np.cumsum(self.seg_len) - self.seg_len
+        self.seg_arc = starts - starts[self.first]  # arc length from its loop's first vertex
+        self.loop_len = np.repeat(np.add.reduceat(self.seg_len, np.cumsum(sizes) - sizes), sizes)
+        self.on_hole = np.repeat(np.zeros(len(loops), bool) if holes is None else holes, sizes)
         self.tree = cKDTree(self.a)
+
+    def arc_between(self, seg0, along0, seg1, along1):
+        """Arc length along their loop between positions ``(seg0, along0)`` and ``(seg1,
+        along1)`` (broadcast together, on one loop), the shorter way round."""
+        d = np.abs(self.seg_arc[seg0] + along0 - self.seg_arc[seg1] - along1) % self.loop_len[seg0]
+        return np.minimum(d, self.loop_len[seg0] - d)
 
     def locate(self, p):
         """Segment (b,) int64 and arc length along it (b,) of points ``p`` (b, 3) on the

@@ -20,8 +20,9 @@ are left alone (see :func:`rebalanced_density`). Only
 collapses that mend a triangle under 30 degrees may take the count below (1 -
 ``DENSITY_COUNT_MARGIN``) of ``area / (sqrt(3)/4 L^2)``, and splits stop at (1 + it). A round
 whose relaxation folds a star round a limb is undone, and the rounds end. The alligator at 0.05,
-seeds 0-7, then has 74-79 triangles, edge CV 0.17-0.19 and none under 30 degrees, in 0.1 s
-more; at 0.02 it is all but unchanged (500 triangles for 502, CV 0.142 for 0.143). Each round's
+seeds 0-7, then has 77-80 triangles, edge CV 0.17-0.21 and at most one triangle under 30
+degrees (seed 3, next to the tail's tip vertex, which the slides keep on the tip), in 0.1 s
+more; at 0.02 it is all but unchanged (500 triangles for 502, CV 0.140 for 0.143). Each round's
 regularisation is held to the band of ``DENSITY_BAND_RINGS`` rings along the outlines; at
 0.0025 (30k triangles) the step takes 1.5 s of 6.5 (3.4 s of 7.9 relaxing everything, with
 numpy's set routines in the collapse checks and six rounds; four reach the same figures at 0.05).

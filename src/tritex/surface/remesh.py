@@ -393,7 +393,7 @@ def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.RE
     g = flip_valence(surface_positions(part, faces, bary), g, part.face_normals[faces], on_b,
                      band)
     loops = boundary_loops(g)
-    path = BoundaryPath(part) if loops else None
+    path = BoundaryPath(part, _hole_loops(part)) if loops else None
     for _ in range(rounds):
         faces, bary = relax_conformal(part, faces, bary, g, on_b if band is None else on_b | ~band,
                                       tol.RELAX_SWEEPS)
@@ -617,11 +617,16 @@ def _hole_vertices(part: Mesh):
     loops = part.boundary_loops
     if not loops:
         return lambda points: np.zeros(len(points), bool)
-    normals = vertex_normals(part.vertices, part.faces)
-    flags = np.concatenate([np.full(len(lp), _turning(part.vertices[lp], normals[lp]) < 0)
-                            for lp in loops])
+    flags = np.repeat(_hole_loops(part), [len(lp) for lp in loops])
     tree = cKDTree(part.vertices[np.concatenate(loops)])
     return lambda points: flags[tree.query(points)[1]]
+
+
+def _hole_loops(part: Mesh) -> np.ndarray:
+    """(loops,) bool: which of ``part``'s boundary loops are holes (negative turning about the
+    input's normals)."""
+    normals = vertex_normals(part.vertices, part.faces)
+    return np.array([_turning(part.vertices[lp], normals[lp]) < 0 for lp in part.boundary_loops])
 
 
 def _turning(p: np.ndarray, normals: np.ndarray) -> float:
