@@ -626,7 +626,8 @@ def _hole_loops(part: Mesh) -> np.ndarray:
     """(loops,) bool: which of ``part``'s boundary loops are holes (negative turning about the
     input's normals)."""
     normals = vertex_normals(part.vertices, part.faces)
-    return np.array([_turning(part.vertices[lp], normals[lp]) < 0 for lp in part.boundary_loops])
+    return np.array([_turning(part.vertices[lp], normals[lp]) < 0 for lp in part.boundary_loops],
+                    bool)
 
 
 def _turning(p: np.ndarray, normals: np.ndarray) -> float:
