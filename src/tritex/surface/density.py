@@ -35,10 +35,12 @@ import numpy as np
 from .. import tolerances as tol
 from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
-from ..mesh.topology import edge_topology
+from ..mesh.topology import edge_half_edges, edge_topology
 from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import vertex_stars
 from .sideways import alive_star, collapse_move
+
+_LOCAL = np.arange(12).reshape(4, 3)  # a split's four triangles, their corners laid out
 
 
 def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, hole_of):
@@ -77,28 +79,30 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
     target = part.area / (np.sqrt(3) / 4 * length * length)
     margin = tol.DENSITY_COUNT_MARGIN
     folds = _folded(part, faces, bary, g)
+    # Boundary vertices are neither removed nor added here, nor reordered, and slide along
+    # their own loop: which of them lie on outlines is decided once.
+    on_outline = ~hole_of(surface_positions(part, faces[on_b], bary[on_b]))
+
+    def outline(on_b):
+        out = on_b.copy()
+        out[on_b] = on_outline
+        return out
+
     for _ in range(tol.DENSITY_ROUNDS):
         before = faces, bary, g, on_b
         faces, bary, g, on_b, collapsed = collapsed_crowded_vertices(
             part, faces, bary, g, on_b, length, int(max(len(g) - (1 - margin) * target, 0) // 2),
-            _outline(part, faces, bary, on_b, hole_of))
+            outline(on_b))
         faces, bary, g, on_b, split = split_long_texture_edges(
             part, faces, bary, g, on_b, length, int(max((1 + margin) * target - len(g), 0) // 2),
-            _outline(part, faces, bary, on_b, hole_of))
+            outline(on_b))
         if not collapsed + split:
             break
-        band = _rings(g, _outline(part, faces, bary, on_b, hole_of), tol.DENSITY_BAND_RINGS)
-        faces, bary, g = regularise(faces, bary, g, on_b, band)
+        faces, bary, g = regularise(faces, bary, g, on_b,
+                                    _rings(g, outline(on_b), tol.DENSITY_BAND_RINGS))
         if _folded(part, faces, bary, g) > folds:  # a relaxed star folded round a limb
             return before
     return faces, bary, g, on_b
-
-
-def _outline(part, faces, bary, on_b, hole_of):
-    """(k,) bool: the texture vertices on outline loops."""
-    outline = on_b.copy()
-    outline[on_b] = ~hole_of(surface_positions(part, faces[on_b], bary[on_b]))
-    return outline
 
 
 def _rings(g, seed, rings: int):
@@ -157,16 +161,9 @@ def _crowded_first(x, g, on_b, ends, angle, length):
     tri_score[(angle >= tol.POOR_ANGLE_DEG) & (tri_score >= tol.DENSITY_SHORT)] = np.inf
     score = np.full(len(x), np.inf)
     np.minimum.at(score, g.ravel(), np.repeat(tri_score, 3))
-    score[on_b | ~_next_to_boundary(g, ends)] = np.inf
+    score[on_b | ~_rings(g, ends, 1)] = np.inf
     order = np.argsort(score, kind="stable")
     return order[np.isfinite(score[order])].tolist()
-
-
-def _next_to_boundary(g, on_b):
-    """(k,) bool: vertices of triangles with a corner on a boundary loop."""
-    near = np.zeros(len(on_b), bool)
-    near[g[on_b[g].any(axis=1)].ravel()] = True
-    return near
 
 
 def _best_collapse(x, g, up, on_b, stars, angle, b, length):
@@ -208,26 +205,29 @@ def split_long_texture_edges(part, faces, bary, g, on_b, length: float, room: in
     x = surface_positions(part, faces, bary)
     edges, tri_edges = edge_topology(g)
     lengths = np.linalg.norm(x[edges[:, 0]] - x[edges[:, 1]], axis=1)
-    sides = np.bincount(tri_edges.ravel(), minlength=len(edges))
-    near = _next_to_boundary(g, on_b if ends is None else ends)[edges].all(axis=1)
-    cand = np.flatnonzero((lengths > tol.DENSITY_LONG * length) & (sides == 2) & near
+    half = edge_half_edges(tri_edges, len(edges))
+    near = _rings(g, on_b if ends is None else ends, 1)[edges].all(axis=1)
+    cand = np.flatnonzero((lengths > tol.DENSITY_LONG * length) & (half[:, 1] >= 0) & near
                           & ~on_b[edges].all(axis=1))
     cand = cand[np.argsort(-lengths[cand], kind="stable")]
     if not len(cand) or room <= 0:
         return faces, bary, g, on_b, 0
     mid_faces, mid_bary, _ = closest_surface_points(part, x[edges[cand]].mean(axis=1))
     mid = surface_positions(part, mid_faces, mid_bary)
-    tris_of = _edge_triangles(tri_edges, len(edges))
+    up = part.face_normals[faces]
     used = np.zeros(len(g), bool)
     dead, rows, kept = [], [], []
     for i, e in enumerate(cand.tolist()):
-        pair = tris_of[e]
+        pair = half[e] // 3
         if used[pair].any():
             continue
-        new = _split_rows(g, pair, edges[e], len(x) + len(kept))
-        pts = np.vstack([x, mid[kept + [i]]])
-        ups = np.vstack([part.face_normals[faces], part.face_normals[mid_faces[kept + [i]]]])
-        if (facing(pts, new, ups) <= tol.SIDEWAYS_FIX_FACING).any():
+        k = len(x) + len(kept)
+        new = _split_rows(g, pair, edges[e], k)
+        # The four triangles alone, the new vertex at the midpoint.
+        at = np.minimum(new, len(x) - 1)
+        pts = np.where((new == k)[..., None], mid[i], x[at]).reshape(-1, 3)
+        ups = np.where((new == k)[..., None], part.face_normals[mid_faces[i]], up[at])
+        if (facing(pts, _LOCAL, ups.reshape(-1, 3)) <= tol.SIDEWAYS_FIX_FACING).any():
             continue
         used[pair] = True
         dead.extend(pair.tolist())
@@ -241,19 +241,6 @@ def split_long_texture_edges(part, faces, bary, g, on_b, length: float, room: in
     alive[dead] = False
     return (np.r_[faces, mid_faces[kept]], np.vstack([bary, mid_bary[kept]]),
             np.vstack([g[alive], *rows]), np.r_[on_b, np.zeros(len(kept), bool)], len(kept))
-
-
-def _edge_triangles(tri_edges: np.ndarray, n_edges: int) -> np.ndarray:
-    """(e, 2) int64 the two triangles on each edge (-1 where there is one)."""
-    order = np.argsort(tri_edges.ravel(), kind="stable")
-    owner = order // 3
-    counts = np.bincount(tri_edges.ravel(), minlength=n_edges)
-    first = np.r_[0, np.cumsum(counts)[:-1]]
-    out = np.full((n_edges, 2), -1, np.int64)
-    out[:, 0] = owner[first]
-    two = counts == 2
-    out[two, 1] = owner[first[two] + 1]
-    return out
 
 
 def _split_rows(g, pair, edge, k):

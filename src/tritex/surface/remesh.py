@@ -625,7 +625,7 @@ def _hole_vertices(part: Mesh):
 def _hole_loops(part: Mesh) -> np.ndarray:
     """(loops,) bool: which of ``part``'s boundary loops are holes (negative turning about the
     input's normals)."""
-    normals = vertex_normals(part.vertices, part.faces)
+    normals = part.vertex_normals
     return np.array([_turning(part.vertices[lp], normals[lp]) < 0 for lp in part.boundary_loops],
                     bool)
 

@@ -133,7 +133,8 @@ def collapse_move(x, g, up, on_b, start, star, alive, a, b):
     # Sets, not numpy's set routines: stars are a handful of triangles (4x faster).
     star_a = alive_star(start, star, alive, a)
     star_b = alive_star(start, star, alive, b)
-    shared = set(star_a.tolist()) & set(star_b.tolist())
+    around_b = set(star_b.tolist())
+    shared = set(star_a.tolist()) & around_b
     if len(shared) != 2:
         return None
     ring_a = set(g[star_a].ravel().tolist()) - {a}
@@ -141,7 +142,7 @@ def collapse_move(x, g, up, on_b, start, star, alive, a, b):
     opposite = set(g[sorted(shared)].ravel().tolist()) - {a, b}
     if len(ring_a & ring_b) != len(opposite):  # link condition
         return None
-    moved = np.array(sorted(set(star_b.tolist()) - shared), np.int64)
+    moved = np.array(sorted(around_b - shared), np.int64)
     shared = np.array(sorted(shared), np.int64)
     rows = np.where(g[moved] == b, a, g[moved])
     if (facing(x, rows, up) <= tol.SIDEWAYS_FIX_FACING).any():
