@@ -24,6 +24,12 @@ REMESH_CALIBRATION_ROUNDS = 3
 # texture triangle (surface/proxy.py; armadillo at 400k faces, scale 0.01: 9.8 s -> 3.8 s).
 PROXY_MIN_FACES = 200_000
 PROXY_FACES_PER_TRIANGLE = 3.0
+# A component with boundary loops is decimated from PROXY_OPEN_MIN_FACES faces (below, its
+# remesh costs less than the thickness rays and the collapses, about 0.45 s on the bunny),
+# keeping its faces within PROXY_OPEN_RIM x L of a loop (and on thin parts) as they are.
+# Bunny (69k faces), scale 0.02, seeds 0-11: 2.38 -> 1.38 s (median).
+PROXY_OPEN_MIN_FACES = 50_000
+PROXY_OPEN_RIM = 1.0
 # The remesher splits no edge with a boundary or feature vertex at an end, so a source edge
 # longer than SOURCE_MAX_EDGE x the target length is split first (a CAD part's few long faces).
 # Harmonic p95 at scale 0.03 for 0.7 / 1.0 / 1.4 / 2.0: 12-face box 1.43 / 1.41 / 1.44 / 1.48,

@@ -1,15 +1,16 @@
-"""Remeshing very fine closed components from a decimated copy."""
+"""Remeshing very fine components from a decimated copy."""
 
 import numpy as np
 import pytest
 
 from tests.conftest import shared_mesh
 from tests.surface.conftest import hexagon
-from tritex import texture_mesh
+from tritex import mesh_from_arrays, texture_mesh
 from tritex import tolerances as tol
 from tritex.mesh.topology import edge_topology
 from tritex.metrics.texture_mesh_quality import facing
 from tritex.surface.proxy import remesh_source, split_long_edges
+from tritex.surface.thickness import thin_vertices
 
 
 @pytest.fixture
@@ -28,10 +29,42 @@ def test_small_or_open_components_are_remeshed_from_themselves():
     assert v is spot.vertices and f is spot.faces  # 5.8k faces: below PROXY_MIN_FACES
 
 
-def test_open_components_keep_their_own_boundary(proxy_for_small_meshes):
-    bunny = shared_mesh("stanford-bunny")
-    v, f = remesh_source(bunny, 0.05 * bunny.diagonal)
-    assert v is bunny.vertices and f is bunny.faces
+def test_open_fine_component_is_decimated_keeping_loops_thin_parts_and_topology():
+    bunny = shared_mesh("stanford-bunny")  # 69k faces, 5 holes
+    length = 0.02 * bunny.diagonal
+    v, f = remesh_source(bunny, length)
+    target = tol.PROXY_FACES_PER_TRIANGLE * bunny.area / (np.sqrt(3) / 4 * length**2)
+    assert len(f) <= 0.5 * len(bunny.faces) and abs(len(f) - target) <= 0.01 * target
+    assert euler(v, f) == euler(bunny.vertices, bunny.faces)
+    copy = mesh_from_arrays(v, f)
+    assert len(copy.boundary_loops) == len(bunny.boundary_loops)
+    for ours, theirs in zip(sorted(copy.boundary_loops, key=len),
+                            sorted(bunny.boundary_loops, key=len), strict=True):
+        assert sorted(map(tuple, v[ours])) == sorted(map(tuple, bunny.vertices[theirs]))
+    # The faces on thin parts and round the holes are the input's own, bit for bit.
+    from scipy.spatial import cKDTree
+
+    rim = bunny.vertices[np.concatenate(bunny.boundary_loops)]
+    near = cKDTree(rim).query(bunny.vertices)[0]
+    kept = (thin_vertices(bunny, length) | (near <= tol.PROXY_OPEN_RIM * length))[bunny.faces]
+    theirs = {tuple(sorted(map(tuple, t))) for t in bunny.vertices[bunny.faces[kept.any(1)]]}
+    ours = {tuple(sorted(map(tuple, t))) for t in v[f]}
+    assert theirs <= ours
+
+
+def test_open_component_below_the_bar_is_remeshed_from_itself():
+    alligator = shared_mesh("alligator")  # 6k faces
+    v, f = remesh_source(alligator, 0.02 * alligator.diagonal)
+    assert len(v) == len(alligator.vertices) and np.array_equal(f, alligator.faces)
+
+
+def test_a_quadric_fin_is_dropped():
+    from tritex.surface.proxy import _without_fins
+
+    v = np.eye(5, 3)
+    f = np.array([[0, 1, 2], [1, 3, 2], [2, 3, 4], [3, 2, 4]])  # the last two, one either way
+    u, g = _without_fins(v, f)
+    assert np.array_equal(u, v[:4]) and np.array_equal(g, f[:2])
 
 
 def test_closed_fine_component_is_decimated_keeping_its_topology(proxy_for_small_meshes):

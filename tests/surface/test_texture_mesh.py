@@ -184,7 +184,7 @@ def test_fine_enough_torus_is_not_refined():
 
 
 def test_thin_parts_are_found_by_their_thickness():
-    from tritex.surface.remesh import thin_vertices
+    from tritex.surface.thickness import thin_vertices
 
     tube = torus(1.0, 0.1)  # 0.2 thick
     assert thin_vertices(tube, 0.1).all()  # thinner than 3 x 0.1

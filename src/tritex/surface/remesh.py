@@ -75,6 +75,7 @@ from .density import rebalanced_density
 from .improve import improve_texture_mesh
 from .proxy import remesh_source, split_long_edges
 from .texture_mesh import TextureMesh
+from .thickness import thin_vertices
 from .valence_flips import flip_valence
 
 
@@ -421,26 +422,6 @@ def _remesh(u, g, length, iterations, feature=None):
         np.ascontiguousarray(u[order], np.float64), rank[g].astype(np.int32), iterations,
         length, np.arange(len(keep), dtype=np.int32), np.zeros((0, 2), np.int32), True)
     return np.asarray(u, np.float64), np.asarray(g, np.int64)
-
-
-def thin_vertices(part: Mesh, length: float) -> np.ndarray:
-    """(n,) bool: input vertices on parts thinner than ``THIN_THICKNESS x length``.
-
-    Thickness is the shape diameter along the inward normal: the distance to the first
-    surface hit by a ray from the vertex into the solid (libigl's AABB ray cast), the least
-    of three rays a little apart, so that a ray slipping through an edge does not count.
-    """
-    v, f, n = part.vertices, part.faces, part.vertex_normals
-    side = np.cross(n, np.where(np.abs(n[:, :1]) < 0.9, [[1.0, 0, 0]], [[0, 1.0, 0]]))
-    side /= np.maximum(np.linalg.norm(side, axis=1, keepdims=True), 1e-300)
-    start = v - tol.RAY_OFFSET_REL * part.diagonal * n  # just inside, off its own faces
-    thickness = np.full(len(v), np.inf)
-    for tilt in (0.0, 0.2, -0.2):
-        d = -n + tilt * side
-        d /= np.linalg.norm(d, axis=1, keepdims=True)
-        hit, t, _ = part.aabb.intersect_ray_first(v, f, start, d)
-        thickness = np.minimum(thickness, np.where(np.asarray(hit) >= 0, t, np.inf))
-    return thickness < tol.THIN_THICKNESS * length
 
 
 def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
