@@ -44,3 +44,24 @@ def test_nothing_to_fix_leaves_the_mesh_as_it_is():
     faces, bary, g, on_b = fix_sideways_triangles(tm.mesh, tm.faces, tm.bary, tm.triangles,
                                                   tm.on_boundary)
     assert np.array_equal(faces, tm.faces) and np.array_equal(g, tm.triangles)
+
+
+def test_a_folded_triangle_on_three_boundary_vertices_is_flipped():
+    from tritex.surface.conformal_relax import vertex_stars
+    from tritex.surface.sideways import _flip_move
+
+    # Triangle 0 = (0, 2, 1) has its ear tip 0 dented in over triangle 1 = (1, 2, 3): it runs
+    # clockwise under a surface facing +z. No corner of it may be collapsed (all on a hole).
+    x = np.array([[1.0, 0.5, 0], [0, 0, 0], [2, 0, 0], [1, 1, 0]])
+    g = np.array([[0, 2, 1], [1, 2, 3]])
+    up = np.tile([0.0, 0, 1], (4, 1))
+    start, star = vertex_stars(g, 4)
+    alive = np.ones(2, bool)
+    assert facing(x, g, up)[0] < 0
+    pair, rows = _flip_move(x, g, up, start, star, alive, 0)
+    assert pair.tolist() == [0, 1] and rows.tolist() == [[2, 3, 0], [3, 1, 0]]
+    assert (facing(x, rows, up) > 0).all()
+    # With 0 already joined to 3 (a third triangle), the flip would double that edge.
+    g3 = np.vstack([g, [0, 3, 2]])
+    start, star = vertex_stars(g3, 4)
+    assert _flip_move(x, g3, up, start, star, np.ones(3, bool), 0) is None

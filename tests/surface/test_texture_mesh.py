@@ -236,3 +236,21 @@ def test_a_small_wiggly_hole_is_walked_from_the_phase_with_the_longest_short_cho
     assert drawn < 0.45 * length  # measured 0.434 L
     got = _shortest_chord(p, s, equal_chord_parameters(p, s, length, 0.25, normals))
     assert got >= 0.5 * length
+
+
+def test_a_fold_or_a_sliver_at_a_small_hole_is_redrawn_not_refined(monkeypatch):
+    from tritex.surface import remesh
+
+    bunny = shared_mesh("stanford-bunny")
+    draws = []
+    try_length = remesh._try_length
+    monkeypatch.setattr(remesh, "_try_length", lambda *a: draws.append(a[1]) or try_length(*a))
+    # Seed 4 at 0.03: the first draw folds a triangle over the hole 4 L round, which no flip
+    # mends (it was refined twice, to 8786 triangles); seed 33 at 0.05: its first draw had an
+    # angle of 2.5 degrees.
+    tm = texture_mesh(bunny, scale=0.03, seed=4)
+    assert tm.refinements == () and len(draws) == 2 and draws[0] == draws[1]
+    assert abs(tm.summary()["count_ratio"] - 1) <= 0.10
+    draws.clear()
+    tm = texture_mesh(bunny, scale=0.05, seed=33)
+    assert len(draws) >= 2 and tm.summary()["min_angle_deg"] >= 15

@@ -67,7 +67,7 @@ from ..mesh.topology import (
     face_components,
     split_nonmanifold_vertices,
 )
-from ..metrics.texture_mesh_quality import facing
+from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .boundary_samples import boundary_sample_parameters, extended_loop
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
@@ -294,22 +294,53 @@ def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
 def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dense=None):
     """``(faces, bary, triangles, on_boundary, ComponentRefinement or None)`` of one component;
     ``dense(length)``, given, says which input vertices of a closed ``part`` keep the vertices
-    of a finer remesh, and how much finer: ``((n,) bool, factor)``."""
-    length, first_problem = edge_length, None
-    for _ in range(tol.REFINE_MAX_TRIES):
-        f, b, t, on_b, problem = _try_length(part, length, rng, dense)
+    of a finer remesh, and how much finer: ``((n,) bool, factor)``.
+
+    A component with boundary loops is drawn up to ``BOUNDARY_DRAWS`` times at ``edge_length``
+    (each draw a new phase of every loop's samples) while its draws fold triangles at a loop
+    or have an angle under ``SLIVER_ANGLE_DEG``, and the valid draw with the largest least
+    angle is kept; other folds (a limb thinner than L) are refined at once. On the bunny, a
+    hole 4 L round folded a triangle on 5 of seeds 0-11 at scale 0.03 (refined 1.4 or 2 x),
+    and left angles down to 2.5 degrees on 6 of seeds 0-35 at 0.05: with redraws, none and 1."""
+    length, first_problem, best, draws, lengths = edge_length, None, None, 0, 0
+    while lengths < tol.REFINE_MAX_TRIES:
+        *draw, problem = _try_length(part, length, rng, dense)
+        draws += 1
         if problem is None:
-            refined = None
-            if first_problem is not None:
-                refined = ComponentRefinement(comp, float(length), first_problem)
-            return f, b, t, on_b, refined
+            least = _least_angle(part, *draw[:3])
+            if best is None or least > best[0]:
+                best = (least, length, draw)
         first_problem = first_problem or problem
-        length /= tol.REFINE_FACTOR
+        redraw = (bool(part.boundary_loops) and length == edge_length
+                  and draws < tol.BOUNDARY_DRAWS
+                  and (problem is None or _folds_at_loops(part, *draw)))
+        if best is not None and (best[0] >= tol.SLIVER_ANGLE_DEG or not redraw):
+            _, length, draw = best
+            refined = None
+            if length < edge_length:
+                refined = ComponentRefinement(comp, float(length), first_problem)
+            return *draw, refined
+        if not redraw:
+            length /= tol.REFINE_FACTOR
+            lengths += 1
     raise MeshError(
         f"{part.name}: component {comp} cannot carry a valid texture mesh even at edge length "
         f"{length * tol.REFINE_FACTOR:.4g} ({first_problem}); the component is degenerate or "
         "self-intersecting: repair or remove it."
     )
+
+
+def _folds_at_loops(part: Mesh, faces, bary, g, on_b) -> bool:
+    """Whether the texture mesh folds triangles over against the surface, each of them with a
+    corner on a boundary loop."""
+    cos = facing(surface_positions(part, faces, bary), g, part.face_normals[faces])
+    folded = g[cos <= tol.FOLDED_FACING]
+    return bool(len(folded)) and bool(on_b[folded].any(axis=1).all())
+
+
+def _least_angle(part: Mesh, faces, bary, g) -> float:
+    """The least angle of the texture triangles, degrees."""
+    return float(triangle_angles_deg(surface_positions(part, faces, bary)[g]).min())
 
 
 def _try_length(part: Mesh, length: float, rng, dense):

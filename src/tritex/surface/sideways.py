@@ -4,10 +4,14 @@ At the tip of a finger or an ear thinner than the scale, the remesher can leave 
 three corners sit on different sides of the limb: its normal is at right angles to the surface
 under its corners, or against it (at scale 0.05: one on the armadillo, facing -0.49, and one on
 the bunny's ear, -0.19; issue 2 asks every triangle to face along the surface). Flips do not
-help, its neighbours straddle the limb too. Two moves, the first that works:
+help, its neighbours straddle the limb too. Three moves, the first that works:
 
 - collapse one of its edges (the shortest allowed), which removes it and its neighbour across
   that edge: the armadillo's (the star around the kept vertex then follows the finger);
+- flip one of its edges (the longest whose two new triangles face along the surface): a
+  triangle on three vertices of a small hole, none of which may be collapsed, spans the hole
+  where its middle vertex dents in (the bunny's smallest hole, 4 L round at scale 0.03: the
+  draws of seeds 2 and 3 folded there);
 - split it in three toward the tip it cuts off (the input vertex farthest from it among those
   closest to it, within 1 L): the bunny's, whose ear tip lies 2.5 L beyond it (split at the
   tip itself, its three long edges took the edge CV from 0.146 to 0.170).
@@ -25,9 +29,10 @@ from .conformal_relax import vertex_stars
 
 def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndarray,
                            on_b: np.ndarray):
-    """Collapse or split every texture triangle facing the surface at a right angle or against
-    it, where the triangles that result all face along the surface with a cosine over
-    ``SIDEWAYS_FIX_FACING``; a triangle neither move fixes stays.
+    """Collapse, flip or split every texture triangle facing the surface at a right angle or
+    against it, where the triangles that result all face along the surface (with a cosine over
+    ``SIDEWAYS_FIX_FACING`` for a collapse or a split, over 0 for a flip, which the
+    regularisation after it then evens out); a triangle no move fixes stays.
 
     Parameters
     ----------
@@ -69,7 +74,12 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
             keep[b] = False
             break
         else:
-            splits.append(t)
+            flip = _flip_move(x, g, up, start, star, alive, t)
+            if flip is not None:
+                pair, rows = flip
+                g[pair] = rows
+            else:
+                splits.append(t)
             touched[g[t]] = True
     new_faces, new_bary, rows = _tip_splits(part, x, g, up, alive,
                                             np.asarray(splits, np.int64))
@@ -78,6 +88,30 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
     g = np.vstack([g[alive], rows[:, :3]])
     return (np.r_[faces[keep], new_faces], np.concatenate([bary[keep], new_bary]), index[g],
             np.r_[on_b[keep], np.zeros(len(new_faces), bool)])
+
+
+def _flip_move(x, g, up, start, star, alive, t):
+    """``(the two triangles, their new rows)`` for flipping the longest edge of triangle ``t``
+    that has a triangle across it, where the two new triangles face along the surface; or
+    None. A triangle on three vertices of one small hole (the bunny's, 4 L round at scale
+    0.03) spans the hole where its middle vertex dents in: no vertex of it may be collapsed,
+    and flipping its chord joins the dent to the surface beyond."""
+    tri = g[t]
+    for j in np.argsort(-np.linalg.norm(x[np.roll(tri, -1)] - x[tri], axis=1)):
+        a, b, c = tri[j], tri[(j + 1) % 3], tri[(j + 2) % 3]
+        across = set(alive_star(start, star, alive, a).tolist()) & set(
+            alive_star(start, star, alive, b).tolist()) - {int(t)}
+        if len(across) != 1:
+            continue
+        other = across.pop()
+        d = int(np.setdiff1d(g[other], [a, b])[0])
+        ring_c = g[alive_star(start, star, alive, c)].ravel()
+        if d in ring_c:
+            continue  # c and d already joined: the flip would double that edge
+        rows = np.array([[a, d, c], [d, b, c]], np.int64)
+        if (facing(x, rows, up) > 0).all():
+            return np.array([t, other]), rows
+    return None
 
 
 def _tip_splits(part, x, g, up, alive, tris):
