@@ -107,7 +107,7 @@ SIDEWAYS_MAX_FRACTION = 0.01
 # Each time a component's texture mesh fails its checks at length L, retry at L / this factor.
 REFINE_FACTOR = 1.4
 REFINE_MAX_TRIES = 6
-# Draws of a component with boundary loops at the requested length before it is refined,
+# Draws of a component with boundary loops at each length before it is refined further,
 # while a draw is invalid or has an angle under SLIVER_ANGLE_DEG (issue 2: none under 15).
 BOUNDARY_DRAWS = 3
 SLIVER_ANGLE_DEG = 15.0

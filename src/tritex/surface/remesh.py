@@ -296,23 +296,26 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dens
     ``dense(length)``, given, says which input vertices of a closed ``part`` keep the vertices
     of a finer remesh, and how much finer: ``((n,) bool, factor)``.
 
-    A component with boundary loops is drawn up to ``BOUNDARY_DRAWS`` times at ``edge_length``
+    A component with boundary loops is drawn up to ``BOUNDARY_DRAWS`` times at each length
     (each draw a new phase of every loop's samples) while its draws fold triangles at a loop
     or have an angle under ``SLIVER_ANGLE_DEG``, and the valid draw with the largest least
     angle is kept; other folds (a limb thinner than L) are refined at once. On the bunny, a
     hole 4 L round folded a triangle on 5 of seeds 0-11 at scale 0.03 (refined 1.4 or 2 x),
-    and left angles down to 2.5 degrees on 6 of seeds 0-35 at 0.05: with redraws, none and 1."""
+    and left angles down to 2.5 degrees on 6 of seeds 0-35 at 0.05: with redraws, none and 1.
+    At 0.1, where its holes are 1-6 L round, seeds 0-3 came out 1.9-2 x the count asked for
+    (refined once) in 3.8-4.4 s, now 1, 1, 1.9 and 3.9 x in 2.1-5.5 s."""
     length, first_problem, best, draws, lengths = edge_length, None, None, 0, 0
     while lengths < tol.REFINE_MAX_TRIES:
-        *draw, problem = _try_length(part, length, rng, dense)
+        if draws == 0:
+            first = _first_remesh(part, length, dense)
+        *draw, problem = _try_length(part, length, rng, first)
         draws += 1
         if problem is None:
             least = _least_angle(part, *draw[:3])
             if best is None or least > best[0]:
                 best = (least, length, draw)
         first_problem = first_problem or problem
-        redraw = (bool(part.boundary_loops) and length == edge_length
-                  and draws < tol.BOUNDARY_DRAWS
+        redraw = (bool(part.boundary_loops) and draws < tol.BOUNDARY_DRAWS
                   and (problem is None or _folds_at_loops(part, *draw)))
         if best is not None and (best[0] >= tol.SLIVER_ANGLE_DEG or not redraw):
             _, length, draw = best
@@ -321,8 +324,7 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dens
                 refined = ComponentRefinement(comp, float(length), first_problem)
             return *draw, refined
         if not redraw:
-            length /= tol.REFINE_FACTOR
-            lengths += 1
+            length, lengths, draws = length / tol.REFINE_FACTOR, lengths + 1, 0
     raise MeshError(
         f"{part.name}: component {comp} cannot carry a valid texture mesh even at edge length "
         f"{length * tol.REFINE_FACTOR:.4g} ({first_problem}); the component is degenerate or "
@@ -343,14 +345,22 @@ def _least_angle(part: Mesh, faces, bary, g) -> float:
     return float(triangle_angles_deg(surface_positions(part, faces, bary)[g]).min())
 
 
-def _try_length(part: Mesh, length: float, rng, dense):
+def _first_remesh(part: Mesh, length: float, dense):
+    """``(u, g, kept)``: the remesh of ``part`` at ``length`` that no draw changes (the denser
+    one of :func:`_remesh_denser` with the positions it kept, or the plain one and None),
+    made once for all the draws at that length (on the bunny, 1.1 s of a 1.9 s draw)."""
     fine, factor = (None, 1.0) if dense is None else dense(length)
     if fine is not None and fine.any():
-        u, g, kept = _remesh_denser(part, length, fine, factor)
+        return _remesh_denser(part, length, fine, factor)
+    return *_remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS), None
+
+
+def _try_length(part: Mesh, length: float, rng, first):
+    u, g, kept = first
+    if kept is not None:
         if part.boundary_loops:
             u, g = _resampled_keeping_fine(part, u, g, length, kept, rng)
     else:
-        u, g = _remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS)
         if part.boundary_loops:
             u, g = resample_boundary_loops(part, u, g, length, rng)
             u, g = _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS)
