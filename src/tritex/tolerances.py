@@ -108,7 +108,8 @@ SIDEWAYS_MAX_FRACTION = 0.01
 REFINE_FACTOR = 1.4
 REFINE_MAX_TRIES = 6
 # Draws of a component with boundary loops at each length before it is refined further,
-# while a draw is invalid or has an angle under SLIVER_ANGLE_DEG (issue 2: none under 15).
+# while a draw is invalid or has an angle under SLIVER_ANGLE_DEG (issue 2: none under 15), round
+# which crowded interior vertices are collapsed first (remesh._without_slivers).
 BOUNDARY_DRAWS = 3
 SLIVER_ANGLE_DEG = 15.0
 

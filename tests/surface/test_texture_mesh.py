@@ -254,3 +254,14 @@ def test_a_fold_or_a_sliver_at_a_small_hole_is_redrawn_not_refined(monkeypatch):
     draws.clear()
     tm = texture_mesh(bunny, scale=0.05, seed=33)
     assert len(draws) >= 2 and tm.summary()["min_angle_deg"] >= 15
+
+
+def test_a_sliver_by_a_small_hole_is_collapsed_away(monkeypatch):
+    from tritex.surface import remesh
+
+    bunny = shared_mesh("stanford-bunny")
+    assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] >= 15
+    monkeypatch.setattr(remesh, "_without_slivers", lambda part, regular, on_b, length:
+                        (regular, on_b))
+    # An interior vertex 0.12 L from a vertex of the 1.5 L hole: 7.6 degrees after 3 draws.
+    assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] < 15

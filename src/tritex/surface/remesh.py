@@ -71,7 +71,7 @@ from ..metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .boundary_samples import boundary_sample_parameters, extended_loop
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
-from .density import rebalanced_density
+from .density import collapsed_crowded_vertices, rebalanced_density
 from .improve import improve_texture_mesh
 from .proxy import remesh_source, split_long_edges
 from .texture_mesh import TextureMesh
@@ -377,6 +377,7 @@ def _try_length(part: Mesh, length: float, rng, first):
                 part, (f, b), t, o, length, tol.DENSITY_REGULARISE_ROUNDS, band),
             _hole_vertices(part))
     regular, on_b = _without_sideways(part, regular, on_b, length)
+    regular, on_b = _without_slivers(part, regular, on_b, length)
     problem = _problem(part, *regular)
     if problem is None:
         return *regular, on_b, None
@@ -404,6 +405,25 @@ def _without_sideways(part: Mesh, regular, on_b, length: float):
     faces, bary, g, fixed_b = fix_sideways_triangles(part, *regular, on_b)
     fixed = _regularise(part, (faces, bary), g, fixed_b, length)
     return (fixed, fixed_b) if sideways(*fixed) < before else (regular, on_b)
+
+
+def _without_slivers(part: Mesh, regular, on_b, length: float):
+    """``(regular, on_b)`` with the crowded interior vertices round triangles with an angle
+    under ``SLIVER_ANGLE_DEG`` collapsed into a neighbour
+    (:func:`~tritex.surface.density.collapsed_crowded_vertices`, which lowers no star's least
+    angle), when that raises the least angle; else as given. At a hole 1.5 L across (the
+    bunny's smallest at scale 0.05), an interior vertex left 0.12 L from a loop vertex made
+    two triangles of 9 and 8 degrees."""
+    faces, bary, g = regular
+    angle = triangle_angles_deg(surface_positions(part, faces, bary)[g]).min(axis=1)
+    if angle.min() >= tol.SLIVER_ANGLE_DEG:
+        return regular, on_b
+    ends = np.zeros(len(faces), bool)
+    ends[g[angle < tol.SLIVER_ANGLE_DEG]] = True
+    *fixed, fixed_b, n = collapsed_crowded_vertices(part, faces, bary, g, on_b, length, 0, ends)
+    if n and _least_angle(part, *fixed) > angle.min():
+        return tuple(fixed), fixed_b
+    return regular, on_b
 
 
 def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.REGULARISE_ROUNDS,
