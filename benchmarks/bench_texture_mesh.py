@@ -1,6 +1,10 @@
 """Texture mesh: time and quality on every shared mesh, beside a plain isotropic remesh.
 
     .venv/bin/python benchmarks/bench_texture_mesh.py [--scales 0.02 0.05] [--meshes spot ...]
+        [--seeds N]
+
+With ``--seeds N`` each of tritex's columns is its worst over seeds 0 to N-1 (count: the
+farthest from 1; time: the median), and ``ref`` says on how many the texture mesh was refined.
 
 The baseline is what a quick implementation does: one ``gpytoolbox.remesh_botsch`` call at
 ``h = L`` (boundary loops left as the input has them). Issue 2 targets: the bunny at scale
@@ -40,25 +44,39 @@ def figures(x, g, area, L):
     }
 
 
+def worst(runs):
+    """The worst of each figure over ``runs`` (dicts of :func:`figures`); ``tris`` the first's."""
+    pick = {"count": lambda v: max(v, key=lambda c: abs(c - 1.0)), "cv": max}
+    return {k: (runs[0][k] if k == "tris" else pick.get(k, min)([r[k] for r in runs]))
+            for k in runs[0]}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scales", type=float, nargs="+", default=[0.02, 0.05])
     ap.add_argument("--meshes", nargs="+", default=MESHES)
+    ap.add_argument("--seeds", type=int, default=1, help="seeds 0 to N-1, worst figures shown")
     args = ap.parse_args()
+    if args.seeds < 1:
+        ap.error(f"--seeds must be at least 1, got {args.seeds}")
     import gpytoolbox
 
     tritex.texture_mesh(tritex.load_mesh(SHARED / "woody.obj"), scale=0.05)  # compile kernels
     cols = "tris count ge30 min cv bmin"
-    print(f"{'mesh':15s} {'scale':>5s} | {'tritex s':>8s} {cols:>42s} |",
+    print(f"{'mesh':15s} {'scale':>5s} | {'tritex s':>8s} {cols:>42s} {'ref':>3s} |",
           f"{'remesh s':>8s} {cols:>42s}")
     for name in args.meshes:
         mesh = tritex.load_mesh(SHARED / f"{name}.obj")
         for scale in args.scales:
             L = scale * mesh.diagonal
-            t0 = time.perf_counter()
-            tm = tritex.texture_mesh(mesh, scale=scale)
-            t_ours = time.perf_counter() - t0
-            ours = figures(tm.positions, tm.triangles, mesh.area, L)
+            runs, times, refined = [], [], 0
+            for seed in range(args.seeds):
+                t0 = time.perf_counter()
+                tm = tritex.texture_mesh(mesh, scale=scale, seed=seed)
+                times.append(time.perf_counter() - t0)
+                runs.append(figures(tm.positions, tm.triangles, mesh.area, L))
+                refined += bool(tm.refinements)
+            t_ours, ours = float(np.median(times)), worst(runs)
             t0 = time.perf_counter()
             u, g = gpytoolbox.remesh_botsch(mesh.vertices, mesh.faces.astype(np.int32), i=10, h=L)
             t_base = time.perf_counter() - t0
@@ -68,7 +86,7 @@ def main():
                 return (f"{f['tris']:6d} {f['count']:5.3f} {f['ge30']:6.4f} {f['min']:6.2f} "
                         f"{f['cv']:5.3f} {f['bmin']:5.2f}")
 
-            print(f"{name:15s} {scale:5.2f} | {t_ours:8.2f} {row(ours):>42s} | "
+            print(f"{name:15s} {scale:5.2f} | {t_ours:8.2f} {row(ours):>42s} {refined:3d} | "
                   f"{t_base:8.2f} {row(base):>42s}")
 
 
