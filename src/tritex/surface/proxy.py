@@ -226,10 +226,11 @@ def _is_open_copy(vertices: np.ndarray, faces: np.ndarray, euler: int, part: Mes
     if len(unique_rows(sides)[0]) != len(sides):
         return False
     n = len(vertices)
-    boundary = sides[index_of(sides[:, 1] * n + sides[:, 0], sides[:, 0] * n + sides[:, 1]) < 0]
-    if len(np.unique(boundary[:, 0])) != len(boundary):
+    on_boundary = index_of(sides[:, 1] * n + sides[:, 0], sides[:, 0] * n + sides[:, 1]) < 0
+    starts = np.unique(sides[on_boundary, 0])
+    if len(starts) != on_boundary.sum():
         return False
-    loops = boundary_loops(faces)
-    ours = np.unique(vertices[np.unique(boundary[:, 0])], axis=0)
+    loops = boundary_loops(faces, on_boundary.reshape(-1, 3))
+    ours = np.unique(vertices[starts], axis=0)
     theirs = np.unique(part.vertices[np.concatenate(part.boundary_loops)], axis=0)
     return len(loops) == len(part.boundary_loops) and np.array_equal(ours, theirs)
