@@ -414,6 +414,32 @@ DENSITY_COUNT_MARGIN = 0.05
 # degrees on the alligator at 0.05, seed 3) within DENSITY_BAND_RINGS rings of the outlines.
 DENSITY_REGULARISE_ROUNDS = 2
 DENSITY_BAND_RINGS = 3
+# Components of at most SPREAD_MAX_TRIANGLES texture triangles whose edge CV is over SPREAD_CV
+# (issue 2's figure) are searched for flips, splits and collapses that lower it
+# (surface/edge_spread.py): positions settled in up to SPREAD_SETTLE_ROUNDS rounds of
+# SPREAD_ITERATIONS L-BFGS steps (each put back onto the surface), and
+# SPREAD_MOVE_ITERATIONS within two rings of each move, which is kept when it lowers the
+# objective by SPREAD_MIN_GAIN, up to SPREAD_MAX_MOVES moves. Penalty weight SPREAD_PENALTY on
+# angles under SPREAD_ANGLE_DEG, on triangles with less than SPREAD_MIN_AREA x L^2 of area along the
+# surface, on boundary edges under HOLE_EDGE_MIN x L and on arcs over SLIDE_MAX_ARC_RATIO x their
+# chord. A result may have at most SPREAD_MAX_POOR of its triangles under 30 degrees.
+SPREAD_CV = 0.15
+SPREAD_ANGLE_DEG = 31.0  # the angle penalty's threshold: a degree of room over 30
+SPREAD_MAX_TRIANGLES = 400
+SPREAD_ITERATIONS = 20
+SPREAD_SETTLE_ROUNDS = 20
+SPREAD_MOVE_ITERATIONS = 20
+SPREAD_MIN_GAIN = 1e-5
+# Moves are tried on the edges more than SPREAD_MIN_DEVIATION off the mean length (on the
+# alligator at 0.03, seed 1, all 21 moves kept were on edges 0.17-0.42 off it).
+SPREAD_MIN_DEVIATION = 0.15
+SPREAD_MAX_MOVES = 200
+SPREAD_PENALTY = 50.0
+SPREAD_MIN_AREA = 0.1
+SPREAD_MAX_POOR = 0.01
+# Its boundary edges may not cut off more of the outline than before: their summed arc-over-chord
+# ratios beyond SLIDE_MAX_ARC_RATIO may grow by this much at most.
+SPREAD_ARC_SLACK = 0.05
 # Valence flips (at most FLIP_ROUNDS rounds) may not raise the pair's largest MIPS energy
 # beyond FLIP_VALENCE_MAX_MIPS (K = 2); boundary vertices weigh FLIP_BOUNDARY_WEIGHT.
 FLIP_ROUNDS = 10

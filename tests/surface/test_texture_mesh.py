@@ -130,11 +130,10 @@ def test_invariants_on_shared_meshes(name, scale):
         assert q["edge_length_cv"] <= 0.15
     else:
         assert q["frac_angle_below_30"] <= 0.03
-        # Measured: bunny 0.127 / 0.145, woody 0.129 / 0.134, alligator 0.140 / 0.187. The
-        # alligator at 0.05 (L = 51, its jaw and tail 25-35 wide, 80 triangles) keeps edges of
-        # 1.3-1.4 L where its body is 2.4 L tall and holds one row of interior vertices: the
-        # issue's 0.15 is not met there (surface/density.py; it was 0.269 before).
-        assert q["edge_length_cv"] <= (0.20 if (name, scale) == ("alligator", 0.05) else 0.15)
+        # Measured: bunny 0.129 / 0.145, woody 0.129 / 0.145, alligator 0.140 / 0.136. The
+        # alligator at 0.05 (L = 51, its jaw 25 wide, its body 2.1 L tall) was 0.187 before the
+        # connectivity search of surface/edge_spread.py.
+        assert q["edge_length_cv"] <= 0.15
 
 
 def test_boundary_vertices_lie_on_input_boundary():
@@ -251,6 +250,11 @@ def test_a_fold_or_a_sliver_at_a_small_hole_is_redrawn_not_refined(monkeypatch):
     tm = texture_mesh(bunny, scale=0.03, seed=4)
     assert tm.refinements == () and len(draws) == 2 and draws[0] == draws[1]
     assert abs(tm.summary()["count_ratio"] - 1) <= 0.10
+    draws.clear()
+    tm = texture_mesh(bunny, scale=0.05, seed=33)
+    assert len(draws) == 1 and tm.summary()["min_angle_deg"] >= 15  # settled by edge_spread.py
+    # Without the edge-spread settle (its CV was over 0.15), the sliver is redrawn away.
+    monkeypatch.setattr(remesh, "evened_edge_lengths", lambda p, f, b, g, o, length: (f, b, g, o))
     draws.clear()
     tm = texture_mesh(bunny, scale=0.05, seed=33)
     assert len(draws) >= 2 and tm.summary()["min_angle_deg"] >= 15

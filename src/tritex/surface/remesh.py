@@ -31,6 +31,10 @@ bunny in <= 2 s):
   is kept. A triangle left sideways across such a limb is then collapsed or split away
   (:mod:`~tritex.surface.sideways`).
 - Where a hole's arcs bulge, points are added only while boundary edges stay over L/2.
+- Where a component's edge CV is still over 0.15 (the alligator at 0.05: 0.17-0.21, its jaw
+  L/2 wide), its vertex positions are settled against the CV and, on small components, edges
+  are flipped, split and collapsed while that lowers it (:mod:`~tritex.surface.edge_spread`;
+  0.126-0.141 over seeds 0-7). A remesh made denser on purpose (a refinement) is left alone.
 - A component whose texture mesh is invalid at the requested length (the scale is too coarse
   for a thin limb or a handle, so its topology breaks or triangles fold flat against the
   surface) is remeshed alone at a finer length, and the report says which components were
@@ -72,6 +76,7 @@ from .boundary_samples import boundary_sample_parameters, extended_loop
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
 from .density import collapsed_crowded_vertices, rebalanced_density
+from .edge_spread import evened_edge_lengths
 from .improve import improve_texture_mesh
 from .proxy import remesh_source, split_long_edges
 from .texture_mesh import TextureMesh
@@ -378,6 +383,8 @@ def _try_length(part: Mesh, length: float, rng, first):
             _hole_vertices(part))
     regular, on_b = _without_sideways(part, regular, on_b, length)
     regular, on_b = _without_slivers(part, regular, on_b, length)
+    if kept is None:  # a remesh made denser on purpose is not evened out
+        *regular, on_b = evened_edge_lengths(part, *regular, on_b, length)
     problem = _problem(part, *regular)
     if problem is None:
         return *regular, on_b, None
