@@ -98,8 +98,9 @@ class _Loops:
 
     def __init__(self, part):
         self.path = BoundaryPath(part) if part.boundary_loops else None
-        names = ("a", "b", "seg_len", "seg_arc", "size", "loop_len", "first")
-        empty = (np.zeros((0, 3)),) * 2 + (np.zeros(0),) * 2 + (np.zeros(0, np.int64),) * 3
+        names = ("a", "b", "seg_len", "seg_arc", "loop_len", "size", "first")
+        # the path's dtypes, so that the kernels compiled for it serve closed components too
+        empty = (np.zeros((0, 3)),) * 2 + (np.zeros(0),) * 3 + (np.zeros(0, np.int64),) * 2
         for name, blank in zip(names, empty, strict=True):
             setattr(self, name, blank if self.path is None else getattr(self.path, name))
 
