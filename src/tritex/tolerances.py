@@ -414,9 +414,10 @@ DENSITY_COUNT_MARGIN = 0.05
 # degrees on the alligator at 0.05, seed 3) within DENSITY_BAND_RINGS rings of the outlines.
 DENSITY_REGULARISE_ROUNDS = 2
 DENSITY_BAND_RINGS = 3
-# Components of at most SPREAD_MAX_TRIANGLES texture triangles whose edge CV is over SPREAD_CV
-# (issue 2's figure) are searched for flips, splits and collapses that lower it
-# (surface/edge_spread.py): positions settled in up to SPREAD_SETTLE_ROUNDS rounds of
+# Components whose edge CV is over SPREAD_CV (issue 2's figure) have their positions settled
+# against it and, with at most SPREAD_MAX_TRIANGLES texture triangles, are searched for flips,
+# splits and collapses that lower it (surface/edge_spread.py): positions settled in up to
+# SPREAD_SETTLE_ROUNDS rounds of
 # SPREAD_ITERATIONS L-BFGS steps (each put back onto the surface), and
 # SPREAD_MOVE_ITERATIONS within two rings of each move, which is kept when it lowers the
 # objective by SPREAD_MIN_GAIN, up to SPREAD_MAX_MOVES moves. Penalty weight SPREAD_PENALTY on

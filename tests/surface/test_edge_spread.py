@@ -36,7 +36,7 @@ def alligator_before():
 
 def test_objective_gradient_matches_finite_differences(alligator_before):
     tm = alligator_before
-    s = _Search(tm.mesh, tm.positions, tm.triangles, tm.on_boundary, tm.edge_length)
+    s = _Search(tm.mesh, tm.positions, tm.faces, tm.triangles, tm.on_boundary, tm.edge_length)
     frame = s._frame(np.ones(len(s.x), bool))
     args = s._args(frame)
     rng = np.random.default_rng(0)

@@ -99,13 +99,13 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
         if not collapsed + split:
             break
         faces, bary, g = regularise(faces, bary, g, on_b,
-                                    _rings(g, outline(on_b), tol.DENSITY_BAND_RINGS))
+                                    grown_rings(g, outline(on_b), tol.DENSITY_BAND_RINGS))
         if _folded(part, faces, bary, g) > folds:  # a relaxed star folded round a limb
             return before
     return faces, bary, g, on_b
 
 
-def _rings(g, seed, rings: int):
+def grown_rings(g, seed, rings: int):
     """(k,) bool: ``seed`` (k,) bool grown by ``rings`` rings of triangles ``g``."""
     near = seed.copy()
     for _ in range(rings):
@@ -161,7 +161,7 @@ def _crowded_first(x, g, on_b, ends, angle, length):
     tri_score[(angle >= tol.POOR_ANGLE_DEG) & (tri_score >= tol.DENSITY_SHORT)] = np.inf
     score = np.full(len(x), np.inf)
     np.minimum.at(score, g.ravel(), np.repeat(tri_score, 3))
-    score[on_b | ~_rings(g, ends, 1)] = np.inf
+    score[on_b | ~grown_rings(g, ends, 1)] = np.inf
     order = np.argsort(score, kind="stable")
     return order[np.isfinite(score[order])].tolist()
 
@@ -206,7 +206,7 @@ def split_long_texture_edges(part, faces, bary, g, on_b, length: float, room: in
     edges, tri_edges = edge_topology(g)
     lengths = np.linalg.norm(x[edges[:, 0]] - x[edges[:, 1]], axis=1)
     half = edge_half_edges(tri_edges, len(edges))
-    near = _rings(g, on_b if ends is None else ends, 1)[edges].all(axis=1)
+    near = grown_rings(g, on_b if ends is None else ends, 1)[edges].all(axis=1)
     cand = np.flatnonzero((lengths > tol.DENSITY_LONG * length) & (half[:, 1] >= 0) & near
                           & ~on_b[edges].all(axis=1))
     cand = cand[np.argsort(-lengths[cand], kind="stable")]

@@ -38,10 +38,11 @@ from numba import njit
 from .. import tolerances as tol
 from ..mesh.closest import closest_surface_points
 from ..mesh.surface_point import surface_positions
-from ..mesh.topology import boundary_loops, edge_topology
+from ..mesh.topology import boundary_loops, edge_topology, unique_rows
 from ..metrics.texture_mesh_quality import triangle_angles_deg
 from .boundary_slide import BoundaryPath
 from .conformal_relax import tangent_frames
+from .density import grown_rings
 
 COS_MIN = np.cos(np.radians(tol.SPREAD_ANGLE_DEG))
 SPREAD_PENALTY = tol.SPREAD_PENALTY
@@ -77,7 +78,7 @@ def evened_edge_lengths(part, faces, bary, g, on_b, length: float):
     x = surface_positions(part, faces, bary)
     if edge_cv(x, g) <= tol.SPREAD_CV:
         return faces, bary, g, on_b
-    search = _Search(part, x, np.asarray(g, np.int64), on_b, length)
+    search = _Search(part, x, faces, np.asarray(g, np.int64), on_b, length)
     if not search.run():
         return faces, bary, g, on_b
     f, b, _ = closest_surface_points(part, search.x)
@@ -105,17 +106,11 @@ class _Loops:
             setattr(self, name, blank if self.path is None else getattr(self.path, name))
 
     def locate(self, p):
-        """First segment of the loop (b,) int64 and arc length from its start (b,) of the
-        boundary points ``p`` (b, 3)."""
+        """For points ``p`` (b, 3) near the boundary: the first segment of the loop they are
+        nearest (b,) int64, the arc length from its start (b,) and the boundary points there
+        (b, 3)."""
         seg, along = self.path.locate(p)
-        return self.first[seg], self.seg_arc[seg] + along
-
-    def point(self, first: int, t: float) -> np.ndarray:
-        """(3,) point at arc length ``t`` along the loop whose first segment is ``first``."""
-        t = t % self.loop_len[first]
-        seg = first + np.searchsorted(self.seg_arc[first:first + self.size[first]], t, "right") - 1
-        w = (t - self.seg_arc[seg]) / max(self.seg_len[seg], 1e-300)
-        return self.a[seg] + w * (self.b[seg] - self.a[seg])
+        return self.first[seg], self.seg_arc[seg] + along, self.path.points(seg, along)
 
 
 class _Search:
@@ -126,16 +121,15 @@ class _Search:
 
     _FIELDS = ("x", "g", "on_b", "under", "first", "arc")
 
-    def __init__(self, part, x, g, on_b, length):
+    def __init__(self, part, x, under, g, on_b, length):
         self.part, self.length = part, length
         self.loops = _Loops(part)
         self.ideal = part.area / (np.sqrt(3) / 4 * length * length)
-        self.x, self.g, self.on_b = x.copy(), g, on_b.copy()
-        self.under = closest_surface_points(part, x)[0]
+        self.x, self.under, self.g, self.on_b = x.copy(), under, g, on_b.copy()
         self.first = np.full(len(x), -1)
         self.arc = np.zeros(len(x))
         if on_b.any():
-            self.first[on_b], self.arc[on_b] = self.loops.locate(x[on_b])
+            self.first[on_b], self.arc[on_b], _ = self.loops.locate(x[on_b])
         self.euler = _euler(g, len(x))
         self.n_loops = len(boundary_loops(g))
         self.arc_allowance = self.arc_excess() + tol.SPREAD_ARC_SLACK
@@ -156,8 +150,8 @@ class _Search:
         inner = np.flatnonzero(free & ~on_b)
         rim = np.flatnonzero(free & on_b)
         e1, e2 = tangent_frames(self.part.face_normals[self.under[inner]])
-        ends = edge_topology(g)[0]
-        rim_edges = _rim_edges(g)
+        ends, side = edge_topology(g)
+        rim_edges = ends[np.bincount(side.ravel(), minlength=len(ends)) == 1]
         if not whole:
             g = g[free[g].any(axis=1)]
             rim_edges = rim_edges[free[rim_edges].any(axis=1)]
@@ -181,10 +175,11 @@ class _Search:
         arc = np.abs(np.mod(self.arc[j] - self.arc[i] + ll / 2, ll) - ll / 2)
         return arc / np.maximum(np.linalg.norm(self.x[j] - self.x[i], axis=1), 1e-300)
 
-    def arc_excess(self) -> float:
-        """Sum over boundary edges of their arc-over-chord ratio beyond
-        ``SLIDE_MAX_ARC_RATIO``: it grows where an edge cuts off a tip."""
-        ratio = self._arc_ratios(self._frame(self.on_b, whole=True))
+    def arc_excess(self, fr=None) -> float:
+        """Sum over the boundary edges (of frame ``fr``, a whole one when not given) of their
+        arc-over-chord ratio beyond ``SLIDE_MAX_ARC_RATIO``: it grows where an edge cuts off a
+        tip."""
+        ratio = self._arc_ratios(self._frame(self.on_b, whole=True) if fr is None else fr)
         return float(np.maximum(0.0, ratio - tol.SLIDE_MAX_ARC_RATIO).sum())
 
     def _args(self, fr):
@@ -321,13 +316,15 @@ class _Search:
             for f in ("x", "under", "first", "arc"):
                 setattr(self, f, getattr(self, f)[keep])
         self.g, self.on_b = g, on_b
-        return _rings(g, len(on_b), moved, 2)
+        near = np.zeros(len(on_b), bool)
+        near[moved] = True
+        return grown_rings(g, near, 2)
 
     def _add_midpoint(self, a, b, rim):
         m = (self.x[a] + self.x[b]) / 2
         if rim:
-            first, t = self.loops.locate(m[None])
-            m, f, t = self.loops.point(first[0], t[0]), first[0], t[0]
+            first, t, m = self.loops.locate(m[None])
+            f, t, m = first[0], t[0], m[0]
             under = closest_surface_points(self.part, m[None])[0][0]
         else:
             fc, bc, _ = closest_surface_points(self.part, m[None])
@@ -349,18 +346,11 @@ class _Search:
                      self.x[self.g[:, 2]] - self.x[self.g[:, 0]])
         if ((n * fr["up"]).sum(axis=1) <= 0).any():
             return False
-        ratio = self._arc_ratios(fr)
-        if np.maximum(0.0, ratio - tol.SLIDE_MAX_ARC_RATIO).sum() > self.arc_allowance:
+        if self.arc_excess(fr) > self.arc_allowance:
             return False
         r = fr["rim_edges"]
         return bool((np.linalg.norm(self.x[r[:, 0]] - self.x[r[:, 1]], axis=1)
                      >= tol.HOLE_EDGE_MIN * self.length).all())
-
-
-def _rim_edges(g):
-    """(r, 2) int64 boundary edges of ``g`` (those of one triangle)."""
-    e, side = edge_topology(g)
-    return e[np.bincount(side.ravel(), minlength=len(e)) == 1]
 
 
 def _flipped(g, both, a, b):
@@ -393,25 +383,17 @@ def _topology_kept(g, on_b, k, euler, n_loops) -> bool:
     characteristic and loop count, its boundary vertices exactly ``on_b``."""
     if (g[:, 0] == g[:, 1]).any() or (g[:, 1] == g[:, 2]).any() or (g[:, 0] == g[:, 2]).any():
         return False
-    e = np.sort(np.concatenate([g[:, [0, 1]], g[:, [1, 2]], g[:, [2, 0]]]), axis=1)
-    u, count = np.unique(e, axis=0, return_counts=True)
-    if count.max() > 2 or len(np.unique(np.sort(g, axis=1), axis=0)) < len(g):
+    edges, side = edge_topology(g)
+    count = np.bincount(side.ravel(), minlength=len(edges))
+    if count.max() > 2 or len(unique_rows(np.sort(g, axis=1))[0]) < len(g):
         return False
     if len(np.unique(g)) != k:
         return False
     rim = np.zeros(k, bool)
-    rim[u[count == 1].ravel()] = True
-    if (rim != on_b).any() or k - len(u) + len(g) != euler:
+    rim[edges[count == 1].ravel()] = True
+    if (rim != on_b).any() or k - len(edges) + len(g) != euler:
         return False
     return len(boundary_loops(g)) == n_loops
-
-
-def _rings(g, k, seeds, rings):
-    near = np.zeros(k, bool)
-    near[seeds] = True
-    for _ in range(rings):
-        near[g[near[g].any(axis=1)].ravel()] = True
-    return near
 
 
 @njit(cache=True)
