@@ -90,11 +90,14 @@ def test_render_contact_sheet_shows_a_textured_model(spot_result, tmp_path):
 
     path = spot_result.render(tmp_path / "sheet.png", size=256)
     img = np.asarray(Image.open(path).convert("RGB"), dtype=np.float64)
-    assert img.shape == (512, 512, 3)
+    assert img.shape == (512, 1024, 3)  # four views, and the close-up beside them
     for quad in (img[:256, :256], img[:256, 256:], img[256:, :256], img[256:, 256:]):
         model = (quad < 250).any(axis=2)
         assert 0.1 < model.mean() < 0.9  # the model fills a sensible part of each view
         assert quad[model].std(axis=0).mean() > 10  # texture visible, not a flat colour
+    close = img[:, 512:]
+    assert (close < 250).any(axis=2).mean() > 0.97  # the surface fills the close-up
+    assert close.std(axis=(0, 1)).mean() > 20  # cells and membranes, not a tint
 
 
 def test_bad_tiles_parameter_names_it():

@@ -50,8 +50,9 @@ def _add_texture(sub):
     p.add_argument("--tile-size", type=int, default=DEFAULT_TILE_SIZE,
                    help="generated tile edge in pixels (default 256)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--render", help="also write a PNG contact sheet of four views (with several "
-                                    "meshes: any value, one NAME.png each)")
+    p.add_argument("--render", help="also write a PNG contact sheet of four views and a close-up at "
+                                    "one texel per pixel (with several meshes: any value, one "
+                                    "NAME.png each)")
     p.add_argument("--report", help="also write the measured report, JSON (with several meshes: "
                                     "any value, one NAME.report.json each)")
     p.add_argument("--obj", action="store_true", help="also write OBJ + MTL + PNG beside the .glb")

@@ -76,7 +76,8 @@ class Result:
 
     def render(self, path, *, size: int = 512, views=None) -> Path:
         """Write a PNG contact sheet: four views (front, back, left, top) unless ``views``
-        names others (``tritex.render.contact_sheet.VIEWS``)."""
+        names others (``tritex.render.contact_sheet.VIEWS``), and a close-up beside them at
+        about one atlas texel per pixel."""
         from .render.contact_sheet import FOUR_VIEWS, render_contact_sheet
 
         return render_contact_sheet(self.textured, path, size=size, views=views or FOUR_VIEWS)

@@ -11,6 +11,7 @@ import numpy as np
 
 from .. import tolerances as tol
 from ..errors import ParameterError, TritexError, check_range
+from .closeup import closeup_camera, closeup_view
 
 # Camera directions (from the object's centre towards the camera) and up vectors per view.
 VIEWS = {
@@ -55,8 +56,10 @@ class RenderUnavailable(TritexError):
     """No OpenGL context could be made (no Mesa EGL on this machine)."""
 
 
-def render_contact_sheet(tm, path, *, size: int = 512, views=FOUR_VIEWS) -> Path:
-    """Render ``tm`` from several sides into one PNG (a 2 x 2 grid for four views).
+def render_contact_sheet(tm, path, *, size: int = 512, views=FOUR_VIEWS,
+                         closeup: bool = True) -> Path:
+    """Render ``tm`` from several sides into one PNG (a 2 x 2 grid for four views), with a
+    close-up beside the grid (as tall as the grid) at about one atlas texel per pixel.
 
     Parameters
     ----------
@@ -68,6 +71,8 @@ def render_contact_sheet(tm, path, *, size: int = 512, views=FOUR_VIEWS) -> Path
         Pixel size of each square view, 64-4096.
     views : sequence of str
         Names from :data:`VIEWS`.
+    closeup : bool
+        Add the close-up of :func:`tritex.render.closeup.closeup_view` to the right.
 
     Returns
     -------
@@ -91,10 +96,13 @@ def render_contact_sheet(tm, path, *, size: int = 512, views=FOUR_VIEWS) -> Path
     images = render_views(tm, size=size, views=views)
     cols = 2 if len(images) > 1 else 1
     rows = -(-len(images) // cols)
-    sheet = np.full((rows * size, cols * size, 3), 255, np.uint8)
+    wide = rows * size if closeup else 0
+    sheet = np.full((rows * size, cols * size + wide, 3), 255, np.uint8)
     for i, im in enumerate(images):
         r, c = divmod(i, cols)
         sheet[r * size:(r + 1) * size, c * size:(c + 1) * size] = im
+    if closeup:
+        sheet[:, cols * size:] = render_closeup(tm, size=wide)
     with atomic_path(path) as tmp:
         Image.fromarray(sheet).save(tmp, format="PNG")
     return Path(path)
@@ -102,6 +110,19 @@ def render_contact_sheet(tm, path, *, size: int = 512, views=FOUR_VIEWS) -> Path
 
 def render_views(tm, *, size: int = 512, views=FOUR_VIEWS) -> list[np.ndarray]:
     """Render ``tm`` from each named view; a list of (size, size, 3) uint8 images."""
+    cameras = [_camera(tm.positions, np.array(VIEWS[v][0]), np.array(VIEWS[v][1]))
+               for v in views]
+    return _render(tm, size, cameras)
+
+
+def render_closeup(tm, *, size: int = 1024) -> np.ndarray:
+    """Render the close-up of :func:`tritex.render.closeup.closeup_view`: a (size, size, 3)
+    uint8 image of a flat-ish part of ``tm`` at about one atlas texel per pixel."""
+    return _render(tm, size, [closeup_camera(closeup_view(tm, size))])[0]
+
+
+def _render(tm, size: int, cameras) -> list[np.ndarray]:
+    """One (size, size, 3) uint8 image per ``(mvp (4, 4), light (3,))`` camera."""
     ctx = _context()
     try:
         prog = ctx.program(vertex_shader=_VERTEX, fragment_shader=_FRAGMENT)
@@ -119,9 +140,7 @@ def render_views(tm, *, size: int = 512, views=FOUR_VIEWS) -> list[np.ndarray]:
         fbo = ctx.simple_framebuffer((size, size), components=3, samples=4)
         out = ctx.simple_framebuffer((size, size), components=3)
         images = []
-        for name in views:
-            eye, up = VIEWS[name]
-            mvp, light = _camera(tm.positions, np.array(eye), np.array(up))
+        for mvp, light in cameras:
             prog["mvp"].write(mvp.T.astype("f4").tobytes())
             prog["light"].value = tuple(light)
             fbo.use()
