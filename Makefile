@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed-stamp
 
 NODE_STAMP := viewer/node_modules/.installed-stamp
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test system-deps lint bench clean
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -31,7 +31,12 @@ $(VIEWER_JS): $(NODE_STAMP) viewer/build.mjs $(wildcard viewer/src/*)
 
 viewer-page: $(VIEWER_JS)
 
-test: $(STAMP) $(NODE_STAMP) $(VIEWER_JS)
+# Chromium and Mesa's EGL from Debian when this user can install them, else one sentence
+# saying what to install: the suite never skips a test for want of them.
+system-deps:
+	bash .ci/system-deps
+
+test: system-deps $(STAMP) $(NODE_STAMP) $(VIEWER_JS)
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)

@@ -6,7 +6,6 @@ the repository, never by an absolute path.
 
 from __future__ import annotations
 
-import os
 from functools import cache
 from pathlib import Path
 
@@ -23,12 +22,10 @@ OPEN_MESHES = ("woody", "alligator", "stanford-bunny")
 
 
 def shared_file(path: Path) -> Path:
-    """``path`` under ``shared/``: skips the test when it is missing outside CI; in CI (which
-    has ``shared/`` beside the clone) its absence is a failure."""
+    """``path`` under ``shared/`` (beside the clone); its absence fails the test."""
     if not path.exists():
-        if os.environ.get("CI"):
-            pytest.fail(f"shared data not found at {path}")
-        pytest.skip(f"shared data not found at {path}")
+        pytest.fail(f"shared data not found at {path}: put shared/ beside the clone",
+                    pytrace=False)
     return path
 
 
@@ -48,3 +45,16 @@ def shared_mesh(name: str):
 def photo_path(name: str) -> Path:
     """The shared photo ``name`` (``"brick"``, ``"grass"``, ``"gravel"``)."""
     return shared_file(SHARED_TEXTURES / f"{name}.png")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Turn a skip (``pytest.skip``, ``skipif``, ``importorskip``) into a failure: a test that
+    cannot run lacks something `make test` installs, and a skip would hide it."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.skipped and not hasattr(report, "wasxfail"):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else report.longrepr
+        report.outcome = "failed"
+        report.longrepr = f"{item.nodeid} may not skip ({reason}); run `make test` to install "\
+            "what it needs."

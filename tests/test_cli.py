@@ -70,6 +70,21 @@ def test_bad_input_is_one_sentence_exit_2_and_no_output(tmp_path, content, needl
     assert list(tmp_path.iterdir()) == [bad]
 
 
+def test_bad_strip_index_is_one_sentence_exit_2(tmp_path):
+    bad = tmp_path / "strips.ply"
+    bad.write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                   "property float y\nproperty float z\nelement tristrips 1\n"
+                   "property list int int vertex_indices\nend_header\n"
+                   "0 0 0\n1 0 0\n0 1 0\n4 0 1 2 3\n")
+    proc = run_cli("texture-mesh", bad, "-o", tmp_path / "out.ply")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.strip().splitlines() == [
+        f"tritex: {bad}: a triangle strip refers to vertex 3 but the file has 3 vertices "
+        "(indices 0-2, -1 to restart); the file is corrupt, export it again."
+    ]
+    assert list(tmp_path.iterdir()) == [bad]
+
+
 def test_bad_parameter_names_it(tmp_path):
     proc = run_cli("texture-mesh", SPOT, "--scale", "3", "-o", tmp_path / "o.ply")
     assert proc.returncode == 2

@@ -190,7 +190,8 @@ def test_cli_says_when_the_texture_mesh_was_drawn_again(tmp_path, capsys):
     from tests.conftest import shared_mesh_path
     from tritex.cli import main
 
-    # The alligator at 0.12 with seed 1 does not tile; seed 2 does (tests/surface/test_tiled.py).
+    # The alligator at 0.12 with seed 1 does not tile; seed 2 does
+    # (tests/surface/tiling/test_draws.py).
     rc = main(["texture", str(shared_mesh_path("alligator")), "--scale", "0.12", "--seed", "1",
                "--tile-size", "64", "-o", str(tmp_path / "a.glb"),
                "--report", str(tmp_path / "a.json")])

@@ -15,7 +15,7 @@ from .errors import MeshError, ParameterError, TileSetError, TilingError, Tritex
 from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
 from .pipeline import Result, texture
 from .surface import TextureMesh, Tiling, texture_mesh, tile_surface
-from .surface.tiled import TiledSurface, tiled_surface
+from .surface.tiling.draws import TiledSurface, tiled_surface
 from .tiles import (
     Assignment,
     ConditionSet,

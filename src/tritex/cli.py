@@ -10,10 +10,13 @@ import argparse
 import sys
 
 from ._version import __version__
+from .commands import library_default
 from .errors import TritexError
 
 
 def _add_texture_mesh(sub):
+    from .surface import texture_mesh
+
     p = sub.add_parser(
         "texture-mesh",
         help="lay a near-equilateral texture mesh over a surface and write it as a mesh file",
@@ -25,12 +28,15 @@ def _add_texture_mesh(sub):
     p.add_argument("--patches-render", metavar="OUT.png",
                    help="also tile the surface and write a picture of the patches (each in its "
                    "own colour, geodesic edges dark, two opposite views)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    _add_seed(p, texture_mesh)
     p.set_defaults(run=_cmd_texture_mesh)
 
 
 def _add_texture(sub):
-    from .pipeline import DEFAULT_CONDITIONS, DEFAULT_TILE_SIZE, DEFAULT_TILES
+    from .pipeline import texture
+
+    def default(name):
+        return library_default(texture, name)
 
     p = sub.add_parser("texture", help="texture a mesh and write a .glb (or OBJ)")
     p.add_argument("mesh", nargs="+",
@@ -40,18 +46,19 @@ def _add_texture(sub):
     _add_size_options(p)
     p.add_argument("-o", "--output", required=True,
                    help="output .glb (or .obj); a folder for several meshes")
-    p.add_argument("--tiles", default=DEFAULT_TILES,
+    p.add_argument("--tiles",
                    help="worley, perlin, a preset (cells, scales, stone, cracks, fbm, turbulence, "
-                        "marble, lava) or a tile-set folder (default cells)")
-    p.add_argument("--conditions", type=int, default=DEFAULT_CONDITIONS,
-                   help="boundary-condition labels of generated tiles (default 2)")
-    p.add_argument("--uv", choices=("harmonic", "geodesic"), default="harmonic",
-                   help="interior parameterisation of each patch (default harmonic)")
-    p.add_argument("--tile-size", type=int, default=DEFAULT_TILE_SIZE,
-                   help="generated tile edge in pixels (default 256)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--render", help="also write a PNG contact sheet of four views and a close-up at "
-                                    "one texel per pixel (with several meshes: any value, one "
+                        f"marble, lava) or a tile-set folder (default {default('tiles')})")
+    p.add_argument("--conditions", type=int,
+                   help=f"boundary-condition labels of generated tiles (default "
+                        f"{default('conditions')})")
+    p.add_argument("--uv", choices=("harmonic", "geodesic"),
+                   help=f"interior parameterisation of each patch (default {default('uv')})")
+    p.add_argument("--tile-size", type=int,
+                   help=f"generated tile edge in pixels (default {default('tile_size')})")
+    _add_seed(p, texture)
+    p.add_argument("--render", help="also write a PNG contact sheet of four views and a close-up "
+                                    "at one texel per pixel (with several meshes: any value, one "
                                     "NAME.png each)")
     p.add_argument("--report", help="also write the measured report, JSON (with several meshes: "
                                     "any value, one NAME.report.json each)")
@@ -62,9 +69,10 @@ def _add_texture(sub):
                    help="where materials go: the mesh's vertex colours, weights per vertex, or "
                         "a rule like 'ground: slope > 35 or height > 0.7; forest: else'")
     p.add_argument("--material-mode", choices=("random", "probability", "argmax"),
-                   default="probability", help="how a texture vertex draws its material")
-    p.add_argument("--up", choices=("x", "y", "z"), default="y",
-                   help="up axis for a rule's height and slope (default y)")
+                   help="how a texture vertex draws its material (default "
+                        f"{default('material_mode')})")
+    p.add_argument("--up", choices=("x", "y", "z"),
+                   help=f"up axis for a rule's height and slope (default {default('up')})")
     p.set_defaults(run=_cmd_texture)
 
 
@@ -74,11 +82,38 @@ def _cmd_texture(args) -> None:
     run_texture(args)
 
 
+def _add_seed(p, func):
+    p.add_argument("--seed", type=int,
+                   help=f"random seed (default {library_default(func, 'seed')})")
+
+
+def _add_tile_set_options(p, func):
+    """``--conditions``, ``--variants``, ``--tile-size``, ``--gutter`` of a tile-set maker."""
+    from .tolerances import TILE_GUTTER_DEFAULT
+
+    def default(name):
+        return library_default(func, name)
+
+    p.add_argument("--conditions", type=int,
+                   help="boundary-condition labels n: n//2 oriented edges, +1 symmetric if odd "
+                        f"(default {default('conditions')})")
+    p.add_argument("--variants", type=int,
+                   help=f"tiles per signature (default {default('variants')})")
+    p.add_argument("--tile-size", type=int,
+                   help=f"tile edge in pixels (default {default('tile_size')})")
+    p.add_argument("--gutter", type=int,
+                   help="gutter width in pixels (default "
+                        f"{TILE_GUTTER_DEFAULT}, narrower for small tiles)")
+    _add_seed(p, func)
+
+
 def _add_size_options(p):
+    from .pipeline import DEFAULT_SCALE
+
     size = p.add_mutually_exclusive_group()
     size.add_argument(
         "--scale", type=float,
-        help="edge length as a fraction of the bounding-box diagonal (default 0.03)",
+        help=f"edge length as a fraction of the bounding-box diagonal (default {DEFAULT_SCALE})",
     )
     size.add_argument("--edge-length", type=float, help="edge length in mesh units")
     size.add_argument("--patches", type=int, help="target number of texture triangles")
@@ -91,6 +126,9 @@ def _cmd_texture_mesh(args) -> None:
 
 
 def _add_tiles(sub):
+    from .tiles import generate_tileset
+    from .tiles.exemplar_materials import material_tiles
+
     p = sub.add_parser(
         "tiles",
         help="generate a procedural tile set (Worley or Perlin) with its atlas and pictures",
@@ -98,18 +136,14 @@ def _add_tiles(sub):
     p.add_argument("--kind", choices=["worley", "perlin"], help="field (default: the preset's)")
     p.add_argument("--preset", help="cells, scales, stone, cracks (worley); fbm, turbulence, "
                    "marble, lava (perlin)")
-    p.add_argument("--conditions", type=int, default=2,
-                   help="boundary-condition labels n: n//2 oriented edges, +1 symmetric if odd")
     p.add_argument("--materials", help="node materials: a count, names, name=PRESET,... or "
-                   "name=PHOTO.png,... (a photo per material)")
-    p.add_argument("--variants", type=int, default=1, help="tiles per signature (default 1)")
-    p.add_argument("--tile-size", type=int, default=256, help="tile edge in pixels (default 256)")
-    p.add_argument("--gutter", type=int, default=8, help="gutter width in pixels (default 8)")
+                   "name=PHOTO.png,... (a photo per material: conditions default "
+                   f"{library_default(material_tiles, 'conditions')})")
+    _add_tile_set_options(p, generate_tileset)
     p.add_argument("--density", type=float, help="worley: cells per tile")
     p.add_argument("--octaves", type=int, help="perlin: octaves")
     p.add_argument("--frequency", type=int, help="perlin: lattice subdivisions per tile edge")
     p.add_argument("--ramp", help="colour ramp, '#rrggbb,#rrggbb,...'")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--from-image", metavar="PHOTO",
                    help="build the tiles from this photo (edge regions and graph-cut interiors)")
     p.add_argument("--from-template", metavar="PAINTED.png",
@@ -129,14 +163,11 @@ def _cmd_tiles(args) -> None:
 
 
 def _add_template(sub):
+    from .tiles.template import make_template
+
     p = sub.add_parser("template", help="write a paintable tile-set atlas and its guide overlay")
-    p.add_argument("--conditions", type=int, default=2,
-                   help="boundary-condition labels n: n//2 oriented edges, +1 symmetric if odd")
     p.add_argument("--from-image", metavar="PHOTO", help="pre-fill from this photo (default grey)")
-    p.add_argument("--variants", type=int, default=1, help="tiles per signature (default 1)")
-    p.add_argument("--tile-size", type=int, default=256, help="tile edge in pixels (default 256)")
-    p.add_argument("--gutter", type=int, default=8, help="gutter width in pixels (default 8)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    _add_tile_set_options(p, make_template)
     p.add_argument("-o", "--output", required=True, help="output folder")
     p.set_defaults(run=_cmd_template)
 
@@ -148,9 +179,13 @@ def _cmd_template(args) -> None:
 
 
 def _add_view(sub):
+    from .commands.view import DEFAULT_PORT
+    from .viewer.screenshot import capture
+
     p = sub.add_parser("view", help="show .glb files in the web viewer (or screenshot them)")
     p.add_argument("files", nargs="+", metavar="FILE", help="one .glb, or two side by side")
-    p.add_argument("--port", type=int, help="port on 127.0.0.1 (default 8000; 0: any free one)")
+    p.add_argument("--port", type=int,
+                   help=f"port on 127.0.0.1 (default {DEFAULT_PORT}; 0: any free one)")
     p.add_argument("--no-browser", action="store_true", help="serve without opening a browser")
     p.add_argument("--screenshot", metavar="OUT.png",
                    help="render the page in headless Chromium, write the PNG and exit")
@@ -159,7 +194,8 @@ def _add_view(sub):
     p.add_argument("--show", help="toggles on: comma-separated texture, boundaries, wireframe, "
                                   "patches, mip (default texture)")
     p.add_argument("--view", metavar="X,Y,Z", help="camera direction (default 1,0.3,0.45)")
-    p.add_argument("--size", default="1280x800", help="screenshot size (default 1280x800)")
+    size = f"{library_default(capture, 'width')}x{library_default(capture, 'height')}"
+    p.add_argument("--size", help=f"screenshot size, WIDTHxHEIGHT (default {size})")
     p.set_defaults(run=_cmd_view)
 
 

@@ -45,7 +45,7 @@ class Result:
         Every field of shared/DESIGN.md section 4, measured.
     notes : tuple of str
         Sentences the user should read: the texture mesh drawn again, or at a finer scale,
-        because the first draw did not tile (:mod:`tritex.surface.tiled`).
+        because the first draw did not tile (:mod:`tritex.surface.tiling.draws`).
     """
 
     mesh: object
@@ -197,7 +197,7 @@ def texture(
     from .materials import material_agreement, material_probabilities, texture_vertex_materials
     from .mesh import Mesh, load_mesh
     from .metrics.seams import seam_figures
-    from .surface.tiled import tiled_surface
+    from .surface.tiling.draws import tiled_surface
     from .tiles import assign
 
     stages = stages or Stages(quiet=True)

@@ -3,7 +3,7 @@
 import numpy as np
 
 from tritex.metrics.distortion import distortion_summary, face_distortion, weighted_percentile
-from tritex.surface.uv_boundary import TILE_CORNERS
+from tritex.surface.uv.boundary import TILE_CORNERS
 
 
 def test_equilateral_to_tile_is_undistorted():

@@ -30,3 +30,14 @@ def test_materials_option(tmp_path):
     assert rc == 0
     spec = json.loads((tmp_path / "tileset.json").read_text())
     assert spec["materials"] == ["forest", "ground"] and len(spec["tiles"]) == 4
+
+
+def test_small_tiles_narrow_the_default_gutter(tmp_path):
+    # The CLI leaves --gutter to the library, which narrows it for 64 px tiles (as
+    # generate_tileset(tile_size=64) does) instead of refusing its own literal 8.
+    from tritex import generate_tileset
+
+    assert main(["tiles", "--tile-size", "64", "-q", "-o", str(tmp_path)]) == 0
+    spec = json.loads((tmp_path / "tileset.json").read_text())
+    expected = generate_tileset(tile_size=64)
+    assert spec["tile_size_px"] == 64 and spec["gutter_px"] == expected.gutter_px < 8

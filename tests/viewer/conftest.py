@@ -1,9 +1,9 @@
 """Fixtures of the viewer tests: textured .glb files made once per session, and the checks
-that Chromium, node and the built page are there (skips outside CI, failures in CI)."""
+that Chromium, node and the built page are there (a failure when one is missing: `make test`
+installs them)."""
 
 from __future__ import annotations
 
-import os
 import shutil
 from pathlib import Path
 
@@ -16,9 +16,8 @@ PLAYWRIGHT = VIEWER / "node_modules" / "playwright-core"
 
 
 def _missing(reason: str):
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason}: CI must have it (.ci/run installs chromium, make builds the rest)")
-    pytest.skip(reason)
+    pytest.fail(f"{reason}: run `make test`, which installs Chromium and builds the rest",
+                pytrace=False)
 
 
 @pytest.fixture(scope="session")
@@ -29,8 +28,11 @@ def built_page():
 
     try:
         check_static()
+        problem = None
     except ViewerUnavailable as exc:
-        _missing(f"viewer page not built ({exc})")
+        problem = f"viewer page not built ({exc})"
+    if problem:  # outside the except: the failure is one sentence, not a chained traceback
+        _missing(problem)
     return STATIC_DIR
 
 
@@ -43,7 +45,8 @@ def chromium(built_page) -> str:
     try:
         return find_chromium()
     except ViewerUnavailable as exc:
-        _missing(f"no Chromium ({exc})")
+        problem = f"no Chromium ({exc})"
+    _missing(problem)
 
 
 @pytest.fixture(scope="session")

@@ -14,9 +14,9 @@ def run_template(args) -> None:
     ``args.output``; print one line per file."""
     from ..io_atomic import atomic_path
     from ..tiles.template import make_template
+    from .tiles import tile_set_options
 
-    ts, guide = make_template(args.conditions, tile_size=args.tile_size, gutter=args.gutter,
-                              photo=args.from_image, variants=args.variants, seed=args.seed)
+    ts, guide = make_template(photo=args.from_image, **tile_set_options(args))
     out = Path(args.output)
     written = [ts.save(out), out / "atlas.png"]
     from PIL import Image

@@ -7,6 +7,7 @@ from pathlib import Path
 from ..errors import ParameterError, TritexError
 from ..io_atomic import write_json_atomic
 from ..progress import Stages
+from . import given
 
 
 def run_texture(args) -> None:
@@ -34,11 +35,9 @@ def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
     from ..render.contact_sheet import RenderUnavailable
 
     result = texture(
-        mesh, args.tiles, scale=args.scale, edge_length=args.edge_length,
-        patches=args.patches, conditions=args.conditions, uv=args.uv,
-        tile_size=args.tile_size, seed=args.seed, materials=parse_materials(args.materials),
-        material_map=args.material_map, material_mode=args.material_mode, up=args.up,
-        stages=stages,
+        mesh, materials=parse_materials(args.materials), material_map=args.material_map,
+        stages=stages, **given(args, "tiles", "scale", "edge_length", "patches", "conditions",
+                               "uv", "tile_size", "seed", "material_mode", "up"),
     )
     for note in result.notes:
         stages.note(f"{mesh}: {note}")

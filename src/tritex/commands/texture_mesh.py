@@ -8,11 +8,12 @@ from ..errors import ParameterError
 from ..export.ply import ply_bytes
 from ..io_atomic import atomic_path, write_json_atomic
 from ..mesh import load_mesh
+from ..pipeline import DEFAULT_SCALE
 from ..progress import Stages, peak_rss_mb
 from ..surface import texture_mesh
+from . import given
 
 MESH_OUTPUTS = (".ply", ".obj")
-DEFAULT_SCALE = 0.03
 
 
 def run_texture_mesh(args) -> None:
@@ -36,10 +37,10 @@ def run_texture_mesh(args) -> None:
     with stages.stage("load", f"loading {args.mesh}"):
         mesh = load_mesh(args.mesh)
     if png:
-        tm = _tiled_and_rendered(mesh, size, args.seed, png, stages)
+        tm = _tiled_and_rendered(mesh, {**size, **given(args, "seed")}, png, stages)
     else:
         with stages.stage("texture_mesh", "texture mesh"):
-            tm = texture_mesh(mesh, seed=args.seed, **size)
+            tm = texture_mesh(mesh, **size, **given(args, "seed"))
     for r in tm.refinements:
         stages.note(
             f"component {r.component} was remeshed at edge length {r.edge_length:.4g} "
@@ -53,14 +54,14 @@ def run_texture_mesh(args) -> None:
     stages.done(", ".join(str(p) for p in (out, png, args.report) if p))
 
 
-def _tiled_and_rendered(mesh, size, seed, path, stages):
+def _tiled_and_rendered(mesh, options, path, stages):
     """Lay and tile the texture mesh, write the patch picture to ``path``; returns the texture
     mesh the patches follow (the tiling may have repaired or refined it, or drawn it again),
     which is then the one written."""
     from ..render.patches import render_patches
-    from ..surface.tiled import tiled_surface
+    from ..surface.tiling.draws import tiled_surface
 
-    tiled = tiled_surface(mesh, seed=seed, stages=stages, **size)
+    tiled = tiled_surface(mesh, stages=stages, **options)
     for note in tiled.notes():
         stages.note(note)
     with stages.stage("patches_render", f"rendering {path}"):

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from ..errors import ParameterError
+from . import given
 
 PHOTO_SUFFIXES = (".png", ".jpg", ".jpeg")
 
@@ -34,29 +35,15 @@ def run_tiles(args) -> None:
             raise ParameterError(f"parameter '{extra[0]}' - does not apply to tiles from a "
                                  "photo per material")
 
-        tileset = tileset_from_images(materials, conditions=args.conditions,
-                                      variants=args.variants, tile_size=args.tile_size,
-                                      gutter=args.gutter, seed=args.seed)
+        tileset = tileset_from_images(materials, **tile_set_options(args))
     elif args.from_image:
         from ..tiles.exemplar import tileset_from_image
 
-        tileset = tileset_from_image(args.from_image, conditions=args.conditions,
-                                     variants=args.variants, tile_size=args.tile_size,
-                                     gutter=args.gutter, seed=args.seed)
+        tileset = tileset_from_image(args.from_image, **tile_set_options(args))
     else:
         tileset = generate_tileset(
-            args.kind,
-            args.preset,
-            conditions=args.conditions,
-            materials=materials,
-            variants=args.variants,
-            tile_size=args.tile_size,
-            gutter=args.gutter,
-            seed=args.seed,
-            density=args.density,
-            octaves=args.octaves,
-            frequency=args.frequency,
-            ramp=args.ramp,
+            args.kind, args.preset, materials=materials, **tile_set_options(args),
+            **given(args, "density", "octaves", "frequency", "ramp"),
         )
     write_tileset_folder(tileset, args)
 
@@ -70,7 +57,7 @@ def write_tileset_folder(tileset, args) -> None:
     out = Path(args.output)
     written = [tileset.save(out)]
     write_png(out / "contact.png", contact_sheet(tileset))
-    write_png(out / "assembled.png", assembled(tileset, seed=args.seed))
+    write_png(out / "assembled.png", assembled(tileset, **given(args, "seed")))
     written += [out / "atlas.png", out / "contact.png", out / "assembled.png"]
     if not args.quiet:
         sys.stderr.write(f"{len(tileset)} tiles ({tileset.conditions.count} conditions, "
@@ -78,6 +65,11 @@ def write_tileset_folder(tileset, args) -> None:
                          f"{tileset.atlas.shape[1]}x{tileset.atlas.shape[0]} px\n")
     for path in written:
         sys.stdout.write(f"{path}\n")
+
+
+def tile_set_options(args) -> dict:
+    """The tile-set options the user gave, for any of the tile-set makers."""
+    return given(args, "conditions", "variants", "tile_size", "gutter", "seed")
 
 
 def _check_sources(args) -> None:

@@ -8,6 +8,8 @@ from pathlib import Path
 
 from ..errors import ParameterError
 
+DEFAULT_PORT = 8000  # the CLI's own choice: the library's server takes any free port (0)
+
 TOGGLES = ("texture", "boundaries", "wireframe", "patches", "mip")
 
 
@@ -106,7 +108,9 @@ def run_view(args) -> None:
 
     models = load_models(args.files, args.report)
     show = parse_show(args.show)
-    size = parse_size(args.size)
+    size = {}  # capture's own default unless --size is given
+    if args.size is not None:
+        size["width"], size["height"] = parse_size(args.size)
     view = parse_view(args.view)
     if args.port is not None and not 0 <= args.port <= 65535:
         raise ParameterError(f"parameter '--port' - value '{args.port}' is outside the range "
@@ -120,8 +124,7 @@ def run_view(args) -> None:
             raise ParameterError(f"parameter '--screenshot' - value '{args.screenshot}' must "
                                  "end in .png")
         with ViewerServer(models, port=args.port or 0) as server:
-            result = capture(page_url(server.url, show, view), width=size[0],
-                             height=size[1])
+            result = capture(page_url(server.url, show, view), **size)
         with atomic_path(out) as tmp:
             tmp.write_bytes(result.png)
         for message in result.errors:
@@ -135,7 +138,7 @@ def run_view(args) -> None:
                                     f"screenshot written to {out} anyway")
         return
 
-    server = ViewerServer(models, port=8000 if args.port is None else args.port)
+    server = ViewerServer(models, port=DEFAULT_PORT if args.port is None else args.port)
     url = page_url(server.url, show, view)
     print(f"tritex view: serving {', '.join(m.name for m in models)} at {url} "  # noqa: T201
           "(Ctrl-C to stop)", flush=True)

@@ -1,4 +1,5 @@
-"""Read a mesh file (OBJ, PLY, STL, OFF, glTF/GLB) through trimesh and validate it."""
+"""Read a mesh file (OBJ, STL, OFF, glTF/GLB through trimesh; PLY by tritex.mesh.ply) and
+validate it."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import numpy as np
 
 from ..errors import MeshError
 from .mesh import Mesh
+from .ply import read_ply
 from .repair import mesh_from_arrays
 
 FORMATS = (".obj", ".ply", ".stl", ".off", ".gltf", ".glb")
@@ -20,7 +22,8 @@ def load_mesh(path) -> Mesh:
     ----------
     path : str or os.PathLike
         An ``.obj``, ``.ply``, ``.stl``, ``.off``, ``.gltf`` or ``.glb`` file. Polygons are
-        triangulated; scenes are flattened into one mesh with their transforms applied.
+        triangulated (PLY triangle strips too, see :mod:`tritex.mesh.ply`); scenes are
+        flattened into one mesh with their transforms applied.
 
     Returns
     -------
@@ -33,8 +36,6 @@ def load_mesh(path) -> Mesh:
         Missing, unreadable, truncated or unknown-format files, and every refusal of
         :func:`mesh_from_arrays`.
     """
-    import trimesh
-
     p = Path(path)
     name = str(p)
     if not p.is_file():
@@ -43,22 +44,37 @@ def load_mesh(path) -> Mesh:
         raise MeshError(
             f"{name}: unknown mesh format '{p.suffix}'; give one of {', '.join(FORMATS)}."
         )
-    try:
-        # A single mesh comes back as it is; only a scene (glTF, multi-object files) is merged
-        # into one, as force="mesh" does for both, copying a 1.6M-face PLY for 0.65 s.
-        loaded = trimesh.load(str(p), process=False)
-        if isinstance(loaded, trimesh.Scene):
-            loaded = loaded.to_mesh()
-    except Exception as exc:  # trimesh raises many types for corrupt files
-        raise MeshError(
-            f"{name}: the file could not be read ({type(exc).__name__}: {exc}); "
-            "it is truncated or not a valid mesh file."
-        ) from None
-    vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=np.float64)
-    faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))))
+    if p.suffix.lower() == ".ply":
+        vertices, faces = _read(read_ply, p, name)
+    else:
+        loaded = _read(_load_trimesh, p, name)
+        vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=np.float64)
+        faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))))
     if faces.size == 0:
         raise MeshError(
             f"{name}: the file contains no triangles (empty, truncated, or a point cloud); "
             "give a surface mesh."
         )
     return mesh_from_arrays(vertices, faces.astype(np.int64), name)
+
+
+def _read(reader, p: Path, name: str):
+    """Call ``reader(p)``, turning the errors of a corrupt file into one MeshError sentence."""
+    try:
+        return reader(p)
+    except MeshError:
+        raise
+    except Exception as exc:  # trimesh raises many types for corrupt files
+        raise MeshError(
+            f"{name}: the file could not be read ({type(exc).__name__}: {exc}); "
+            "it is truncated or not a valid mesh file."
+        ) from None
+
+
+def _load_trimesh(p: Path):
+    """Load a non-PLY file with trimesh, as one mesh."""
+    import trimesh
+
+    # Only a scene (glTF, multi-object files) is merged: force="mesh" would copy every mesh.
+    loaded = trimesh.load(str(p), process=False)
+    return loaded.to_mesh() if isinstance(loaded, trimesh.Scene) else loaded

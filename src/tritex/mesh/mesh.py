@@ -143,15 +143,6 @@ class Mesh:
         nv = np.bincount(vert_comp, minlength=c)
         return nv - ne + nf
 
-    def component_boundary_loops(self) -> np.ndarray:
-        """(c,) int64 number of boundary loops of each component."""
-        vert_comp = np.zeros(len(self.vertices), np.int64)
-        vert_comp[self.faces.ravel()] = np.repeat(self.face_components, 3)
-        counts = np.zeros(self.n_components, np.int64)
-        for loop in self.boundary_loops:
-            counts[vert_comp[loop[0]]] += 1
-        return counts
-
     def summary(self) -> dict:
         """The ``input`` block of the report (shared/DESIGN.md, section 4)."""
         return {

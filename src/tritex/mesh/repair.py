@@ -80,7 +80,7 @@ def _weld(v, f, repairs):
         repairs["merged_vertices"] = merged
         # Keep the first occurrence's coordinates, in first-occurrence order.
         order = np.argsort(first)
-        rank = np.empty_like(order)
+        rank = np.zeros_like(order)
         rank[order] = np.arange(len(order))
         v = v[first[order]]
         f = rank[inverse.ravel()][f]

@@ -315,9 +315,9 @@ def unique_pairs(lo: np.ndarray, hi: np.ndarray):
 
 def _unique_pairs_kernel(hi, start, slot, n):
     h = len(hi)
-    pairs = np.empty((h, 2), np.int64)
-    first = np.empty(h, np.int64)
-    inverse = np.empty(h, np.int64)
+    pairs = np.zeros((h, 2), np.int64)
+    first = np.zeros(h, np.int64)
+    inverse = np.zeros(h, np.int64)
     e = -1
     for v in range(n):
         s, t = start[v], start[v + 1]
@@ -397,7 +397,7 @@ def _grouped_kernel(keys, n):
     for g in range(n):
         ptr[g + 1] += ptr[g]
     fill = ptr[:-1].copy()
-    order = np.empty(len(keys), np.int64)
+    order = np.zeros(len(keys), np.int64)
     for i in range(len(keys)):
         order[fill[keys[i]]] = i
         fill[keys[i]] += 1

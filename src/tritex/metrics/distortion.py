@@ -63,10 +63,10 @@ def face_distortion(vertices: np.ndarray, faces: np.ndarray, uv: np.ndarray,
 def _distortion_kernel(vertices, faces, uv, edge_length):
     """Face by face (numba; numpy's temporaries took 0.55 s at 1M faces)."""
     n = len(faces)
-    conformal = np.empty(n)
-    area_ratio = np.empty(n)
-    flipped = np.empty(n, np.bool_)
-    area = np.empty(n)
+    conformal = np.zeros(n)
+    area_ratio = np.zeros(n)
+    flipped = np.zeros(n, np.bool_)
+    area = np.zeros(n)
     for f in range(n):
         a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
         e1 = vertices[b] - vertices[a]

@@ -24,7 +24,7 @@ def bilinear(image: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def _bilinear_kernel(image, u, v):
     """Texel by texel: the vectorised lookup made eight (k, c) temporaries."""
-    out = np.empty((len(u), image.shape[2]))
+    out = np.zeros((len(u), image.shape[2]))
     for i in range(len(u)):
         x0, y0 = int(np.floor(u[i])), int(np.floor(v[i]))
         fx, fy = u[i] - x0, v[i] - y0

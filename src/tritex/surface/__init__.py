@@ -1,4 +1,5 @@
-"""Surface stages: the texture mesh, geodesic edges, the overlay cut, patches and their UVs."""
+"""Surface stages: the texture mesh, the cut along geodesic edges, per-patch UVs, and the tiling
+loop that joins them."""
 
 from .texture_mesh import TextureMesh, texture_mesh
 from .tiling import Tiling, tile_surface

@@ -221,7 +221,7 @@ def render_atlas(layout: AtlasLayout, tile_size: int, gutter: int, shade, taps=N
         if taps is None:
             colour = shade(k, pts)
         else:
-            colour = np.empty((len(pts), 3))
+            colour = np.zeros((len(pts), 3))
             far = share == 0.0
             colour[far] = _filtered(shade, k, pts[far], *taps, tile_size)
             if not far.all():

@@ -104,7 +104,7 @@ class TileSet:
 
 
 def _apply_maps(maps, which, points):
-    out = np.empty((len(points), 2))
+    out = np.zeros((len(points), 2))
     for i in range(len(points)):
         m = maps[which[i]]
         for d in range(2):

@@ -1,0 +1,261 @@
+"""Texture vertices collapsed where they crowd and added where they are sparse, next to
+boundary loops (issue 2: thin parts of meshes with boundary).
+
+The remesher keeps boundary vertices fixed and cannot collapse an edge into one, so a strip
+narrower than L between two stretches of boundary (a jaw, a tail) keeps interior vertices with
+short edges and slivers round them; the count calibration then lengthens every edge to bring the
+count back, and the wide parts get edges of 1.4 L. The alligator at 0.05 (L = 51, its lower
+jaw 25 wide) had 86 triangles for 77, edge CV 0.27 and five triangles under 30 degrees, all in
+the jaw. Rounds, among the triangles with a corner on a boundary loop, of:
+
+- collapsing each interior vertex with an edge under ``DENSITY_SHORT x L`` or a star triangle
+  under 30 degrees into the neighbour that leaves the best minimum angle, where that raises
+  the star's minimum angle or brings its edges nearer L and makes no edge over
+  ``DENSITY_LONG x L`` (a strip then is a zigzag between its two sides);
+- splitting each edge over ``DENSITY_LONG x L`` that is not a chord between two boundary
+  vertices (that would put an interior vertex back into a strip) at its midpoint;
+
+then regularising (flips, relaxation, boundary slides), until a round changes nothing. Holes
+are left alone (see :func:`rebalanced_density`). Only
+collapses that mend a triangle under 30 degrees may take the count below (1 -
+``DENSITY_COUNT_MARGIN``) of ``area / (sqrt(3)/4 L^2)``, and splits stop at (1 + it). A round
+whose relaxation folds a star round a limb is undone, and the rounds end. The alligator at 0.05,
+seeds 0-7, then has 77-80 triangles, edge CV 0.17-0.21 and at most one triangle under 30
+degrees (seed 3, next to the tail's tip vertex, which the slides keep on the tip), in 0.1 s
+more; at 0.02 it is all but unchanged (500 triangles for 502, CV 0.140 for 0.143). Each round's
+regularisation is held to the band of ``DENSITY_BAND_RINGS`` rings along the outlines; at
+0.0025 (30k triangles) the step takes 1.5 s of 6.5 (3.4 s of 7.9 relaxing everything, with
+numpy's set routines in the collapse checks and six rounds; four reach the same figures at 0.05).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ... import tolerances as tol
+from ...mesh.closest import closest_surface_points
+from ...mesh.surface_point import surface_positions
+from ...mesh.topology import edge_half_edges, edge_topology
+from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
+from .conformal_relax import vertex_stars
+from .sideways import alive_star, collapse_move
+
+_LOCAL = np.arange(12).reshape(4, 3)  # a split's four triangles, their corners laid out
+
+
+def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, hole_of):
+    """Collapse crowded interior texture vertices and split long edges, in rounds.
+
+    Parameters
+    ----------
+    part : Mesh
+        The input component, with boundary loops.
+    faces : (k,) int64
+    bary : (k, 3) float64
+        Texture vertices as surface points of ``part``.
+    g : (t, 3) int64
+        Texture triangles.
+    on_b : (k,) bool
+        Vertices on a boundary loop: never removed.
+    length : float
+        Target edge length ``L``.
+    regularise : callable
+        ``regularise(faces, bary, g, on_b, band) -> (faces, bary, g)``, run after each round
+        that changed something, ``band`` (k,) bool the vertices within ``DENSITY_BAND_RINGS``
+        rings of an outline: only those need to move, and relaxing the whole of a fine texture
+        mesh each round cost the alligator at 0.0025 (30k triangles) 3.4 s of 7.9.
+    hole_of : callable
+        ``hole_of(points (b, 3)) -> (b,) bool``: whether boundary points lie on a hole (the
+        surface outside the loop). Only outlines are worked next to: the arcs round holes are
+        sampled for the tiling (surface/boundary_samples.py), and collapses next to the bunny's
+        smallest holes at 0.05 left geodesic edges crossing there that the repair could not
+        mend.
+
+    Returns
+    -------
+    faces, bary, g, on_b
+        The texture mesh, vertices renumbered (the kept ones in order, the added ones after).
+    """
+    target = part.area / (np.sqrt(3) / 4 * length * length)
+    margin = tol.DENSITY_COUNT_MARGIN
+    folds = _folded(part, faces, bary, g)
+    # Boundary vertices are neither removed nor added here, nor reordered, and slide along
+    # their own loop: which of them lie on outlines is decided once.
+    on_outline = ~hole_of(surface_positions(part, faces[on_b], bary[on_b]))
+
+    def outline(on_b):
+        out = on_b.copy()
+        out[on_b] = on_outline
+        return out
+
+    for _ in range(tol.DENSITY_ROUNDS):
+        before = faces, bary, g, on_b
+        faces, bary, g, on_b, collapsed = collapsed_crowded_vertices(
+            part, faces, bary, g, on_b, length, int(max(len(g) - (1 - margin) * target, 0) // 2),
+            outline(on_b))
+        faces, bary, g, on_b, split = split_long_texture_edges(
+            part, faces, bary, g, on_b, length, int(max((1 + margin) * target - len(g), 0) // 2),
+            outline(on_b))
+        if not collapsed + split:
+            break
+        faces, bary, g = regularise(faces, bary, g, on_b,
+                                    grown_rings(g, outline(on_b), tol.DENSITY_BAND_RINGS))
+        if _folded(part, faces, bary, g) > folds:  # a relaxed star folded round a limb
+            return before
+    return faces, bary, g, on_b
+
+
+def grown_rings(g, seed, rings: int):
+    """(k,) bool: ``seed`` (k,) bool grown by ``rings`` rings of triangles ``g``."""
+    near = seed.copy()
+    for _ in range(rings):
+        near[g[near[g].any(axis=1)].ravel()] = True
+    return near
+
+
+def _folded(part, faces, bary, g) -> int:
+    """Texture triangles facing against the surface or at a right angle to it."""
+    x = surface_positions(part, faces, bary)
+    return int((facing(x, g, part.face_normals[faces]) <= 0).sum())
+
+
+def collapsed_crowded_vertices(part, faces, bary, g, on_b, length: float, room: int,
+                               ends=None):
+    """``(faces, bary, g, on_b, n)``: the texture mesh with ``n`` crowded interior vertices
+    collapsed into a neighbour (see the module docstring), at most one per star and at most
+    ``room`` of those whose star has no triangle under 30 degrees, among the vertices of
+    triangles with a corner among ``ends`` (k,) bool (``on_b`` when not given); arrays as
+    :func:`rebalanced_density`'s."""
+    x = surface_positions(part, faces, bary)
+    up = part.face_normals[faces]
+    g = np.array(g, dtype=np.int64)
+    start, star = vertex_stars(g, len(x))
+    alive = np.ones(len(g), bool)
+    keep = np.ones(len(x), bool)
+    touched = np.zeros(len(x), bool)
+    angle = triangle_angles_deg(x[g]).min(axis=1)
+    for b in _crowded_first(x, g, on_b, on_b if ends is None else ends, angle, length):
+        if touched[b]:
+            continue
+        poor = angle[alive_star(start, star, alive, b)].min() < tol.POOR_ANGLE_DEG
+        if not poor and room <= 0:
+            continue
+        best = _best_collapse(x, g, up, on_b, (start, star, alive), angle, b, length)
+        if best is None:
+            continue
+        room -= not poor
+        moved, rows, dead = best
+        touched[np.unique(g[np.r_[moved, dead]])] = True
+        g[moved] = rows
+        alive[dead] = False
+        keep[b] = False
+    index = np.cumsum(keep) - 1
+    return faces[keep], bary[keep], index[g[alive]], on_b[keep], int((~keep).sum())
+
+
+def _crowded_first(x, g, on_b, ends, angle, length):
+    """Interior vertices of triangles with a corner among ``ends``, with an edge under
+    ``DENSITY_SHORT x L`` or a star triangle under 30 degrees, the most crowded (least of min
+    angle / 60 and shortest edge / L) first."""
+    tri_score = np.minimum(angle / 60.0, _edge_lengths(x, g).min(axis=1) / length)
+    tri_score[(angle >= tol.POOR_ANGLE_DEG) & (tri_score >= tol.DENSITY_SHORT)] = np.inf
+    score = np.full(len(x), np.inf)
+    np.minimum.at(score, g.ravel(), np.repeat(tri_score, 3))
+    score[on_b | ~grown_rings(g, ends, 1)] = np.inf
+    order = np.argsort(score, kind="stable")
+    return order[np.isfinite(score[order])].tolist()
+
+
+def _best_collapse(x, g, up, on_b, stars, angle, b, length):
+    """The collapse of ``b`` (:func:`~tritex.surface.texture_mesh.sideways.collapse_move`) into the
+    neighbour that leaves the largest minimum angle, among those that keep every edge under
+    ``DENSITY_LONG x L``, the minimum angle at least min(what it was, 30 degrees), and raise it
+    or bring the star's farthest edge from L nearer; None if there is none."""
+    start, star, alive = stars
+    tris = alive_star(start, star, alive, b)
+    old_angle = angle[tris].min()
+    old_off = np.abs(_edge_lengths(x, g[tris]) / length - 1.0).max()
+    best, best_key = None, None
+    for a in np.setdiff1d(np.unique(g[tris]), [b]).tolist():
+        move = collapse_move(x, g, up, on_b, start, star, alive, a, b)
+        if move is None:
+            continue
+        rows = move[1]
+        lengths = _edge_lengths(x, rows) / length
+        new_angle = triangle_angles_deg(x[rows]).min()
+        new_off = np.abs(lengths - 1.0).max()
+        if (lengths.max() >= tol.DENSITY_LONG
+                or new_angle < min(old_angle, tol.POOR_ANGLE_DEG)
+                or (new_angle <= old_angle and new_off >= old_off)):
+            continue
+        key = (new_angle, -new_off)
+        if best_key is None or key > best_key:
+            best, best_key = move, key
+    return best
+
+
+def split_long_texture_edges(part, faces, bary, g, on_b, length: float, room: int, ends=None):
+    """``(faces, bary, g, on_b, n)``: the texture mesh with ``n`` (at most ``room``) edges over
+    ``DENSITY_LONG x L`` split at their midpoints on the surface, longest first, no triangle
+    split twice, where the new triangles face the surface with a cosine over
+    ``SIDEWAYS_FIX_FACING``. Only edges between vertices of triangles with a corner among
+    ``ends`` (k,) bool (``on_b`` when not given) are split, and not chords between two boundary
+    vertices (that would put interior vertices back into a strip); arrays as
+    :func:`rebalanced_density`'s."""
+    x = surface_positions(part, faces, bary)
+    edges, tri_edges = edge_topology(g)
+    lengths = np.linalg.norm(x[edges[:, 0]] - x[edges[:, 1]], axis=1)
+    half = edge_half_edges(tri_edges, len(edges))
+    near = grown_rings(g, on_b if ends is None else ends, 1)[edges].all(axis=1)
+    cand = np.flatnonzero((lengths > tol.DENSITY_LONG * length) & (half[:, 1] >= 0) & near
+                          & ~on_b[edges].all(axis=1))
+    cand = cand[np.argsort(-lengths[cand], kind="stable")]
+    if not len(cand) or room <= 0:
+        return faces, bary, g, on_b, 0
+    mid_faces, mid_bary, _ = closest_surface_points(part, x[edges[cand]].mean(axis=1))
+    mid = surface_positions(part, mid_faces, mid_bary)
+    up = part.face_normals[faces]
+    used = np.zeros(len(g), bool)
+    dead, rows, kept = [], [], []
+    for i, e in enumerate(cand.tolist()):
+        pair = half[e] // 3
+        if used[pair].any():
+            continue
+        k = len(x) + len(kept)
+        new = _split_rows(g, pair, edges[e], k)
+        # The four triangles alone, the new vertex at the midpoint.
+        at = np.minimum(new, len(x) - 1)
+        pts = np.where((new == k)[..., None], mid[i], x[at]).reshape(-1, 3)
+        ups = np.where((new == k)[..., None], part.face_normals[mid_faces[i]], up[at])
+        if (facing(pts, _LOCAL, ups.reshape(-1, 3)) <= tol.SIDEWAYS_FIX_FACING).any():
+            continue
+        used[pair] = True
+        dead.extend(pair.tolist())
+        rows.append(new)
+        kept.append(i)
+        if len(kept) == room:
+            break
+    if not kept:
+        return faces, bary, g, on_b, 0
+    alive = np.ones(len(g), bool)
+    alive[dead] = False
+    return (np.r_[faces, mid_faces[kept]], np.vstack([bary, mid_bary[kept]]),
+            np.vstack([g[alive], *rows]), np.r_[on_b, np.zeros(len(kept), bool)], len(kept))
+
+
+def _split_rows(g, pair, edge, k):
+    """(4, 3) int64: the two triangles ``pair`` on ``edge`` each split in two at new vertex
+    ``k``, orientation kept."""
+    a, b = int(edge[0]), int(edge[1])
+    rows = []
+    for t in pair.tolist():
+        tri = g[t].tolist()
+        j = next(i for i in range(3) if {tri[i], tri[(i + 1) % 3]} == {a, b})
+        u, v, w = tri[j], tri[(j + 1) % 3], tri[(j + 2) % 3]
+        rows += [[u, k, w], [k, v, w]]
+    return np.asarray(rows, np.int64)
+
+
+def _edge_lengths(x, rows):
+    """(r, 3) float64 side lengths of triangles ``rows`` (r, 3) of points ``x``."""
+    return np.linalg.norm(x[rows] - x[np.roll(rows, 1, axis=1)], axis=2)

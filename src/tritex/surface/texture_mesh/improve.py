@@ -1,0 +1,162 @@
+"""Local clean-up of a texture mesh: angle-improving edge flips and tangential relaxation of the
+vertices around its worst triangles (next to boundary loops, where the remesher cannot move)."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ... import tolerances as tol
+from ...mesh.closest import closest_surface_points
+from ...mesh.surface_point import surface_positions
+from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
+
+
+def improve_texture_mesh(part, faces, bary, g, on_b, rounds: int = 4):
+    """Flip edges and relax vertices around poor triangles until nothing improves.
+
+    Parameters
+    ----------
+    part : Mesh
+        The input surface (one component).
+    faces : (k,) int64
+    bary : (k, 3) float64
+        Texture vertices as surface points of ``part``.
+    g : (t, 3) int64
+        Texture triangles.
+    on_b : (k,) bool
+        Vertices on a boundary loop: they are never moved.
+    rounds : int
+        Flip + relax rounds at most.
+
+    Returns
+    -------
+    faces, bary, g
+        The improved texture mesh (same vertices, possibly other triangles).
+    """
+    for _ in range(rounds):
+        x = surface_positions(part, faces, bary)
+        up = part.face_normals[faces]
+        g, flipped = flip_poor_edges(x, g, up)
+        poor = poor_triangles(x, g, up)
+        if not poor.any():
+            break
+        faces, bary = _relax_around(part, faces, bary, g, on_b, poor)
+    return faces, bary, g
+
+
+def poor_triangles(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """(t,) bool: triangles with an angle under 30 or over 120 degrees, or folded over."""
+    ang = triangle_angles_deg(x[g])
+    too_small = ang.min(axis=1) < tol.POOR_ANGLE_DEG
+    bad_angle = too_small | (ang.max(axis=1) > 180.0 - 2 * tol.POOR_ANGLE_DEG)
+    return bad_angle | (facing(x, g, up) <= 0)
+
+
+def flip_poor_edges(x: np.ndarray, g: np.ndarray, up: np.ndarray):
+    """Flip interior edges of poor triangles where that raises the smaller triangle's min angle.
+
+    Parameters
+    ----------
+    x : (k, 3) float64
+        Vertex positions.
+    g : (t, 3) int64
+        Triangles (counter-clockwise).
+    up : (k, 3) float64
+        Surface normal at each vertex: a flip must leave both new triangles facing along it.
+
+    Returns
+    -------
+    g : (t, 3) int64
+        Triangles after the flips.
+    flips : int
+        How many edges were flipped.
+    """
+    g = g.copy()
+    sides = {}
+    for f, tri in enumerate(g.tolist()):
+        for k in range(3):
+            sides[(tri[k], tri[(k + 1) % 3])] = f
+    flips = 0
+    for f in np.flatnonzero(poor_triangles(x, g, up)).tolist():
+        for k in range(3):
+            a, b = int(g[f, k]), int(g[f, (k + 1) % 3])
+            h = sides.get((b, a))
+            if h is None or sides.get((a, b)) != f:
+                continue
+            c = int(g[f, (k + 2) % 3])
+            d = next(int(v) for v in g[h] if v != a and v != b)
+            if (c, d) in sides or (d, c) in sides or c == d:
+                continue
+            old = np.array([[a, b, c], [b, a, d]])
+            new = np.array([[a, d, c], [d, b, c]])
+            if not _flip_is_better(x, up, old, new):
+                continue
+            for tri in (g[f], g[h]):
+                for j in range(3):
+                    sides.pop((int(tri[j]), int(tri[(j + 1) % 3])), None)
+            g[f], g[h] = new
+            for face in (f, h):
+                for j in range(3):
+                    sides[(int(g[face, j]), int(g[face, (j + 1) % 3]))] = face
+            flips += 1
+            break
+    return g, flips
+
+
+def _flip_is_better(x, up, old, new) -> bool:
+    f_old, f_new = facing(x, old, up).min(), facing(x, new, up).min()
+    if f_new <= 0 and f_new <= f_old:  # never turn the quad further against the surface
+        return False
+    if f_old <= 0:  # turning a triangle back towards the surface comes before its angles
+        return f_new > f_old
+    return triangle_angles_deg(x[new]).min() > triangle_angles_deg(x[old]).min() + 1e-9
+
+
+def _relax_around(part, faces, bary, g, on_b, poor):
+    """Move the free vertices of poor triangles and their neighbours to their neighbours'
+    centroid within the tangent plane, then exactly back onto the surface."""
+
+    k = len(faces)
+    rows = g[:, [0, 1, 1, 2, 2, 0]].ravel()
+    cols = g[:, [1, 0, 2, 1, 0, 2]].ravel()
+    adj = sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(k, k))
+    adj.data[:] = 1.0
+    move = np.zeros(k, bool)
+    move[g[poor].ravel()] = True
+    move = (adj @ move.astype(float) > 0) | move
+    move &= ~on_b
+    if not move.any():
+        return faces, bary
+    x = surface_positions(part, faces, bary)
+    centroid = (adj @ x) / np.asarray(adj.sum(axis=1))
+    normal = part.face_normals[faces]
+    delta = centroid - x
+    delta -= np.einsum("ij,ij->i", delta, normal)[:, None] * normal
+    f2, b2, _ = closest_surface_points(part, (x + delta)[move])
+    new_faces, new_bary = faces.copy(), bary.copy()
+    new_faces[move], new_bary[move] = f2, b2
+    # Keep a move only where none of the triangles around it gets worse: folded, or with a
+    # smaller minimum angle (on a thin feature the closest point can jump to the far side).
+    # Undoing one vertex can make a triangle of a neighbour that moved worse: repeat.
+    while True:
+        worse = _worse_triangles(part, (faces, bary), (new_faces, new_bary), g)
+        undo = np.zeros(k, bool)
+        undo[g[worse].ravel()] = True
+        undo &= (new_faces != faces) | (new_bary != bary).any(axis=1)
+        if not undo.any():
+            return new_faces, new_bary
+        new_faces[undo], new_bary[undo] = faces[undo], bary[undo]
+
+
+def _worse_triangles(part, old, new, g) -> np.ndarray:
+    """(t,) bool: triangles that fold or lose minimum angle going from ``old`` to ``new``
+    vertex surface points (each a ``(faces, bary)`` pair)."""
+    x0, x1 = surface_positions(part, *old), surface_positions(part, *new)
+    f0 = facing(x0, g, part.face_normals[old[0]])
+    f1 = facing(x1, g, part.face_normals[new[0]])
+    a0 = triangle_angles_deg(x0[g]).min(axis=1)
+    a1 = triangle_angles_deg(x1[g]).min(axis=1)
+    was_fine = f0 > 0
+    return was_fine & ((f1 <= 0) | (a1 < np.minimum(a0, tol.POOR_ANGLE_DEG)))
+
