@@ -49,7 +49,7 @@ def main(out: Path) -> dict:
     trimesh.Trimesh(v, f, process=False).export(out / "terrain.obj")
     result = tritex.texture(out / "terrain.obj", scale=0.02, conditions=1,
                             materials={"forest": "scales", "ground": "stone"},
-                            material_map=RULE, material_mode="probability")
+                            material_map=RULE)
     result.save(out / "terrain.glb")
     result.render(out / "terrain.png", size=480, views=("oblique", "top"))
     (out / "terrain.report.json").write_text(json.dumps(result.report, indent=2))

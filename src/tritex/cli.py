@@ -33,6 +33,7 @@ def _add_texture_mesh(sub):
 
 
 def _add_texture(sub):
+    from .materials import MaterialMap
     from .pipeline import texture
 
     def default(name):
@@ -68,11 +69,12 @@ def _add_texture(sub):
     p.add_argument("--material-map", metavar="colors|FILE.npy|RULE",
                    help="where materials go: the mesh's vertex colours, weights per vertex, or "
                         "a rule like 'ground: slope > 35 or height > 0.7; forest: else'")
-    p.add_argument("--material-mode", choices=("random", "probability", "argmax"),
+    p.add_argument("--material-mode", dest="mode", choices=("random", "probability", "argmax"),
                    help="how a texture vertex draws its material (default "
-                        f"{default('material_mode')})")
+                        f"{library_default(MaterialMap, 'mode')})")
     p.add_argument("--up", choices=("x", "y", "z"),
-                   help=f"up axis for a rule's height and slope (default {default('up')})")
+                   help="up axis for a rule's height and slope (default "
+                        f"{library_default(MaterialMap, 'up')})")
     p.set_defaults(run=_cmd_texture)
 
 

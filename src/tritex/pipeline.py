@@ -149,8 +149,6 @@ def texture(
     seed: int = 0,
     materials=None,
     material_map=None,
-    material_mode: str = "probability",
-    up: str = "y",
     stages: Stages | None = None,
 ) -> Result:
     """Texture ``mesh`` with tiles laid on a texture mesh at the chosen scale.
@@ -177,15 +175,10 @@ def texture(
         ``{material: preset}`` or ``{material: photo file}`` (paper section 2.3): a tile set
         with these node materials, ``conditions`` labels per material, transitions where a
         tile's corners differ.
-    material_map : str, os.PathLike or MaterialRule, optional
-        Where each material goes: ``"colors"`` (the mesh file's vertex colours, nearest to
-        each material's mean tile colour), a ``.npy`` of weights per file vertex and
-        material, or a rule such as ``"ground: slope > 35 or height > 0.7; forest: else"``.
-        Without it, materials are drawn uniformly.
-    material_mode : {"random", "probability", "argmax"}
-        How a texture vertex's material is drawn from the map.
-    up : {"x", "y", "z"}
-        The up axis of rules' height and slope.
+    material_map : MaterialMap, str, os.PathLike or MaterialRule, optional
+        Where each material goes (:class:`tritex.materials.MaterialMap`; a bare source such as
+        ``"colors"``, a ``.npy`` file or a rule takes its default mode and up axis). Without
+        it, materials are drawn uniformly.
     stages : Stages, optional
         Progress display and timings (a silent one by default).
 
@@ -193,61 +186,93 @@ def texture(
     -------
     Result
     """
-    from .export.textured_mesh import textured_mesh
-    from .materials import material_agreement, material_probabilities, texture_vertex_materials
-    from .mesh import Mesh, load_mesh
-    from .metrics.seams import seam_figures
-    from .surface.tiling.draws import tiled_surface
-    from .tiles import assign
+    from .materials import MaterialMap
 
     stages = stages or Stages(quiet=True)
+    material_map = MaterialMap.of(material_map)
     check_range("seed", seed, 0, 2**32 - 1, integer=True)
     check_range("conditions", conditions, 1, 12, integer=True)
     check_range("tile_size", tile_size, 16, 4096, integer=True)
     if scale is None and edge_length is None and patches is None:
         scale = DEFAULT_SCALE
     check_tiles_name(tiles, materials)
-    # The tile set does not depend on the mesh: make it on the second core meanwhile.
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        pending = pool.submit(_timed, resolve_tileset, tiles, conditions=conditions,
-                              tile_size=tile_size, seed=seed, materials=materials)
-        with stages.stage("load", "loading"):
-            mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
-        tiled = tiled_surface(mesh, scale=scale, edge_length=edge_length, patches=patches,
-                              seed=seed, uv_method=uv, stages=stages)
-        tiling = tiled.tiling
-        with stages.stage("tiles_wait", "tile set (made meanwhile)"):
-            tileset, stages.timings["tiles"] = pending.result()
+    sizes = {"scale": scale, "edge_length": edge_length, "patches": patches}
+    tile_args = {"conditions": conditions, "tile_size": tile_size, "seed": seed,
+                 "materials": materials}
+    mesh, tiled, tileset = _tiled_with_tiles(mesh, sizes, (tiles, tile_args), uv, stages)
+    tiling = tiled.tiling
     with stages.stage("assign", "assigning tiles"):
-        probabilities = None
-        if material_map is not None:
-            probabilities = material_probabilities(
-                mesh, material_map, tileset.conditions.materials,
-                key_colors=material_key_colors(tileset), up=up)
-        vertex_materials = None if probabilities is None else texture_vertex_materials(
-            tiling.texture_mesh, probabilities, material_mode)
-        assignment = assign(tiling.texture_mesh, tileset, seed=seed, materials=vertex_materials)
+        assignment, probabilities = _assigned(mesh, tiling, tileset, seed, material_map)
     with stages.stage("export", "atlas coordinates"):
-        fp = tiling.face_patch
-        corner_uv = tileset.atlas_uv(
-            np.repeat(assignment.tile[fp], 3), np.repeat(assignment.rotation[fp], 3),
-            tiling.uv.reshape(-1, 2),
-        ).reshape(-1, 3, 2)
-        textured = textured_mesh(tiling.vertices, tiling.faces, fp, corner_uv, tileset.atlas)
-        seams = seam_figures(tiling.faces, fp, corner_uv, tiling.uv, tileset.atlas,
-                             tileset.tile_size_px)
+        textured, seams = _textured(tiling, tileset, assignment)
     report = _report(mesh, tiling, assignment, seams, stages)
     report["texture_mesh"]["seed"] = tiled.seed
     report["texture_mesh"]["failed_draws"] = [
         {"seed": a.seed, "edge_length": a.edge_length} for a in tiled.failed]
     if probabilities is not None:
-        report["materials"] = {
-            "names": list(tileset.conditions.materials), "mode": material_mode,
-            **material_agreement(tiling, tileset, assignment, probabilities,
-                                 3 * tiling.texture_mesh.edge_length),
-        }
+        report["materials"] = _materials_report(tiling, tileset, assignment, probabilities,
+                                                material_map.mode)
     return Result(mesh, tiling.texture_mesh, tiling, tileset, assignment, textured, report,
                   tuple(tiled.notes()))
+
+
+def _tiled_with_tiles(mesh, sizes: dict, tiles, uv: str, stages: Stages):
+    """The loaded mesh, its :class:`~tritex.surface.tiling.TiledSurface` and the tile set,
+    made on the second core meanwhile (it does not depend on the mesh)."""
+    from .mesh import Mesh, load_mesh
+    from .surface.tiling.draws import tiled_surface
+
+    name, tile_args = tiles
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        pending = pool.submit(_timed, resolve_tileset, name, **tile_args)
+        with stages.stage("load", "loading"):
+            mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
+        tiled = tiled_surface(mesh, **sizes, seed=tile_args["seed"], uv_method=uv,
+                              stages=stages)
+        with stages.stage("tiles_wait", "tile set (made meanwhile)"):
+            tileset, stages.timings["tiles"] = pending.result()
+    return mesh, tiled, tileset
+
+
+def _assigned(mesh, tiling, tileset, seed: int, material_map):
+    """The tile assignment, and the (n, m) material probabilities per input vertex (None
+    without a material map)."""
+    from .materials import material_probabilities, texture_vertex_materials
+    from .tiles import assign
+
+    probabilities = None if material_map is None else material_probabilities(
+        mesh, material_map.source, tileset.conditions.materials,
+        key_colors=material_key_colors(tileset), up=material_map.up)
+    vertex_materials = None if probabilities is None else texture_vertex_materials(
+        tiling.texture_mesh, probabilities, material_map.mode)
+    return assign(tiling.texture_mesh, tileset, seed=seed, materials=vertex_materials), \
+        probabilities
+
+
+def _materials_report(tiling, tileset, assignment, probabilities, mode: str) -> dict:
+    """The report's ``materials`` block: names, mode and how well the assignment follows
+    the map."""
+    from .materials import material_agreement
+
+    return {"names": list(tileset.conditions.materials), "mode": mode,
+            **material_agreement(tiling, tileset, assignment, probabilities,
+                                 3 * tiling.texture_mesh.edge_length)}
+
+
+def _textured(tiling, tileset, assignment):
+    """The renderable mesh with atlas UVs, and the seam figures of the assignment."""
+    from .export.textured_mesh import textured_mesh
+    from .metrics.seams import seam_figures
+
+    fp = tiling.face_patch
+    corner_uv = tileset.atlas_uv(
+        np.repeat(assignment.tile[fp], 3), np.repeat(assignment.rotation[fp], 3),
+        tiling.uv.reshape(-1, 2),
+    ).reshape(-1, 3, 2)
+    textured = textured_mesh(tiling.vertices, tiling.faces, fp, corner_uv, tileset.atlas)
+    seams = seam_figures(tiling.faces, fp, corner_uv, tiling.uv, tileset.atlas,
+                         tileset.tile_size_px)
+    return textured, seams
 
 
 def _report(mesh, tiling, assignment, seams, stages) -> dict:

@@ -31,13 +31,16 @@ def run_texture(args) -> None:
 
 def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
     """Texture one mesh and write its outputs; returns its report."""
+    from ..materials import MaterialMap
     from ..pipeline import texture
     from ..render.contact_sheet import RenderUnavailable
 
+    placement = None if args.material_map is None else MaterialMap(
+        args.material_map, **given(args, "mode", "up"))
     result = texture(
-        mesh, materials=parse_materials(args.materials), material_map=args.material_map,
+        mesh, materials=parse_materials(args.materials), material_map=placement,
         stages=stages, **given(args, "tiles", "scale", "edge_length", "patches", "conditions",
-                               "uv", "tile_size", "seed", "material_mode", "up"),
+                               "uv", "tile_size", "seed"),
     )
     for note in result.notes:
         stages.note(f"{mesh}: {note}")

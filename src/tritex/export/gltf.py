@@ -59,6 +59,20 @@ def glb_bytes(
         (np.ascontiguousarray(patch_id, dtype="<f4"), _ARRAY_BUFFER),
         (np.ascontiguousarray(triangles, dtype="<u4").ravel(), _ELEMENT_ARRAY_BUFFER),
     ]
+    blob, views = _buffer(arrays, png)
+    js = json.dumps(_document(name, pos, len(triangles), views, len(blob)),
+                    separators=(",", ":")).encode("utf-8")
+    js += b" " * (-len(js) % 4)
+    total = 12 + 8 + len(js) + 8 + len(blob)
+    return b"".join([
+        struct.pack("<III", 0x46546C67, 2, total),
+        struct.pack("<II", len(js), 0x4E4F534A), js,
+        struct.pack("<II", len(blob), 0x004E4942), bytes(blob),
+    ])
+
+
+def _buffer(arrays, png: bytes) -> tuple[bytearray, list]:
+    """The binary chunk (each array, then the PNG, 4-byte aligned) and its buffer views."""
     blob, views = bytearray(), []
     for data, target in arrays:
         views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": data.nbytes,
@@ -68,7 +82,12 @@ def glb_bytes(
     views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(png)})
     blob += png
     blob += b"\0" * (-len(blob) % 4)
-    n, m = len(pos), len(triangles)
+    return blob, views
+
+
+def _document(name: str, pos: np.ndarray, m: int, views: list, byte_length: int) -> dict:
+    """The glTF JSON: one node, one primitive of ``m`` triangles over ``pos``, the atlas."""
+    n = len(pos)
     accessors = [
         {"bufferView": 0, "componentType": _FLOAT, "count": n, "type": "VEC3",
          "min": pos.min(axis=0).tolist(), "max": pos.max(axis=0).tolist()},
@@ -77,7 +96,7 @@ def glb_bytes(
         {"bufferView": 3, "componentType": _FLOAT, "count": n, "type": "SCALAR"},
         {"bufferView": 4, "componentType": _UINT, "count": 3 * m, "type": "SCALAR"},
     ]
-    doc = {
+    return {
         "asset": {"version": "2.0", "generator": "tritex"},
         "scene": 0,
         "scenes": [{"nodes": [0]}],
@@ -93,16 +112,8 @@ def glb_bytes(
         "images": [{"bufferView": 5, "mimeType": "image/png"}],
         "accessors": accessors,
         "bufferViews": views,
-        "buffers": [{"byteLength": len(blob)}],
+        "buffers": [{"byteLength": byte_length}],
     }
-    js = json.dumps(doc, separators=(",", ":")).encode("utf-8")
-    js += b" " * (-len(js) % 4)
-    total = 12 + 8 + len(js) + 8 + len(blob)
-    return b"".join([
-        struct.pack("<III", 0x46546C67, 2, total),
-        struct.pack("<II", len(js), 0x4E4F534A), js,
-        struct.pack("<II", len(blob), 0x004E4942), bytes(blob),
-    ])
 
 
 def write_glb(tm, path, name: str = "tritex"):

@@ -6,11 +6,12 @@ from them, and tiles whose corners differ make the transition.
 """
 
 from .agreement import material_agreement
-from .maps import MATERIAL_MODES, material_probabilities, texture_vertex_materials
+from .maps import MATERIAL_MODES, MaterialMap, material_probabilities, texture_vertex_materials
 from .rule import MaterialRule, parse_material_rule
 
 __all__ = [
     "MATERIAL_MODES",
+    "MaterialMap",
     "MaterialRule",
     "material_agreement",
     "material_probabilities",

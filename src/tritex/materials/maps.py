@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from os import PathLike
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +13,41 @@ from .rule import MaterialRule, parse_material_rule
 
 MATERIAL_MODES = ("random", "probability", "argmax")
 UP_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass(frozen=True)
+class MaterialMap:
+    """Where each node material goes on the surface, and how texture vertices draw from it.
+
+    Attributes
+    ----------
+    source : str, os.PathLike or MaterialRule
+        ``"colors"`` (the mesh file's vertex colours), a ``.npy`` of weights per file vertex
+        and material, or a rule such as ``"ground: slope > 35 or height > 0.7; forest: else"``
+        (see :func:`material_probabilities`).
+    mode : {"random", "probability", "argmax"}
+        How a texture vertex's material is drawn (see :func:`texture_vertex_materials`).
+    up : {"x", "y", "z"}
+        The up axis of rules' height and slope.
+    """
+
+    source: str | PathLike | MaterialRule
+    mode: str = "probability"
+    up: str = "y"
+
+    def __post_init__(self):
+        if self.mode not in MATERIAL_MODES:
+            raise ParameterError(f"parameter 'material_mode' - value '{self.mode}' is not one "
+                                 f"of {', '.join(MATERIAL_MODES)}")
+        _axis(self.up)
+
+    @staticmethod
+    def of(value) -> MaterialMap | None:
+        """``value`` as a :class:`MaterialMap` (a bare source takes the default mode and up
+        axis); None stays None."""
+        if value is None or isinstance(value, MaterialMap):
+            return value
+        return MaterialMap(value)
 
 
 def surface_properties(mesh, up: str = "y") -> dict:

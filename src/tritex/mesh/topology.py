@@ -428,7 +428,7 @@ def match_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def unique_rows(a: np.ndarray):
     """Unique rows of an integer array, like ``np.unique(a, axis=0, return_index=True,
     return_inverse=True)`` but through one argsort of packed keys (numpy's axis=0 path sorts a
-    void view and was 60% of loading the bunny).
+    void view, which dominated mesh loading).
 
     Parameters
     ----------

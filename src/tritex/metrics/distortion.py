@@ -61,7 +61,7 @@ def face_distortion(vertices: np.ndarray, faces: np.ndarray, uv: np.ndarray,
 
 
 def _distortion_kernel(vertices, faces, uv, edge_length):
-    """Face by face (numba; numpy's temporaries took 0.55 s at 1M faces)."""
+    """Face by face (numba: numpy's temporaries dominate at a million faces)."""
     n = len(faces)
     conformal = np.zeros(n)
     area_ratio = np.zeros(n)

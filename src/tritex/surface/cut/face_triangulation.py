@@ -196,8 +196,8 @@ def _boundary_lists(mesh, nodes, tf, frames, edge_nodes, edge_ptr):
 
 @njit(cache=True)
 def _boundary_lists_kernel(corners, e, forward, cnt, ptr, frames, edge_nodes, edge_ptr, t, n):
-    """Per face: each corner, then the nodes on the side leaving it, in order (numba; numpy's
-    version took 0.7 s at 1M faces)."""
+    """Per face: each corner, then the nodes on the side leaving it, in order (numba: numpy's
+    temporaries dominate at a million faces)."""
     node = np.zeros(ptr[-1], np.int64)
     xy = np.zeros((ptr[-1], 2))
     side = np.zeros(ptr[-1], np.int64)
@@ -379,14 +379,7 @@ def _insert_point(xy, p, out, out_side, start, cur, on_side):
 def _triangulate_kernel(bnd_ptr, bnd_node, bnd_xy, bnd_side, int_ptr, int_node, int_xy,
                         chord_ptr, chords, chord_id, sliver, on_side):
     q = len(bnd_ptr) - 1
-    total = 0
-    n_pairs = 0
-    for f in range(q):
-        nb = bnd_ptr[f + 1] - bnd_ptr[f]
-        ni = int_ptr[f + 1] - int_ptr[f]
-        nc = chord_ptr[f + 1] - chord_ptr[f]
-        total += nb + 2 * ni - 2
-        n_pairs += nc * (nc - 1) // 2
+    total, n_pairs = _output_sizes(bnd_ptr, int_ptr, chord_ptr)
     out = np.zeros((total, 3), np.int64)
     out_side = np.full((total, 3), -1, np.int8)
     out_face = np.zeros(total, np.int64)
@@ -398,90 +391,18 @@ def _triangulate_kernel(bnd_ptr, bnd_node, bnd_xy, bnd_side, int_ptr, int_node, 
         b0, nb = bnd_ptr[f], bnd_ptr[f + 1] - bnd_ptr[f]
         i0, ni = int_ptr[f], int_ptr[f + 1] - int_ptr[f]
         c0, nc = chord_ptr[f], chord_ptr[f + 1] - chord_ptr[f]
-        n = nb + ni
-        xy = np.zeros((n, 2))
-        node = np.zeros(n, np.int64)
-        for i in range(nb):
-            xy[i] = bnd_xy[b0 + i]
-            node[i] = bnd_node[b0 + i]
-        for i in range(ni):
-            xy[nb + i] = int_xy[i0 + i]
-            node[nb + i] = int_node[i0 + i]
-        ca = np.zeros(nc, np.int64)
-        cb = np.zeros(nc, np.int64)
-        used = np.zeros(n, np.bool_)
-        bad = False
-        for c in range(nc):
-            ca[c], cb[c] = -1, -1
-            for i in range(n):
-                if node[i] == chords[c0 + c, 0]:
-                    ca[c] = i
-                if node[i] == chords[c0 + c, 1]:
-                    cb[c] = i
-            if ca[c] < 0 or cb[c] < 0 or ca[c] == cb[c]:
-                bad = True
-            else:
-                used[ca[c]] = True
-                used[cb[c]] = True
+        xy, node = _face_nodes(bnd_node[b0:b0 + nb], bnd_xy[b0:b0 + nb], int_node[i0:i0 + ni],
+                               int_xy[i0:i0 + ni])
+        ca, cb, used, bad = _chord_ends(node, chords[c0:c0 + nc])
         if bad:
             status[f] = 2
             continue
-        for c in range(nc):
-            for d in range(c + 1, nc):
-                if _segments_conflict(xy, ca[c], cb[c], ca[d], cb[d]):
-                    cross[n_cross, 0] = chord_id[c0 + c]
-                    cross[n_cross, 1] = chord_id[c0 + d]
-                    n_cross += 1
-                    bad = True
+        n_cross, bad = _crossings(xy, ca, cb, chord_id[c0:c0 + nc], cross, n_cross)
         if bad:
             status[f] = 1
             continue
-        # Half-edges: boundary sides one way (inside on the left), chords both ways.
-        nh = nb + 2 * nc
-        hs = np.zeros(nh, np.int64)
-        hd = np.zeros(nh, np.int64)
-        ht = np.full(nh, -1, np.int64)
-        for i in range(nb):
-            hs[i], hd[i], ht[i] = i, (i + 1) % nb, bnd_side[b0 + i]
-        for c in range(nc):
-            hs[nb + 2 * c], hd[nb + 2 * c] = ca[c], cb[c]
-            hs[nb + 2 * c + 1], hd[nb + 2 * c + 1] = cb[c], ca[c]
-        nxt = np.full(nh, -1, np.int64)
-        for h in range(nh):
-            v, u = hd[h], hs[h]
-            base = np.arctan2(xy[u, 1] - xy[v, 1], xy[u, 0] - xy[v, 0])
-            best_ang = np.inf
-            for g in range(nh):
-                if hs[g] != v:
-                    continue
-                w = hd[g]
-                ang = (base - np.arctan2(xy[w, 1] - xy[v, 1], xy[w, 0] - xy[v, 0])) % (2 * np.pi)
-                if w == u or ang <= 0.0:
-                    ang = 2 * np.pi
-                if ang < best_ang:
-                    best_ang, nxt[h] = ang, g
         start = cur
-        seen = np.zeros(nh, np.bool_)
-        poly = np.zeros(nh, np.int64)
-        tags = np.zeros(nh, np.int64)
-        ok = True
-        for h0 in range(nh):
-            if seen[h0]:
-                continue
-            k = 0
-            h = h0
-            while h >= 0 and not seen[h]:
-                seen[h] = True
-                poly[k], tags[k] = hs[h], ht[h]
-                k += 1
-                h = nxt[h]
-            if h != h0 or k < 3:
-                ok = False
-                break
-            cur, piece_ok = _ear_clip(xy, poly, tags, k, sliver, out, out_side, cur)
-            if not piece_ok:
-                ok = False
-                break
+        cur, ok = _pieces(xy, ca, cb, bnd_side[b0:b0 + nb], sliver, out, out_side, cur)
         for i in range(ni):
             if ok and not used[nb + i]:
                 cur, ok = _insert_point(xy, nb + i, out, out_side, start, cur, on_side)
@@ -494,3 +415,138 @@ def _triangulate_kernel(bnd_ptr, bnd_node, bnd_xy, bnd_side, int_ptr, int_node, 
             for j in range(3):
                 out[t, j] = node[out[t, j]]
     return out[:cur], out_face[:cur], out_side[:cur], status, cross[:n_cross]
+
+
+@njit(cache=True)
+def _output_sizes(bnd_ptr, int_ptr, chord_ptr):
+    """Triangles in all faces' triangulations at most, and pairs of chords within a face."""
+    total = 0
+    n_pairs = 0
+    for f in range(len(bnd_ptr) - 1):
+        nb = bnd_ptr[f + 1] - bnd_ptr[f]
+        ni = int_ptr[f + 1] - int_ptr[f]
+        nc = chord_ptr[f + 1] - chord_ptr[f]
+        total += nb + 2 * ni - 2
+        n_pairs += nc * (nc - 1) // 2
+    return total, n_pairs
+
+
+@njit(cache=True)
+def _face_nodes(b_node, b_xy, i_node, i_xy):
+    """One face's (n, 2) local positions and (n,) nodes: its boundary, then its free points."""
+    nb, ni = len(b_node), len(i_node)
+    xy = np.zeros((nb + ni, 2))
+    node = np.zeros(nb + ni, np.int64)
+    for i in range(nb):
+        xy[i] = b_xy[i]
+        node[i] = b_node[i]
+    for i in range(ni):
+        xy[nb + i] = i_xy[i]
+        node[nb + i] = i_node[i]
+    return xy, node
+
+
+@njit(cache=True)
+def _chord_ends(node, chords):
+    """Local ends ``ca``, ``cb`` (c,) of the face's chords, which nodes they use, and whether a
+    chord has an end missing from the face or both ends on one node."""
+    n, nc = len(node), len(chords)
+    ca = np.zeros(nc, np.int64)
+    cb = np.zeros(nc, np.int64)
+    used = np.zeros(n, np.bool_)
+    bad = False
+    for c in range(nc):
+        ca[c], cb[c] = -1, -1
+        for i in range(n):
+            if node[i] == chords[c, 0]:
+                ca[c] = i
+            if node[i] == chords[c, 1]:
+                cb[c] = i
+        if ca[c] < 0 or cb[c] < 0 or ca[c] == cb[c]:
+            bad = True
+        else:
+            used[ca[c]] = True
+            used[cb[c]] = True
+    return ca, cb, used, bad
+
+
+@njit(cache=True)
+def _crossings(xy, ca, cb, chord_id, cross, n_cross):
+    """Record the pairs of the face's chords that conflict in ``cross`` from row ``n_cross``;
+    returns the new row count and whether any did."""
+    bad = False
+    nc = len(ca)
+    for c in range(nc):
+        for d in range(c + 1, nc):
+            if _segments_conflict(xy, ca[c], cb[c], ca[d], cb[d]):
+                cross[n_cross, 0] = chord_id[c]
+                cross[n_cross, 1] = chord_id[d]
+                n_cross += 1
+                bad = True
+    return n_cross, bad
+
+
+@njit(cache=True)
+def _pieces(xy, ca, cb, sides, sliver, out, out_side, cur):
+    """Ear-clip each piece the chords cut the face into, from row ``cur`` of ``out``; returns
+    the next free row and whether every piece closed and triangulated."""
+    hs, hd, ht = _half_edges(len(sides), ca, cb, sides)
+    nxt = _next_half_edges(xy, hs, hd)
+    nh = len(hs)
+    seen = np.zeros(nh, np.bool_)
+    poly = np.zeros(nh, np.int64)
+    tags = np.zeros(nh, np.int64)
+    for h0 in range(nh):
+        if seen[h0]:
+            continue
+        k = 0
+        h = h0
+        while h >= 0 and not seen[h]:
+            seen[h] = True
+            poly[k], tags[k] = hs[h], ht[h]
+            k += 1
+            h = nxt[h]
+        if h != h0 or k < 3:
+            return cur, False
+        cur, piece_ok = _ear_clip(xy, poly, tags, k, sliver, out, out_side, cur)
+        if not piece_ok:
+            return cur, False
+    return cur, True
+
+
+@njit(cache=True)
+def _half_edges(nb, ca, cb, sides):
+    """Half-edges (start, end, side tag): boundary sides one way (inside on the left), chords
+    both ways."""
+    nc = len(ca)
+    nh = nb + 2 * nc
+    hs = np.zeros(nh, np.int64)
+    hd = np.zeros(nh, np.int64)
+    ht = np.full(nh, -1, np.int64)
+    for i in range(nb):
+        hs[i], hd[i], ht[i] = i, (i + 1) % nb, sides[i]
+    for c in range(nc):
+        hs[nb + 2 * c], hd[nb + 2 * c] = ca[c], cb[c]
+        hs[nb + 2 * c + 1], hd[nb + 2 * c + 1] = cb[c], ca[c]
+    return hs, hd, ht
+
+
+@njit(cache=True)
+def _next_half_edges(xy, hs, hd):
+    """(h,) the half-edge after each round its piece: the first turn clockwise at its end."""
+    nh = len(hs)
+    nxt = np.full(nh, -1, np.int64)
+    for h in range(nh):
+        v, u = hd[h], hs[h]
+        base = np.arctan2(xy[u, 1] - xy[v, 1], xy[u, 0] - xy[v, 0])
+        best_ang = np.inf
+        for g in range(nh):
+            if hs[g] != v:
+                continue
+            w = hd[g]
+            ang = (base - np.arctan2(xy[w, 1] - xy[v, 1], xy[w, 0] - xy[v, 0])) % (2 * np.pi)
+            if w == u or ang <= 0.0:
+                ang = 2 * np.pi
+            if ang < best_ang:
+                best_ang, nxt[h] = ang, g
+    return nxt

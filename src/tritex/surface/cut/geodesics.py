@@ -255,7 +255,7 @@ def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
     ``k`` groups of nearby ones, each edge traced with its first end's group, on the faces with
     a corner closer to the group's vertices, or to those ``GEODESIC_CELL_RINGS`` texture edges
     from them, than to any other texture vertex (a box round the group would also hold every
-    limb passing through it: twice the faces on the armadillo)."""
+    limb passing through it)."""
     from scipy.spatial import cKDTree
 
     v, f = refined.vertices, refined.faces
@@ -267,7 +267,7 @@ def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
                                                     np.r_[b, a, np.arange(n)])), shape=(n, n))
     ring = ring.tocsr()
     # The faces with a corner in each cell, as rows of a CSR (each region gathers its cells'
-    # rows instead of testing every face: 27 tests of 1.6M faces took 2.7 s).
+    # rows instead of testing every face, once per region).
     ptr, order = grouped(cell[f], n)
     face_of = order // 3
     out = []
@@ -344,9 +344,9 @@ def _paths_on(vertices, faces, ends):
 def _end_repeated(path: np.ndarray) -> np.ndarray:
     """(q + 1, 3) ``path`` with its last point twice. Recovery drops the copy where the end
     was matched to its vertex; where it was matched to an edge through the end (a sliver face
-    with the end vertex on its far side: squashed spot at 0.01), the copy, put exactly on the
-    vertex by :func:`_trace`, reaches the vertex from there (potpourri3d's last point can lie
-    2e-9 off it: a disc's caps fanned into 96 slivers)."""
+    with the end vertex on its far side), the copy, put exactly on the vertex by
+    :func:`_trace`, reaches the vertex from there (potpourri3d's last point can lie slightly
+    off it on slivers)."""
     return np.vstack([path, path[-1:]])
 
 

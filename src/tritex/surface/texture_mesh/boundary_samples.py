@@ -3,36 +3,26 @@ polyline chosen together, by dynamic programming over the loop, for chords near 
 that do not bulge out beyond their chords, and corners that split into near-60-degree angles.
 
 A boundary texture edge is the side of one patch only and follows the input's boundary, not its
-chord. Where that boundary bulges out beyond the chord (the alligator's toes, its snout), the
-patch's free side must still be mapped inside its tile (``uv_free_side``), which squeezes the
-bulge; where it dips in towards the patch the map can follow it. Measured on the alligator at
-scale 0.03 with equal chords from a random phase (the sampler holes keep,
-:func:`~tritex.surface.texture_mesh.remesh.equal_chord_parameters`): the 10-14 patches whose arc
-bulged out
-by more than 0.1 L held 1.4-2.4 % of the 5 % of the surface above the conformal p95, those under
-0.05 L almost none. And a boundary vertex whose triangles share a corner that is no multiple of
-60 degrees has distorted triangles however the interior settles (alligator at 0.02: mean
-largest star distortion 1.38 where the per-triangle angle is within 5 degrees of 60, 1.87 where
-it is 20 or more off).
+chord. Where that boundary bulges out beyond the chord (toes, a snout), the patch's free side
+must still be mapped inside its tile (:mod:`~tritex.surface.uv.free_side`), which squeezes the
+bulge; where it dips in towards the patch the map can follow it. And a boundary vertex whose
+triangles share a corner that is no multiple of 60 degrees has distorted triangles however the
+interior settles. Both hold much of the distortion's tail (docs/decisions.md, boundary
+sampling).
 
 Each edge costs ``(chord / L - 1)^2``, plus ``BOUNDARY_OUT_WEIGHT x (bulge out / L)^2``, plus
 ``BOUNDARY_IN_WEIGHT x`` the square of its inward bulge past ``BOUNDARY_BULGE_MAX`` of the
 chord over ``L``; each vertex costs ``BOUNDARY_ANGLE_WEIGHT x ((a / k - 60) / 60)^2`` for its
 corner ``a`` split into ``k = round(a / 60)`` triangles. No arc may run longer than
-``BOUNDARY_ARC_REACH`` times the longest chord: a chord may not skip a slit (the alligator's
-mouth) or the notch between two toes. Candidates are points every ``BOUNDARY_CANDIDATE_STEP x
+``BOUNDARY_ARC_REACH`` times the longest chord: a chord may not skip a slit (a mouth) or the
+notch between two toes. Candidates are points every ``BOUNDARY_CANDIDATE_STEP x
 L`` and the polyline's vertices (so that tips are candidates), at most one of those per half
 step; a shortest path over (previous, current) candidate pairs gives the cheapest closed chain,
 from the best of ``BOUNDARY_STARTS`` starting points.
 
-Harmonic conformal p95, mean of seeds 0-7 at scales 0.02 / 0.03 / 0.05, equal chords -> this:
-alligator 1.522 / 1.729 / 2.096 -> 1.487 / 1.557 / 1.806 (arcs up to 3 x the longest chord:
-1.500 / 1.687 / 2.117); woody (seeds 0-3) 1.427 / 1.404 / 1.591 -> 1.392 / 1.382 / 1.511.
-The price, on the alligator at 0.05 (its jaws narrower than L / 2): more boundary vertices, so
-1.12 x the nominal triangle count (was 1.07) and 94% of triangles with every angle over 30
-degrees (was 98%), which the density step (surface/density.py) then brings to 0.96 and 100%.
-Around holes the phase-walked equal chords stay: on the bunny's smallest
-hole (1.9 L round) this sampler left a 0.5 L chord and the tiling at 0.05 failed.
+Holes keep the phase-walked equal chords
+(:func:`~tritex.surface.texture_mesh.remesh.equal_chord_parameters`): on a hole a few L round
+this sampler can leave a short chord that breaks the tiling.
 """
 
 from __future__ import annotations

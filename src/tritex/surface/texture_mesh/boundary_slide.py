@@ -58,8 +58,8 @@ def slide_boundary(part, points, g, boundary, length):
         edge = np.linalg.norm(cand[:, :, None] - x[ends][:, None], axis=3)
         keeps = ((edge >= np.minimum(now, lo)) & (edge <= np.maximum(now, hi))).all(axis=2)
         # Along outlines, nor may the boundary between it and a neighbour bulge away from their
-        # edge more than SLIDE_MAX_ARC_RATIO (or than it does): that slid tips off (alligator
-        # tail). Holes are left as they were: held so, the bunny's smallest no longer tiled.
+        # edge more than SLIDE_MAX_ARC_RATIO (or than it does): slides cut tips off otherwise.
+        # Holes are exempt: held there, small holes no longer tiled (docs/decisions.md).
         end_seg, end_along = path.locate(x[ends].reshape(-1, 3))
         arc = path.arc_between(seg[:, None, None], along[:, None, None] + offsets[None, :, None],
                                end_seg.reshape(-1, 1, 2), end_along.reshape(-1, 1, 2))

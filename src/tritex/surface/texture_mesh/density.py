@@ -4,9 +4,8 @@ boundary loops (issue 2: thin parts of meshes with boundary).
 The remesher keeps boundary vertices fixed and cannot collapse an edge into one, so a strip
 narrower than L between two stretches of boundary (a jaw, a tail) keeps interior vertices with
 short edges and slivers round them; the count calibration then lengthens every edge to bring the
-count back, and the wide parts get edges of 1.4 L. The alligator at 0.05 (L = 51, its lower
-jaw 25 wide) had 86 triangles for 77, edge CV 0.27 and five triangles under 30 degrees, all in
-the jaw. Rounds, among the triangles with a corner on a boundary loop, of:
+count back, and the wide parts get edges of 1.4 L (docs/decisions.md, density). Rounds, among
+the triangles with a corner on a boundary loop, of:
 
 - collapsing each interior vertex with an edge under ``DENSITY_SHORT x L`` or a star triangle
   under 30 degrees into the neighbour that leaves the best minimum angle, where that raises
@@ -19,13 +18,9 @@ then regularising (flips, relaxation, boundary slides), until a round changes no
 are left alone (see :func:`rebalanced_density`). Only
 collapses that mend a triangle under 30 degrees may take the count below (1 -
 ``DENSITY_COUNT_MARGIN``) of ``area / (sqrt(3)/4 L^2)``, and splits stop at (1 + it). A round
-whose relaxation folds a star round a limb is undone, and the rounds end. The alligator at 0.05,
-seeds 0-7, then has 77-80 triangles, edge CV 0.17-0.21 and at most one triangle under 30
-degrees (seed 3, next to the tail's tip vertex, which the slides keep on the tip), in 0.1 s
-more; at 0.02 it is all but unchanged (500 triangles for 502, CV 0.140 for 0.143). Each round's
-regularisation is held to the band of ``DENSITY_BAND_RINGS`` rings along the outlines; at
-0.0025 (30k triangles) the step takes 1.5 s of 6.5 (3.4 s of 7.9 relaxing everything, with
-numpy's set routines in the collapse checks and six rounds; four reach the same figures at 0.05).
+whose relaxation folds a star round a limb is undone, and the rounds end. Each round's
+regularisation is held to the band of ``DENSITY_BAND_RINGS`` rings along the outlines, which
+keeps the step cheap on fine texture meshes.
 """
 
 from __future__ import annotations
@@ -63,13 +58,12 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
         ``regularise(faces, bary, g, on_b, band) -> (faces, bary, g)``, run after each round
         that changed something, ``band`` (k,) bool the vertices within ``DENSITY_BAND_RINGS``
         rings of an outline: only those need to move, and relaxing the whole of a fine texture
-        mesh each round cost the alligator at 0.0025 (30k triangles) 3.4 s of 7.9.
+        mesh each round would cost more than the step itself.
     hole_of : callable
         ``hole_of(points (b, 3)) -> (b,) bool``: whether boundary points lie on a hole (the
         surface outside the loop). Only outlines are worked next to: the arcs round holes are
-        sampled for the tiling (surface/boundary_samples.py), and collapses next to the bunny's
-        smallest holes at 0.05 left geodesic edges crossing there that the repair could not
-        mend.
+        sampled for the tiling (:mod:`~tritex.surface.texture_mesh.remesh`), and collapses
+        next to small holes left crossing geodesics that the repair could not mend.
 
     Returns
     -------

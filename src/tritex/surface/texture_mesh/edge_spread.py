@@ -2,32 +2,29 @@
 vertex positions settled against the CV, and on small components a search over the
 connectivity too.
 
-The alligator at scale 0.05 (L = 51) is flat, 20 L long and 0.4-3 L wide: its lower jaw is
-L/2 wide, its body 2.1 L tall. The remesh, the density step and the conformal relaxation left
-it at edge CV 0.17-0.21 over seeds 0-7. Minimising the CV over the positions alone stops at
-0.163-0.169: the connectivity holds it there (one row of interior vertices along the body, so
-1.3 L diagonals). A greedy search over the connectivity too -- flip, split or collapse an edge
-far from the mean length, settle the positions round it, keep the move if the objective fell
--- takes it to 0.13 (seeds 0-7: 0.126-0.139), with the count within 5% and no angle under 30
-degrees.
+On a flat strip a few L wide the remesh, the density step and the conformal relaxation leave
+the CV over the bar, and minimising it over the positions alone stops short: the connectivity
+holds it there (one row of interior vertices along the strip, long diagonals). So a greedy
+search over the connectivity too -- flip, split or collapse an edge far from the mean length,
+settle the positions round it, keep the move if the objective fell -- follows the settle
+(docs/decisions.md, edge spread).
 
 The objective is the squared edge CV plus penalties (weight ``SPREAD_PENALTY``) on corner
 angles under ``SPREAD_ANGLE_DEG``, on triangles with less than ``SPREAD_MIN_AREA`` x L^2 of
 area along the surface normal (turned against it), on boundary edges under ``HOLE_EDGE_MIN`` x
 L, and on boundary edges whose arc along the outline is over ``SLIDE_MAX_ARC_RATIO`` x their
-chord, or over what it was (sliding vertices otherwise walk off the tail's tip and cut it off).
+chord, or over what it was (sliding vertices otherwise walk off a tip and cut it off).
 Interior vertices move in their tangent planes, boundary ones by arc length along the input
 boundary. L-BFGS (:func:`_lbfgs`, numba) takes ``SPREAD_ITERATIONS`` steps at a time, and the
-vertices are put back onto the surface after each: on the bunny, long runs in the tangent
-planes landed worse once projected. A move is judged by the whole mesh's CV (the edges it does
+vertices are put back onto the surface after each: long runs in the tangent planes land worse
+once projected onto a curved surface. A move is judged by the whole mesh's CV (the edges it does
 not touch enter by their sums) and kept only if the count stays within
 ``DENSITY_COUNT_MARGIN`` of ``area / (sqrt(3)/4 L^2)`` (or comes nearer it), the topology is
 kept, and no figure gets worse (:meth:`_Search._valid`).
 
 The search is quadratic in the size (every move is judged on the whole mesh), so components of
-more than ``SPREAD_MAX_TRIANGLES`` triangles are only settled: the bunny at 0.05 (790
-triangles), seeds 3 and 5, from CV 0.152-0.153 to 0.120-0.121 in 0.05 s (the full search
-reached 0.09 but took 15-25 s).
+more than ``SPREAD_MAX_TRIANGLES`` triangles are only settled, which brings them under the bar
+at a small fraction of the search's time.
 """
 
 from __future__ import annotations
@@ -45,9 +42,6 @@ from .conformal_relax import tangent_frames
 from .density import grown_rings
 
 COS_MIN = np.cos(np.radians(tol.SPREAD_ANGLE_DEG))
-SPREAD_PENALTY = tol.SPREAD_PENALTY
-SPREAD_MIN_AREA = tol.SPREAD_MIN_AREA
-HOLE_EDGE_MIN = tol.HOLE_EDGE_MIN
 
 
 def evened_edge_lengths(part, faces, bary, g, on_b, length: float):
@@ -184,11 +178,19 @@ class _Search:
         return float(np.maximum(0.0, ratio - tol.SLIDE_MAX_ARC_RATIO).sum())
 
     def _args(self, fr):
+        """The objective's arguments: the ``frame`` (positions, inner vertices, their bases and
+        tangent axes), the boundary ``path`` (rim vertices, their loops and start arcs, the
+        loops' segments), the ``shape`` (edges, triangles, normals, rim edges and arcs) and the
+        ``weights`` (L, penalty weight, least angle's cosine, least area, least rim edge)."""
         p = self.loops
-        return (self.x, fr["inner"], fr["base"], fr["e"][0], fr["e"][1], fr["rim"], fr["first"],
-                fr["t0"], p.a, p.b, p.seg_len, p.seg_arc, p.size, p.loop_len, fr["ends"],
-                fr["sums"], fr["g"], fr["up"], fr["rim_edges"], fr["slot"], self.arc, self.first,
-                fr["arc_limit"], self.length)
+        frame = (self.x, fr["inner"], fr["base"], fr["e"][0], fr["e"][1])
+        path = (fr["rim"], fr["first"], fr["t0"], p.a, p.b, p.seg_len, p.seg_arc, p.size,
+                p.loop_len)
+        shape = (fr["ends"], fr["sums"], fr["g"], fr["up"], fr["rim_edges"], fr["slot"],
+                 self.arc, self.first, fr["arc_limit"])
+        weights = (float(self.length), float(tol.SPREAD_PENALTY), float(COS_MIN),
+                   float(tol.SPREAD_MIN_AREA), float(tol.HOLE_EDGE_MIN))
+        return frame, path, shape, weights
 
     def settle(self, free, iterations):
         """Minimise the objective over the vertices ``free`` (k,) bool, put the interior ones
@@ -196,7 +198,7 @@ class _Search:
         fr = self._frame(free)
         args = self._args(fr)
         z = _lbfgs(np.zeros(len(fr["rim"]) + 2 * len(fr["inner"])), iterations, args)
-        x = _positions(z, *args[:14])
+        x = _positions(z, args[0], args[1])
         inner, rim = fr["inner"], fr["rim"]
         moved = np.concatenate([inner, rim])
         if len(moved):
@@ -398,17 +400,16 @@ def _topology_kept(g, on_b, k, euler, n_loops) -> bool:
 
 
 @njit(cache=True)
-def _positions(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_arc, size,
-               loop_len):
+def _positions(z, frame, path):
     """(k, 3) positions for parameters ``z``: arc-length offsets of the ``rim`` vertices, then
-    tangent offsets of the ``inner`` ones."""
-    return _placed(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_arc, size,
-                   loop_len)[0]
+    tangent offsets of the ``inner`` ones (``frame`` and ``path`` as in :meth:`_Spread._args`)."""
+    return _placed(z, frame, path)[0]
 
 
 @njit(cache=True)
-def _placed(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_arc, size,
-            loop_len):
+def _placed(z, frame, path):
+    x, inner, base, e1, e2 = frame
+    rim, first, t0, pa, pb, seg_len, seg_arc, size, loop_len = path
     x = x.copy()
     nr = len(rim)
     tangent = np.zeros((nr, 3))
@@ -431,33 +432,47 @@ def _placed(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_arc,
 
 
 @njit(cache=True)
-def _objective(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_arc, size,
-               loop_len, ends, sums, g, up, rim_edges, slot, arc, vertex_first, arc_limit,
-               length):
-    """Objective over the edges ``ends`` and triangles ``g`` given (the other edges' length
-    sum, squared sum and the count of all in ``sums``), its gradient in ``z`` and its (5,)
-    terms (see the module docstring). ``slot`` (k,) is each boundary vertex's place in
-    ``rim`` (-1 when fixed), ``arc`` and ``vertex_first`` (k,) its arc length and loop."""
-    x, tangent = _placed(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_arc,
-                         size, loop_len)
+def _objective(z, frame, path, shape, weights):
+    """Objective over the edges and triangles of ``shape`` (the other edges' length sum,
+    squared sum and the count of all in its ``sums``), its gradient in ``z`` and its (5,)
+    terms (see the module docstring). ``shape`` and ``weights`` are as in
+    :meth:`_Spread._args`."""
+    x, tangent = _placed(z, frame, path)
+    ends, sums, g, up, rim_edges, slot, arc, vertex_first, arc_limit = shape
     grad = np.zeros_like(x)
-    nr = len(rim)
-    grad_arc = np.zeros(nr)
+    grad_arc = np.zeros(len(path[0]))
     terms = np.zeros(5)
-    w8 = SPREAD_PENALTY
-    # squared CV
+    terms[0] = _cv_term(x, grad, ends, sums)
+    terms[1], terms[2] = _triangle_terms(x, grad, g, up, weights)
+    terms[3] = _short_rim_term(x, grad, rim_edges, weights)
+    terms[4] = _arc_term(z, x, grad, grad_arc, shape, path[8], weights[1])
+    return terms.sum(), _parameter_gradient(z, grad, grad_arc, tangent, frame, path[0]), terms
+
+
+@njit(cache=True)
+def _cv_term(x, grad, ends, sums):
+    """The squared edge CV over ``ends`` (e, 2) and the other edges' ``sums``; its gradient
+    added to ``grad``."""
     n = sums[2]
     lens = np.zeros(len(ends))
     for e in range(len(ends)):
         lens[e] = _dist(x, ends[e, 0], ends[e, 1])
     mu = (sums[0] + lens.sum()) / n
     q = (sums[1] + (lens * lens).sum()) / n
-    terms[0] = q / mu**2 - 1
     for e in range(len(ends)):
         _pull(grad, x, ends[e, 0], ends[e, 1],
               (2 * lens[e] / mu**2 - 2 * q / mu**3) / n / max(lens[e], 1e-300))
+    return q / mu**2 - 1
+
+
+@njit(cache=True)
+def _triangle_terms(x, grad, g, up, weights):
+    """Penalties on corner angles under the least angle (by their cosines) and on areas along
+    the surface normal ``up`` (t, 3) under the least area; gradients added to ``grad``."""
+    length, w8, cos_min, min_area = weights[0], weights[1], weights[2], weights[3]
+    angles = 0.0
+    areas = 0.0
     for t in range(len(g)):
-        # corner angles under SPREAD_ANGLE_DEG, by their cosines
         for r in range(3):
             i, j, k = g[t, r], g[t, (r + 1) % 3], g[t, (r + 2) % 3]
             nu, nv = max(_dist(x, j, i), 1e-300), max(_dist(x, k, i), 1e-300)
@@ -465,9 +480,9 @@ def _objective(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_a
             for c in range(3):
                 uv += (x[j, c] - x[i, c]) * (x[k, c] - x[i, c])
             cos = uv / (nu * nv)
-            over = cos - COS_MIN
+            over = cos - cos_min
             if over > 0:
-                terms[1] += w8 * over * over
+                angles += w8 * over * over
                 w = 2 * w8 * over
                 for c in range(3):
                     u, v = x[j, c] - x[i, c], x[k, c] - x[i, c]
@@ -476,33 +491,47 @@ def _objective(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_a
                     grad[j, c] += w * du
                     grad[k, c] += w * dv
                     grad[i, c] -= w * (du + dv)
-        # area along the surface normal under SPREAD_MIN_AREA x L^2; the derivative of
-        # up . (b - a) x (c - a) in a is (b - c) x up, in b (c - a) x up, in c (a - b) x up
+        # the derivative of up . (b - a) x (c - a) in a is (b - c) x up, in b (c - a) x up,
+        # in c (a - b) x up
         a, b, c3 = g[t, 0], g[t, 1], g[t, 2]
         area = 0.0
         for c in range(3):
             c1, c2 = (c + 1) % 3, (c + 2) % 3
             area += up[t, c] * ((x[b, c1] - x[a, c1]) * (x[c3, c2] - x[a, c2])
                                 - (x[b, c2] - x[a, c2]) * (x[c3, c1] - x[a, c1]))
-        under = SPREAD_MIN_AREA - area / length**2
+        under = min_area - area / length**2
         if under > 0:
-            terms[2] += w8 * under * under
+            areas += w8 * under * under
             w = -2 * w8 * under / length**2
             for c in range(3):
                 c1, c2 = (c + 1) % 3, (c + 2) % 3
                 for v, p0, p1 in ((a, b, c3), (b, c3, a), (c3, a, b)):
                     grad[v, c] += w * ((x[p0, c1] - x[p1, c1]) * up[t, c2]
                                        - (x[p0, c2] - x[p1, c2]) * up[t, c1])
-    # boundary edges under HOLE_EDGE_MIN x L
+    return angles, areas
+
+
+@njit(cache=True)
+def _short_rim_term(x, grad, rim_edges, weights):
+    """Penalty on boundary edges under the least boundary edge; gradient added to ``grad``."""
+    length, w8, shortest = weights[0], weights[1], weights[4]
+    total = 0.0
     for e in range(len(rim_edges)):
         i, j = rim_edges[e, 0], rim_edges[e, 1]
         le = max(_dist(x, i, j), 1e-300)
-        under = HOLE_EDGE_MIN - le / length
+        under = shortest - le / length
         if under > 0:
-            terms[3] += w8 * under * under
+            total += w8 * under * under
             _pull(grad, x, i, j, -2 * w8 * under / length / le)
-    # arcs along the outline over arc_limit x their chord (sliding vertices would cut off the
-    # tail's tip)
+    return total
+
+
+@njit(cache=True)
+def _arc_term(z, x, grad, grad_arc, shape, loop_len, w8):
+    """Penalty on arcs along the outline over their limit times their chord (sliding vertices
+    would cut off a tail's tip); gradients added to ``grad`` and ``grad_arc``."""
+    rim_edges, slot, arc, vertex_first, arc_limit = shape[4], shape[5], shape[6], shape[7], shape[8]
+    total = 0.0
     for e in range(len(rim_edges)):
         va, vb = rim_edges[e, 0], rim_edges[e, 1]
         i, j = slot[va], slot[vb]
@@ -513,7 +542,7 @@ def _objective(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_a
         chord = max(_dist(x, vb, va), 1e-300)
         over = abs(d) / chord - arc_limit[e]
         if over > 0:
-            terms[4] += w8 * over * over
+            total += w8 * over * over
             w = 2 * w8 * over
             sgn = 1.0 if d > 0 else -1.0
             if j >= 0:
@@ -521,13 +550,21 @@ def _objective(z, x, inner, base, e1, e2, rim, first, t0, pa, pb, seg_len, seg_a
             if i >= 0:
                 grad_arc[i] -= w * sgn / chord
             _pull(grad, x, vb, va, -w * abs(d) / chord**3)
+    return total
+
+
+@njit(cache=True)
+def _parameter_gradient(z, grad, grad_arc, tangent, frame, rim):
+    """(len(z),) gradient in the parameters from the positions' ``grad`` (k, 3)."""
+    inner, e1, e2 = frame[1], frame[3], frame[4]
+    nr = len(rim)
     gz = np.zeros(len(z))
     for r in range(nr):
         gz[r] = grad_arc[r] + (grad[rim[r]] * tangent[r]).sum()
     for i in range(len(inner)):
         gz[nr + 2 * i] = (grad[inner[i]] * e1[i]).sum()
         gz[nr + 2 * i + 1] = (grad[inner[i]] * e2[i]).sum()
-    return terms.sum(), gz, terms
+    return gz
 
 
 @njit(cache=True)
@@ -600,4 +637,4 @@ def _lbfgs(z, iterations, args):
 
 @njit(cache=True)
 def _length_of(args):
-    return args[-1]
+    return args[3][0]

@@ -1,14 +1,13 @@
 """A coarser copy of a very fine component, for the remesher to start from.
 
-Botsch-Kobbelt remeshing spends almost all of its time in its first pass over the input: on
-the armadillo subdivided to 400k faces, one pass at scale 0.01 takes 8.9 s of the 9.8 s of
-three. A texture mesh needs the input only to within a fraction of ``L``, so a component with
+Botsch-Kobbelt remeshing spends almost all of its time in its first pass over the input. A
+texture mesh needs the input only to within a fraction of ``L``, so a component with
 many more faces than ``PROXY_FACES_PER_TRIANGLE`` per texture triangle is first decimated to
 that many; the remesh runs on the copy and its vertices are then projected onto the input
 itself, like every texture vertex.
 
-Decimation is by quadric edge collapses (``fast_simplification``): 4.8 s on the armadillo at
-1.6M faces, against 15.5 s for libigl's shortest-edge collapses. Quadric collapses do not
+Decimation is by quadric edge collapses (``fast_simplification``, about three times faster than
+libigl's shortest-edge collapses; docs/decisions.md, proxy). Quadric collapses do not
 promise to keep the topology, so a closed copy that is not a closed, consistently oriented
 manifold of the input's Euler characteristic is discarded for libigl's, which does keep it.
 
@@ -16,20 +15,16 @@ A component with boundary loops (a scan) is decimated with its loops held
 (``preserve_border``: no collapse touches a loop vertex), so that they are resampled on the
 input's own boundary polyline as before, and with its faces near the loops and on thin parts
 kept as they are (:func:`_open_copy`); where those alone hold more than the copy's share of
-faces (the bunny from scale 0.025 up), the input is remeshed itself. A copy that does not
-have the input's Euler characteristic and loops is dropped for the input. The bunny (69k
-faces, 5 holes) at scale 0.02, seeds 0-11, against the input: 2.38 -> 1.38 s (median),
-triangles with an angle under 30 degrees 0.030 -> 0.037%, least angle 25.2 -> 23.0, edge CV
-0.127 -> 0.128, count 0.946 -> 0.974.
+faces (a coarse scale), the input is remeshed itself. A copy that does not have the input's
+Euler characteristic and loops is dropped for the input.
 
 The remesher splits only edges between two vertices that are neither on a boundary nor
 features (gpytoolbox's ``split_edges_until_bound``), so a CAD part's few long faces, every vertex
-of which is on its boundary, came out as they went in (a flat hexagon of 6 faces: 60 texture
-triangles fanned from its centre, conformal p50 7 at L = radius / 10), and the denser remesh of
-a thin part (whose rim it keeps) had no face to remesh on a disc 1 across and L / 3 thick: the
-remesher crashed. So the source is split, red-green, until no edge is longer than
-``SOURCE_MAX_EDGE x L`` (:func:`split_long_edges`; measured choices in ``tolerances``). A scan's
-or a sculpt's faces, shorter than ``L``, are left as they are.
+of which is on its boundary, would come out as they went in (fans of slivers), and the denser
+remesh of a thin part (whose rim it keeps) could have no face to remesh at all. So the source is
+split, red-green, until no edge is longer than ``SOURCE_MAX_EDGE x L``
+(:func:`split_long_edges`; docs/decisions.md, proxy). A scan's or a sculpt's faces, shorter than
+``L``, are left as they are.
 """
 
 from __future__ import annotations
@@ -106,10 +101,8 @@ def _open_copy(part: Mesh, length: float, n_faces: int):
     The kept faces are cut off first, so that their rim is a border too: the collapses
     (``preserve_border``) then move no vertex of theirs or of the loops, and the copy shares
     those vertices, bit for bit, with ``part``. Quadric collapses leave valence 3-11 vertices
-    and, next to a border they may not touch, fans of slivers. Remeshed from those, the bunny's
-    ear tips (thinner than L at scale 0.05) kept slivers that relaxation did not mend, and its
-    flat base round the holes folded (from a 20k-face copy at scale 0.05, 11 of 24 seeds
-    refined, against 3 from the input).
+    and, next to a border they may not touch, fans of slivers. Remeshed from those, thin tips
+    keep slivers that relaxation does not mend and flat parts round holes fold.
     """
     import fast_simplification
     from scipy.spatial import cKDTree
@@ -117,7 +110,7 @@ def _open_copy(part: Mesh, length: float, n_faces: int):
     rim = cKDTree(part.vertices[np.concatenate(part.boundary_loops)])
     near_rim = np.isfinite(rim.query(part.vertices,
                                      distance_upper_bound=tol.PROXY_OPEN_RIM * length)[0])
-    if near_rim[part.faces].any(axis=1).sum() >= n_faces:  # before the rays: 0.3 s here
+    if near_rim[part.faces].any(axis=1).sum() >= n_faces:  # before the rays, which cost more
         return None
     kept = (thin_vertices(part, length) | near_rim)[part.faces].any(axis=1)
     target = n_faces - int(kept.sum())
@@ -191,7 +184,7 @@ def _is_closed_manifold(vertices: np.ndarray, faces: np.ndarray, euler: int) -> 
 def _without_fins(vertices: np.ndarray, faces: np.ndarray):
     """``(vertices, faces)`` without pairs of faces on the same three vertices, one either
     way, and without the vertices no face uses then. Quadric collapses leave such a fin now and
-    then (the bunny at 3 faces per texture triangle: one, its edge on four faces).
+    then (its edge on four faces: not a manifold).
 
     Parameters
     ----------

@@ -2,19 +2,19 @@
 
 At the tip of a finger or an ear thinner than the scale, the remesher can leave a triangle whose
 three corners sit on different sides of the limb: its normal is at right angles to the surface
-under its corners, or against it (at scale 0.05: one on the armadillo, facing -0.49, and one on
-the bunny's ear, -0.19; issue 2 asks every triangle to face along the surface). Flips do not
-help, its neighbours straddle the limb too. Three moves, the first that works:
+under its corners, or against it (issue 2 asks every triangle to face along the surface). Flips
+do not help, its neighbours straddle the limb too. Three moves, the first that works:
 
 - collapse one of its edges (the shortest allowed), which removes it and its neighbour across
-  that edge: the armadillo's (the star around the kept vertex then follows the finger);
+  that edge (the star around the kept vertex then follows the finger);
 - flip one of its edges (the longest whose two new triangles face along the surface): a
   triangle on three vertices of a small hole, none of which may be collapsed, spans the hole
-  where its middle vertex dents in (the bunny's smallest hole, 4 L round at scale 0.03: the
-  draws of seeds 2 and 3 folded there);
+  where its middle vertex dents in;
 - split it in three toward the tip it cuts off (the input vertex farthest from it among those
-  closest to it, within 1 L): the bunny's, whose ear tip lies 2.5 L beyond it (split at the
-  tip itself, its three long edges took the edge CV from 0.146 to 0.170).
+  closest to it, within ``SIDEWAYS_TIP_REACH x`` its mean edge: a split at a far tip itself
+  leaves three long edges).
+
+Cases and figures: docs/decisions.md, sideways triangles.
 """
 
 from __future__ import annotations
@@ -93,8 +93,8 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
 def _flip_move(x, g, up, start, star, alive, t):
     """``(the two triangles, their new rows)`` for flipping the longest edge of triangle ``t``
     that has a triangle across it, where the two new triangles face along the surface; or
-    None. A triangle on three vertices of one small hole (the bunny's, 4 L round at scale
-    0.03) spans the hole where its middle vertex dents in: no vertex of it may be collapsed,
+    None. A triangle on three vertices of one small hole (a few L round) spans the hole
+    where its middle vertex dents in: no vertex of it may be collapsed,
     and flipping its chord joins the dent to the surface beyond."""
     tri = g[t]
     for j in np.argsort(-np.linalg.norm(x[np.roll(tri, -1)] - x[tri], axis=1)):

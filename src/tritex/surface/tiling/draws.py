@@ -3,10 +3,9 @@
 The texture mesh is a random draw (the phase of each boundary loop's samples, the remesher's
 start), and its repair (:mod:`~tritex.surface.tiling.repair`) is local: on a scan whose holes have
 torn, sawtooth rims, or on limbs about as thin as the scale, some draws leave geodesic edges
-that still cross after every round while the next draw tiles. Measured on the bunny, seeds 0-4:
-at scale 0.06, seeds 1 and 2 failed; at 0.07, seed 4; at 0.1, all five (its ears). A draw
-whose patches smear their tiles over parts thinner than the scale fails too (the alligator at
-0.15, 1.15 L tall; see ``tiling._refuse_smeared``). So a draw
+that still cross after every round while the next draw tiles (docs/decisions.md, draws). A draw
+whose patches smear their tiles over parts thinner than the scale fails too (see
+``loop._refuse_smeared``). So a draw
 that does not tile is followed by ``TILING_SEED_TRIES - 1`` others at the same scale (seeds
 ``seed + 1, ...``), then by the same at lengths ``REFINE_FACTOR`` times finer, at most
 ``TILING_FINER_TRIES`` times; the result says which draws failed and why. Deterministic given

@@ -1,11 +1,10 @@
 """Relax texture vertices so that each triangle's geodesic sides come out near equal.
 
-A patch's conformal distortion is, to within 0.06 in p95 on every shared mesh, that of the flat
-triangle with the patch's three *geodesic* side lengths mapped onto the tile (see
-``uv_harmonic``: the interior map cannot lower it). The remesher makes chords near equal, but a
-geodesic runs longer than its chord where the surface bends between its ends (bunny at scale
-0.03: 5% of the edges over 11% longer, 1% over 43%), and those triangles hold the tail of the
-distortion. Each round therefore moves the interior vertices of the triangles whose geodesic
+A patch's conformal distortion is, closely, that of the flat triangle with the patch's three
+*geodesic* side lengths mapped onto the tile (see :mod:`~tritex.surface.uv.harmonic`: the
+interior map cannot lower it). The remesher makes chords near equal, but a geodesic runs longer
+than its chord where the surface bends between its ends, and those triangles hold the tail of
+the distortion. Each round therefore moves the interior vertices of the triangles whose geodesic
 shape is distorted past ``GEODESIC_RELAX_DISTORTION``, by ``GEODESIC_RELAX_STEP`` times a step in
 the tangent plane, then onto the surface at the closest point. Two steps, from the log-map vector
 of each edge at each end (the path's length along its first direction, in the tangent plane):
@@ -15,12 +14,8 @@ of each edge at each end (the path's length along its first direction, in the ta
 - ``"centroid"``: the geodesic centroid of the neighbours (the mean of the log-map vectors).
 
 (``conformal_relax`` evens out the chords before tiling; this evens out the geodesics after.)
-Measured (harmonic p95, scale 0.03): bunny 1.71 -> 1.51 and fandisk 1.54 -> 1.45 after 3 to
-5 centroid rounds; the star step, tried first (``tiling._relax``), takes the armadillo from
-1.84 to 1.70 where centroid rounds reached 1.79. Laying the star out from the log map alone
-(the far side as the two log vectors leave it) took the armadillo only to 1.84 and the bunny at
-0.05 from 1.92 to 2.02. Flipping edges by geodesic lengths instead would have improved 9 of the
-bunny's 1199 candidate edges.
+The star step is tried first: it goes further than centroid rounds (docs/decisions.md,
+geodesic relaxation).
 """
 
 from __future__ import annotations
@@ -84,8 +79,8 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
     move_it &= ok
     target = tm.positions[move_it] + tol.GEODESIC_RELAX_STEP * step[move_it]
     faces, bary, _ = closest_surface_points(tm.mesh, target)
-    # A step onto (nearly) another vertex would leave an edge without a path (squashed spot at
-    # 0.01: two vertices projected onto one rim point).
+    # A step onto (nearly) another vertex would leave an edge without a path (two vertices
+    # projected onto one rim point).
     movers = np.flatnonzero(move_it)
     apart = apart_from_vertices(tm, surface_positions(tm.mesh, faces, bary), movers)
     if not apart.any():

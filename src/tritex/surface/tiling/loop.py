@@ -1,8 +1,8 @@
 """Tile a surface with the patches of its texture mesh: geodesic edges, the cut, patch labels
 and per-patch UV (paper section 3; shared/DESIGN.md section 1, steps 3-5).
 
-The stages live in their own modules (``insert_points``, ``geodesics``, ``overlay``,
-``patches``, ``uv_boundary``, ``uv_harmonic``, ``uv_geodesic``); this one runs them, repairs the
+The stages live in their own modules (``cut.insert_points``, ``cut.geodesics``, ``cut.overlay``,
+``cut.patches``, ``uv.boundary``, ``uv.harmonic``, ``uv.geodesic``); this one runs them, repairs the
 texture mesh where its geodesic edges cannot tile the surface (``repair``), and returns the
 result the assignment stage reads.
 """
@@ -54,7 +54,7 @@ class TilingFigures:
     crossing_chords_found : int
         Pairs of geodesic edges found crossing inside a face, over all repair rounds.
     crossing_chords : int
-        Crossing pairs left (0: every shared mesh measured here; otherwise tiling fails).
+        Crossing pairs left (0 on success; otherwise tiling fails).
     defective_edges_found : int
         Texture edges found in any defect (crossing, shared points, through a texture vertex,
         a patch that is not a disk bounded by its three sides), over all rounds.
@@ -221,8 +221,8 @@ def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
 
     Where the rebuild does not tile, the next of ``TIP_ATTEMPTS`` is tried: crossings where L/3
     meets L next to a claw can go with the fine part reaching 2 L. A surface with holes also
-    has them resampled again, a new draw each attempt (the bunny at 0.05: the first left 31
-    crossing edges at its torn holes).
+    has them resampled again, a new draw each attempt (a rebuild can leave crossings at torn
+    holes).
     """
 
     if _wrapped_area_fraction(tm, cut) < tol.TIP_WRAPPED_AREA:
@@ -426,9 +426,8 @@ def _finer_scale_hint(length: float) -> str:
 def _refuse_smeared(mesh, tm: TextureMesh, dist) -> None:
     """Raise TilingError when ``BROKEN_AREA`` of the surface or more maps with conformal
     distortion over ``BROKEN_DISTORTION`` (``dist``: its FaceDistortion): texture triangles laid
-    over a part thinner than the scale, whose patches smear their tiles (the alligator at 0.15,
-    1.15 L tall: 7.9%; at 0.1: 0.67%; spot and woody at 0.15, the bunny at 0.05: 0.01% or
-    less)."""
+    over a part thinner than the scale, whose patches smear their tiles (healthy tilings stay
+    far below the bar: docs/decisions.md, draws)."""
     smeared = dist.area[~(dist.conformal <= tol.BROKEN_DISTORTION)].sum() / dist.area.sum()
     if smeared >= tol.BROKEN_AREA:
         raise TilingError(
@@ -445,7 +444,7 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
     vertices, faces, face_source, face_patch, uv, sides = _uv_map(tm, cut, uv_method)
     if uv_method == "harmonic":
         # Refined once, on the tiling kept: the repair, tip and relaxation rounds compare the
-        # maps before it (refining each round's made the armadillo at 0.03 1.5 x slower).
+        # maps before it, and refining each round's map costs much more (docs/decisions.md, MIPS).
 
         free = cut.paths.on_boundary[tm.triangle_edges]
         uv, sides = mips_uv(vertices, faces, face_patch, uv, sides, free, tm.triangles,

@@ -14,9 +14,8 @@ geodesic, running through a texture vertex, or bounding a patch that is not a di
 - when no such flip is left and defective edges lie on a thin part of a closed component (a
   finger or an ear thinner than a few L, where the triangles straddle the limb), the component
   is remeshed denser there (:func:`~tritex.surface.texture_mesh.remesh.refine_thin_parts_near`):
-  splitting
-  those edges is no cure, the halves still straddle the limb (armadillo at 0.05: 8 defective
-  edges became 29, 105, then 388 over three bisections);
+  splitting those edges is no cure, the halves still straddle the limb and the defects
+  multiply with each bisection;
 - otherwise the defective edges are bisected at their geodesic midpoints, with the triangles
   around them split red-green style: shorter edges follow the surface more closely.
 """

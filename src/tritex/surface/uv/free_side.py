@@ -4,36 +4,29 @@ conformal map (LSCM, Lévy et al. 2002) kept inside the tile by an active set.
 A texture edge on the input's boundary is the side of one patch only, so no neighbour needs it
 on its tile edge by arc length (shared/DESIGN.md section 1, step 5, is about agreement across
 shared sides). Fixing it there anyway is what makes boundary patches the tail of the
-distortion: the boundary between two texture vertices wiggles (alligator's toes and snout,
-bunny's holes: along-boundary length / chord p95 1.26-2.0), and a fixed boundary leaves a patch
-as distorted as the flat triangle with its side lengths (``uv_harmonic``), which a free side
-need not be. Here the shared sides and every corner stay exactly where ``uv_boundary`` puts
-them (so seams are unchanged), but for a corner between two free sides, which is in no other
-patch (a boundary vertex with one texture triangle, a toe's tip: alligator p95 0.03 1.719 ->
-1.649), and the other vertices of each boundary patch minimise the
+distortion: the boundary between two texture vertices wiggles (toes, a snout, a scan's holes),
+and a fixed boundary leaves a patch as distorted as the flat triangle with its side lengths
+(:mod:`~tritex.surface.uv.harmonic`), which a free side need not be. Here the shared sides and
+every corner stay exactly where :mod:`~tritex.surface.uv.boundary` puts them (so seams are
+unchanged), but for a corner between two free sides, which is in no other patch (a boundary
+vertex with one texture triangle, a toe's tip), and the other vertices of each boundary patch
+minimise the
 conformal energy, twice: with the free side's points free, and with them on their tile edge's
 line, free to slide along it. In both, a free point that leaves the tile is put on the line of
 the edge it crossed and the patches solved again. Each patch keeps, of the arc-length map and
 these two, the one with the least area-weighted mean conformal distortion among those that flip
 no face and keep every UV in the tile (the atlas holds no texels of this tile beyond its edges).
-
-Measured (harmonic conformal p95, scales 0.02 / 0.03 / 0.05): alligator 1.77 / 2.26 / 3.86 ->
-1.62 / 1.78 / 2.38 (its boundary patches alone 2.67 / 3.93 / 6.82 -> 1.77 / 2.07 / 2.20: what is
-left is interior), woody 1.49 / 1.53 / 1.74 -> 1.48 / 1.50 / 1.64, bunny 1.43 / 1.50 / 1.96 ->
-1.43 / 1.48 / 1.92 (interior patches alone 1.42 / 1.47 / 1.90); closed meshes are unchanged.
-The free map alone gave alligator 1.81 / 2.60 at 0.03 / 0.05 (it folds 2 and 3 patches there,
-which the sliding one maps); pinning interior points that leave the tile too folded more
-patches (alligator 0.05: 16 of 46, p95 3.72). Parameterisation time: +0.05 s on the alligator,
-none measurable on the bunny (0.6 s at 0.02).
+Both maps are tried because the free one alone folds some patches that the sliding one maps
+(docs/decisions.md, free sides).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from numba import njit
 
 from ... import tolerances as tol
-from ..._numba import njit
 from ...mesh.topology import csr_rows, grouped, index_of
 from ...metrics.distortion import face_distortion
 from .boundary import TILE_CORNERS, SideParameters, tile_edge_distance
@@ -209,18 +202,34 @@ def normal_equations(dx, dy, corner, width, first, along, offset, ptr, order):
     symmetric, one entry per pair of unknowns that share a face; ``rhs`` (m,) float64.
 
     ``ptr``, ``order`` group the face corners by point (:func:`~tritex.mesh.topology.grouped`).
-    Building the residual matrix and multiplying it out took 2.7 s of 4.5 s at 1M faces.
+    (Face by face, not as a residual matrix multiplied out, which was the slow part.)
     """
     m = int(width.sum())
-    indptr, indices, data, rhs = njit(_normal_kernel)(
+    indptr, indices, data, rhs = _normal_kernel(
         dx, dy, corner, width, first, along, offset, ptr, order, m)
     return sp.csc_matrix((data, indices, indptr), shape=(m, m)), rhs
 
 
+@njit(cache=True)
 def _normal_kernel(dx, dy, corner, width, first, along, offset, ptr, order, m):
-    n = len(width)
-    # Each point's neighbours (points sharing a face with it, itself included), sorted: point
-    # numbers and unknown numbers increase together, so rows come out sorted.
+    nbr_ptr, nbr = _neighbours(corner, len(width), ptr, order)
+    indptr, indices = _row_layout(nbr_ptr, nbr, width, first, m)
+    data = np.zeros(indptr[m], np.float64)
+    rhs = np.zeros(m, np.float64)
+    coef = np.zeros((3, 2, 2))  # corner, unknown, residual row
+    for i in range(len(order)):  # faces in point order: neighbouring rows, fewer cache misses
+        if order[i] % 3:
+            continue
+        f = order[i] // 3
+        r0, r1 = _face_coefficients(f, dx, dy, corner, width, along, offset, coef)
+        _add_face(f, corner, (nbr_ptr, nbr, width, first, indptr), coef, (r0, r1), data, rhs)
+    return indptr, indices, data, rhs
+
+
+@njit(cache=True)
+def _neighbours(corner, n, ptr, order):
+    """Each point's neighbours (points sharing a face with it, itself included), sorted: point
+    numbers and unknown numbers increase together, so rows come out sorted."""
     nbr_ptr = np.zeros(n + 1, np.int64)
     nbr = np.zeros(9 * len(corner), np.int64)  # at most 3 per face corner
     mark = np.full(n, -1, np.int64)
@@ -239,7 +248,14 @@ def _normal_kernel(dx, dy, corner, width, first, along, offset, ptr, order, m):
                     nbr[j] = q
                     k += 1
         nbr_ptr[p + 1] = k
-    # Row layout: unknown j of point p holds, for each neighbour q, q's unknowns in order.
+    return nbr_ptr, nbr
+
+
+@njit(cache=True)
+def _row_layout(nbr_ptr, nbr, width, first, m):
+    """CSC pointers and row indices: unknown j of point p holds, for each neighbour q, q's
+    unknowns in order."""
+    n = len(width)
     row_len = np.zeros(n, np.int64)
     for p in range(n):
         for i in range(nbr_ptr[p], nbr_ptr[p + 1]):
@@ -259,49 +275,56 @@ def _normal_kernel(dx, dy, corner, width, first, along, offset, ptr, order, m):
                 for jj in range(width[q]):
                     indices[at] = first[q] + jj
                     at += 1
-    data = np.zeros(indptr[m], np.float64)
-    rhs = np.zeros(m, np.float64)
-    coef = np.zeros((3, 2, 2))  # corner, unknown, residual row
+    return indptr, indices
+
+
+@njit(cache=True)
+def _face_coefficients(f, dx, dy, corner, width, along, offset, coef):
+    """Face ``f``'s residual at the fixed offsets and, in ``coef`` (3, 2, 2), how each corner's
+    unknowns enter its two residual rows."""
+    r0 = 0.0
+    r1 = 0.0
+    for c in range(3):
+        p = corner[f, c]
+        ou, ov = offset[p, 0], offset[p, 1]
+        r0 += dx[f, c] * ou - dy[f, c] * ov
+        r1 += dy[f, c] * ou + dx[f, c] * ov
+        if width[p] == 2:  # u enters as (dx, dy), v as (-dy, dx)
+            coef[c, 0, 0], coef[c, 0, 1] = dx[f, c], dy[f, c]
+            coef[c, 1, 0], coef[c, 1, 1] = -dy[f, c], dx[f, c]
+        elif width[p] == 1:  # the parameter t: u = t along[0], v = t along[1]
+            ax, ay = along[p, 0], along[p, 1]
+            coef[c, 0, 0] = dx[f, c] * ax - dy[f, c] * ay
+            coef[c, 0, 1] = dy[f, c] * ax + dx[f, c] * ay
+    return r0, r1
+
+
+@njit(cache=True)
+def _add_face(f, corner, layout, coef, residual, data, rhs):
+    """Add face ``f``'s normal-equation terms to ``data`` and ``rhs``."""
+    nbr_ptr, nbr, width, first, indptr = layout
+    r0, r1 = residual
     slot = np.zeros(3, np.int64)
-    for i in range(len(order)):  # faces in point order: neighbouring rows, fewer cache misses
-        if order[i] % 3:
+    for c in range(3):
+        p = corner[f, c]
+        if width[p] == 0:
             continue
-        f = order[i] // 3
-        r0 = 0.0
-        r1 = 0.0
-        for c in range(3):
-            p = corner[f, c]
-            ou, ov = offset[p, 0], offset[p, 1]
-            r0 += dx[f, c] * ou - dy[f, c] * ov
-            r1 += dy[f, c] * ou + dx[f, c] * ov
-            if width[p] == 2:  # u enters as (dx, dy), v as (-dy, dx)
-                coef[c, 0, 0], coef[c, 0, 1] = dx[f, c], dy[f, c]
-                coef[c, 1, 0], coef[c, 1, 1] = -dy[f, c], dx[f, c]
-            elif width[p] == 1:  # the parameter t: u = t along[0], v = t along[1]
-                ax, ay = along[p, 0], along[p, 1]
-                coef[c, 0, 0] = dx[f, c] * ax - dy[f, c] * ay
-                coef[c, 0, 1] = dy[f, c] * ax + dx[f, c] * ay
-        for c in range(3):
-            p = corner[f, c]
-            if width[p] == 0:
-                continue
-            for cc in range(3):  # where each corner's unknowns start in p's rows
+        for cc in range(3):  # where each corner's unknowns start in p's rows
+            q = corner[f, cc]
+            slot[cc] = 0
+            for k in range(nbr_ptr[p], nbr_ptr[p + 1]):
+                if nbr[k] == q:
+                    break
+                slot[cc] += width[nbr[k]]
+        for j in range(width[p]):
+            a = first[p] + j
+            rhs[a] -= coef[c, j, 0] * r0 + coef[c, j, 1] * r1
+            for cc in range(3):
                 q = corner[f, cc]
-                slot[cc] = 0
-                for k in range(nbr_ptr[p], nbr_ptr[p + 1]):
-                    if nbr[k] == q:
-                        break
-                    slot[cc] += width[nbr[k]]
-            for j in range(width[p]):
-                a = first[p] + j
-                rhs[a] -= coef[c, j, 0] * r0 + coef[c, j, 1] * r1
-                for cc in range(3):
-                    q = corner[f, cc]
-                    at = indptr[a] + slot[cc]
-                    for jj in range(width[q]):
-                        data[at + jj] += coef[c, j, 0] * coef[cc, jj, 0] + \
-                            coef[c, j, 1] * coef[cc, jj, 1]
-    return indptr, indices, data, rhs
+                at = indptr[a] + slot[cc]
+                for jj in range(width[q]):
+                    data[at + jj] += coef[c, j, 0] * coef[cc, jj, 0] + \
+                        coef[c, j, 1] * coef[cc, jj, 1]
 
 
 def _best_maps(positions, maps, face_patch, n_patches) -> np.ndarray:

@@ -10,11 +10,9 @@ Mean-value coordinates reproduce affine maps, and straight sides by arc length a
 map's boundary values, so a flat patch maps affinely, which already minimises every polyconvex
 conformal energy (MIPS among them) with that boundary. A patch's distortion is therefore its
 texture triangle's: the flat triangle with the patch's geodesic side lengths mapped onto the
-tile; measured on the shared meshes at scale 0.03, that figure's area-weighted p95 is within
-0.06 of this map's. Cotangent weights, and MIPS descent from this map with the sides fixed,
-lowered the p95 by at most 0.04 (bunny at 0.05) and by 0.00-0.03 at 0.02-0.03; cotangent
-weights flipped faces on fandisk. What lowers it is letting the sides move too: ``uv_mips``
-refines this map with the shared sides gliding along their tile edges.
+tile. Other interior maps with the same sides gain little (docs/decisions.md, harmonic); what
+lowers the distortion is letting the sides move too: :mod:`~tritex.surface.uv.mips` refines
+this map with the shared sides gliding along their tile edges.
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ The mean-value map (``uv_harmonic``) is as distorted as a patch's flat triangle 
 sides are fixed, the sides' parameters (``uv_sides``) are the mean of two patches' separate
 least-squares conformal maps, and the free sides' LSCM (``uv_free_side``) minimises the squared
 conformal residual, which weighs a face by its area times ``(s1 - s2)^2``: strongly stretched
-faces at a boundary kink (the alligator's slit ends, toe tips and snout) cost it little, and
+faces at a boundary kink (slit ends, toe tips) cost it little, and
 they are the tail that the conformal p95 measures. MIPS weighs each face by its area times
 ``s1 / s2 + s2 / s1``, the distortion measure itself plus its inverse, and grows without bound
 as a UV triangle degenerates, so lowering it never flips a face.
@@ -20,22 +20,10 @@ positive), halved until the energy falls and every face keeps at least ``MIPS_AR
 its area at the start of the sweep. Corners never move.
 
 It runs once, on the tiling that the repair, tip and relaxation rounds kept: they compare the
-maps before it, so the texture mesh and the cut are what they were, and the cost is paid once
-(refining every round's map made the armadillo at 0.03 1.5 x slower). Only patches with a face
-distorted above ``MIPS_PATCH_ACTIVE`` (1.5, the figure's bar) are set up at all: every patch
-gave lower figures (bunny at 0.02 1.277, alligator at 0.03 1.408) for 2-4 x the time (the
-armadillo subdivided to 400k faces, at 0.01: 3.1 s against 1.7 s). Measured with
-``benchmarks/bench_tile_surface.py`` in one run against the maps before it (harmonic conformal
-p95 at 0.02 / 0.03 / 0.05, seed 0): alligator 1.484 / 1.523 / 1.816 -> 1.386 / 1.418 / 1.547
-(seeds 0-7: mean 1.487 / 1.557 / 1.806 -> 1.395 / 1.437 / 1.561, worst
-1.405 / 1.470 / 1.609), armadillo 1.326 / 1.433 / 1.630 -> 1.308 / 1.395 / 1.472, bunny 1.303 /
-1.314 / 1.486 -> 1.292 / 1.299 / 1.448, fandisk 1.303 / 1.299 / 1.428 -> 1.300 / 1.293 / 1.404,
-rocker arm 1.276 / 1.280 / 1.419 -> 1.273 / 1.274 / 1.401, spot 1.307 / 1.304 / 1.379 -> 1.304
-/ 1.298 / 1.344, woody 1.359 / 1.396 / 1.481 -> 1.358 / 1.370 / 1.437; the 400k armadillo at
-0.01 1.250 -> 1.239. No flipped face, seams as before (mean colour error 0.23-0.24 of 255 at
-0.03). Moving only the free-side patches' points, their sides fixed, gave the alligator at
-0.03 1.507: the sides' glide is most of the gain; the interior points alone with every side
-fixed, 0.00-0.03 (``uv_harmonic``).
+maps before it, so the texture mesh and the cut are what they were, and the cost is paid once.
+Only patches with a face distorted above ``MIPS_PATCH_ACTIVE`` (1.5, the figure's bar) are set
+up at all: every patch gives slightly lower figures for several times the time. Most of the
+gain is the sides' glide (docs/decisions.md, MIPS).
 """
 
 from __future__ import annotations
@@ -43,9 +31,9 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+from numba import njit
 
 from ... import tolerances as tol
-from ..._numba import njit
 from ...mesh.topology import csr_row_ids, grouped, index_of
 from ...metrics.distortion import face_distortion
 from .boundary import TILE_CORNERS, SideParameters, side_point_uv, side_points
@@ -99,140 +87,199 @@ def mips_points(positions: np.ndarray, corner: np.ndarray, points: np.ndarray,
     unit_dir = np.r_[np.zeros((len(alone), 2)), np.asarray(g_dir, np.float64).reshape(-1, 2)]
     out = np.array(points, np.float64, copy=True)
     shift = np.zeros(len(unit_ptr) - 1)
-    njit(_mips_kernel)(out, shift, np.ascontiguousarray(corner, np.int64), ptr, order, area,
-                       cot, unit_ptr, unit_point, unit_dir, len(alone),
-                       tol.MIPS_SWEEPS if sweeps is None else int(sweeps),
-                       tol.MIPS_AREA_FLOOR, tol.MIPS_BACKTRACKS,
-                       tol.MIPS_DECREMENT, tol.MIPS_ACTIVE + 1.0 / tol.MIPS_ACTIVE,
-                       tol.MIPS_SWEEP_GAIN)
+    mesh = (np.ascontiguousarray(corner, np.int64), ptr, order, area, cot)
+    units = (unit_ptr, unit_point, unit_dir, len(alone))
+    settings = (tol.MIPS_SWEEPS if sweeps is None else int(sweeps), tol.MIPS_AREA_FLOOR,
+                tol.MIPS_BACKTRACKS, tol.MIPS_DECREMENT, tol.MIPS_ACTIVE + 1.0 / tol.MIPS_ACTIVE,
+                tol.MIPS_SWEEP_GAIN)
+    _mips_kernel(out, shift, mesh, units, settings)
     return out, shift[len(alone):]
 
 
-def _mips_kernel(uv, shift, corner, ptr, order, area, cot, unit_ptr, unit_point, unit_dir,
-                 n_alone, sweeps, floor_fraction, backtracks, decrement, active, sweep_gain):
+@njit(cache=True)
+def _mips_kernel(uv, shift, mesh, units, settings):
+    """Gauss-Seidel sweeps of Newton steps on the MIPS energy, each unit (a point alone, or a
+    glide's points) in turn; ``uv`` and ``shift`` are updated in place.
+
+    ``mesh`` is ``(corner, ptr, order, area, cot)``, ``units`` ``(unit_ptr, unit_point,
+    unit_dir, n_alone)``, ``settings`` ``(sweeps, floor_fraction, backtracks, decrement, active,
+    sweep_gain)``.
+    """
+    corner = mesh[0]
+    unit_ptr = units[0]
+    sweeps, floor_fraction, active, sweep_gain = settings[0], settings[1], settings[4], settings[5]
     floor = np.zeros(len(corner))
     energy = np.zeros(len(corner))  # per unit area: s1 / s2 + s2 / s1
-    h = np.sqrt(3.0) / 2.0
     changed = np.ones(len(corner), np.bool_)  # a corner moved in the last sweep
     moved = np.zeros(len(uv), np.bool_)
     for _ in range(sweeps):
-        total = 0.0
+        total = _face_energies(uv, mesh, floor, energy, floor_fraction)
         gain = 0.0
-        for f in range(len(corner)):
-            a, b, c = corner[f, 0], corner[f, 1], corner[f, 2]
-            a2 = (uv[b, 0] - uv[a, 0]) * (uv[c, 1] - uv[a, 1]) \
-                - (uv[b, 1] - uv[a, 1]) * (uv[c, 0] - uv[a, 0])
-            floor[f] = floor_fraction * a2
-            n = 0.0
-            for k in range(3):
-                p, q = corner[f, (k + 1) % 3], corner[f, (k + 2) % 3]
-                n += cot[f, k] * ((uv[p, 0] - uv[q, 0]) ** 2 + (uv[p, 1] - uv[q, 1]) ** 2)
-            energy[f] = n / a2
-            total += area[f] * energy[f]
         for u in range(len(unit_ptr) - 1):
-            alone = u < n_alone
-            first, last = unit_ptr[u], unit_ptr[u + 1]
-            # Only units with a distorted face around them move, and only where something
-            # moved since they last settled.
-            worst = 0.0
-            stale = False
-            for k in range(first, last):
-                for i in range(ptr[unit_point[k]], ptr[unit_point[k] + 1]):
-                    worst = max(worst, energy[order[i] // 3])
-                    stale |= changed[order[i] // 3]
-            if worst < active or not stale:
-                continue
-            e = g0 = g1 = h00 = h01 = h11 = d0 = d1 = 0.0
-            t = 2.0
-            # Try 0 evaluates the stars where they are, with derivatives; the others at x + t d,
-            # d the Newton step (a point's own, or the glide's parameter), t halved each time.
-            for trial in range(backtracks + 1):
-                t *= 0.5
-                ok = True
-                en = 0.0
-                for k in range(first, last):
-                    p = unit_point[k]
-                    if alone:
-                        y0, y1 = uv[p, 0] + t * d0, uv[p, 1] + t * d1
-                        # Inside the tile: signed distances to the lines of its edges.
-                        if trial and (y1 < 0.0 or h * (1.0 - y0) - 0.5 * y1 < 0.0
-                                      or h * y0 - 0.5 * y1 < 0.0):
-                            ok = False
-                            break
-                    else:
-                        y0 = uv[p, 0] + t * d0 * unit_dir[k, 0]
-                        y1 = uv[p, 1] + t * d0 * unit_dir[k, 1]
-                    q0 = q1 = r00 = r01 = r11 = 0.0  # this point's star derivatives
-                    for i in range(ptr[p], ptr[p + 1]):
-                        f, c = order[i] // 3, order[i] % 3
-                        q, r = corner[f, (c + 1) % 3], corner[f, (c + 2) % 3]
-                        wq, wr = cot[f, (c + 1) % 3], cot[f, (c + 2) % 3]  # edges y-r, y-q
-                        dq0, dq1 = y0 - uv[q, 0], y1 - uv[q, 1]
-                        dr0, dr1 = y0 - uv[r, 0], y1 - uv[r, 1]
-                        qr0, qr1 = uv[q, 0] - uv[r, 0], uv[q, 1] - uv[r, 1]
-                        a2 = dq0 * dr1 - dq1 * dr0  # doubled UV area, (q - y) x (r - y)
-                        if a2 <= floor[f]:
-                            ok = False
-                            break
-                        n = cot[f, c] * (qr0 * qr0 + qr1 * qr1) + \
-                            wq * (dr0 * dr0 + dr1 * dr1) + wr * (dq0 * dq0 + dq1 * dq1)
-                        w = area[f]  # w n / a2 = area x (s1 / s2 + s2 / s1)
-                        en += w * n / a2
-                        if trial == 0:  # quadratic n over linear a2: exact derivatives
-                            ga, gb = qr1, -qr0  # gradient of a2
-                            n0, n1 = 2 * (wq * dr0 + wr * dq0), 2 * (wq * dr1 + wr * dq1)
-                            nn = 2 * (wq + wr)
-                            kk = 2 * n / a2 ** 3
-                            q0 += w * (n0 / a2 - n * ga / a2 ** 2)
-                            q1 += w * (n1 / a2 - n * gb / a2 ** 2)
-                            r00 += w * (nn / a2 - 2 * n0 * ga / a2 ** 2 + kk * ga * ga)
-                            r01 += w * (-(n0 * gb + n1 * ga) / a2 ** 2 + kk * ga * gb)
-                            r11 += w * (nn / a2 - 2 * n1 * gb / a2 ** 2 + kk * gb * gb)
-                    if not ok:
-                        break
-                    if trial == 0:
-                        if alone:
-                            g0, g1, h00, h01, h11 = q0, q1, r00, r01, r11
-                        else:  # along the direction: a . g and a' H a
-                            a0, a1 = unit_dir[k, 0], unit_dir[k, 1]
-                            g0 += a0 * q0 + a1 * q1
-                            h00 += a0 * a0 * r00 + 2 * a0 * a1 * r01 + a1 * a1 * r11
-                if trial == 0:
-                    if not ok:
-                        break
-                    e = en
-                    if alone:
-                        det = h00 * h11 - h01 * h01
-                        if not (det > 0.0 and h00 > 0.0):
-                            break
-                        d0 = -(h11 * g0 - h01 * g1) / det
-                        d1 = -(h00 * g1 - h01 * g0) / det
-                    else:
-                        if not h00 > 0.0:
-                            break
-                        d0 = -g0 / h00
-                    # Newton's predicted decrease: below this, rounding decides.
-                    if -(g0 * d0 + g1 * d1) <= decrement * e:
-                        break
-                    t = 2.0
-                elif ok and en < e:
-                    for k in range(first, last):
-                        p = unit_point[k]
-                        if alone:
-                            uv[p, 0] += t * d0
-                            uv[p, 1] += t * d1
-                        else:
-                            uv[p, 0] += t * d0 * unit_dir[k, 0]
-                            uv[p, 1] += t * d0 * unit_dir[k, 1]
-                        moved[p] = True
-                    shift[u] += t * d0
-                    gain += e - en
-                    break
+            if _unit_due(u, units, mesh, energy, changed, active):
+                gain += _newton_move(uv, shift, u, mesh, units, floor, settings, moved)
         if gain <= sweep_gain * total:
             break
         for f in range(len(corner)):
             changed[f] = moved[corner[f, 0]] or moved[corner[f, 1]] or moved[corner[f, 2]]
         moved[:] = False
+
+
+@njit(cache=True)
+def _face_energies(uv, mesh, floor, energy, floor_fraction):
+    """Each face's energy per unit area and least doubled area (written into ``energy`` and
+    ``floor``); returns the area-weighted total."""
+    corner, area, cot = mesh[0], mesh[3], mesh[4]
+    total = 0.0
+    for f in range(len(corner)):
+        a, b, c = corner[f, 0], corner[f, 1], corner[f, 2]
+        a2 = (uv[b, 0] - uv[a, 0]) * (uv[c, 1] - uv[a, 1]) \
+            - (uv[b, 1] - uv[a, 1]) * (uv[c, 0] - uv[a, 0])
+        floor[f] = floor_fraction * a2
+        n = 0.0
+        for k in range(3):
+            p, q = corner[f, (k + 1) % 3], corner[f, (k + 2) % 3]
+            n += cot[f, k] * ((uv[p, 0] - uv[q, 0]) ** 2 + (uv[p, 1] - uv[q, 1]) ** 2)
+        energy[f] = n / a2
+        total += area[f] * energy[f]
+    return total
+
+
+@njit(cache=True)
+def _unit_due(u, units, mesh, energy, changed, active):
+    """Whether unit ``u`` moves: a distorted face round it, and something moved there since it
+    last settled."""
+    unit_ptr, unit_point = units[0], units[1]
+    ptr, order = mesh[1], mesh[2]
+    worst = 0.0
+    stale = False
+    for k in range(unit_ptr[u], unit_ptr[u + 1]):
+        for i in range(ptr[unit_point[k]], ptr[unit_point[k] + 1]):
+            worst = max(worst, energy[order[i] // 3])
+            stale |= changed[order[i] // 3]
+    return not (worst < active or not stale)
+
+
+@njit(cache=True)
+def _newton_move(uv, shift, u, mesh, units, floor, settings, moved):
+    """One Newton step of unit ``u`` with backtracking: try 0 evaluates the stars where they
+    are, with derivatives; the others at x + t d, d the Newton step (a point's own, or the
+    glide's parameter), t halved each time. Returns the energy it saved (0 when it stays)."""
+    backtracks, decrement = settings[2], settings[3]
+    alone = u < units[3]
+    e = g0 = g1 = h00 = h01 = h11 = d0 = d1 = 0.0
+    t = 2.0
+    for trial in range(backtracks + 1):
+        t *= 0.5
+        ok, en, q0, q1, r00, r01, r11 = _unit_energy(uv, u, t, (d0, d1), trial, mesh, units,
+                                                     floor)
+        if trial == 0:
+            if not ok:
+                return 0.0
+            e = en
+            g0, g1, h00, h01, h11 = q0, q1, r00, r01, r11
+            if alone:
+                det = h00 * h11 - h01 * h01
+                if not (det > 0.0 and h00 > 0.0):
+                    return 0.0
+                d0 = -(h11 * g0 - h01 * g1) / det
+                d1 = -(h00 * g1 - h01 * g0) / det
+            else:
+                if not h00 > 0.0:
+                    return 0.0
+                d0 = -g0 / h00
+            # Newton's predicted decrease: below this, rounding decides.
+            if -(g0 * d0 + g1 * d1) <= decrement * e:
+                return 0.0
+            t = 2.0
+        elif ok and en < e:
+            _step(uv, u, t, d0, d1, units, moved)
+            shift[u] += t * d0
+            return e - en
+    return 0.0
+
+
+@njit(cache=True)
+def _step(uv, u, t, d0, d1, units, moved):
+    """Move unit ``u``'s points by ``t`` times its step."""
+    unit_ptr, unit_point, unit_dir = units[0], units[1], units[2]
+    for k in range(unit_ptr[u], unit_ptr[u + 1]):
+        p = unit_point[k]
+        if u < units[3]:
+            uv[p, 0] += t * d0
+            uv[p, 1] += t * d1
+        else:
+            uv[p, 0] += t * d0 * unit_dir[k, 0]
+            uv[p, 1] += t * d0 * unit_dir[k, 1]
+        moved[p] = True
+
+
+@njit(cache=True)
+def _unit_energy(uv, u, t, d, trial, mesh, units, floor):
+    """Unit ``u``'s star energy with its points at x + t d, whether every point stays inside
+    the tile and every face above its floor, and (try 0) the gradient and Hessian: a point's
+    own, or a glide's along its direction (a . g and a' H a)."""
+    unit_ptr, unit_point, unit_dir = units[0], units[1], units[2]
+    alone = u < units[3]
+    h = np.sqrt(3.0) / 2.0
+    ok = True
+    en = g0 = g1 = h00 = h01 = h11 = 0.0
+    for k in range(unit_ptr[u], unit_ptr[u + 1]):
+        p = unit_point[k]
+        if alone:
+            y0, y1 = uv[p, 0] + t * d[0], uv[p, 1] + t * d[1]
+            # Inside the tile: signed distances to the lines of its edges.
+            if trial and (y1 < 0.0 or h * (1.0 - y0) - 0.5 * y1 < 0.0
+                          or h * y0 - 0.5 * y1 < 0.0):
+                ok = False
+                break
+        else:
+            y0 = uv[p, 0] + t * d[0] * unit_dir[k, 0]
+            y1 = uv[p, 1] + t * d[0] * unit_dir[k, 1]
+        ok, en, q0, q1, r00, r01, r11 = _star_energy(uv, p, y0, y1, trial == 0, mesh, floor, en)
+        if not ok:
+            break
+        if trial == 0:
+            if alone:
+                g0, g1, h00, h01, h11 = q0, q1, r00, r01, r11
+            else:
+                a0, a1 = unit_dir[k, 0], unit_dir[k, 1]
+                g0 += a0 * q0 + a1 * q1
+                h00 += a0 * a0 * r00 + 2 * a0 * a1 * r01 + a1 * a1 * r11
+    return ok, en, g0, g1, h00, h01, h11
+
+
+@njit(cache=True)
+def _star_energy(uv, p, y0, y1, derivatives, mesh, floor, en):
+    """``en`` plus the energy of point ``p``'s star with ``p`` at ``(y0, y1)``, whether every
+    face stays above its floor, and (with ``derivatives``) the star's gradient and Hessian."""
+    corner, ptr, order, area, cot = mesh
+    q0 = q1 = r00 = r01 = r11 = 0.0
+    for i in range(ptr[p], ptr[p + 1]):
+        f, c = order[i] // 3, order[i] % 3
+        q, r = corner[f, (c + 1) % 3], corner[f, (c + 2) % 3]
+        wq, wr = cot[f, (c + 1) % 3], cot[f, (c + 2) % 3]  # edges y-r, y-q
+        dq0, dq1 = y0 - uv[q, 0], y1 - uv[q, 1]
+        dr0, dr1 = y0 - uv[r, 0], y1 - uv[r, 1]
+        qr0, qr1 = uv[q, 0] - uv[r, 0], uv[q, 1] - uv[r, 1]
+        a2 = dq0 * dr1 - dq1 * dr0  # doubled UV area, (q - y) x (r - y)
+        if a2 <= floor[f]:
+            return False, en, q0, q1, r00, r01, r11
+        n = cot[f, c] * (qr0 * qr0 + qr1 * qr1) + \
+            wq * (dr0 * dr0 + dr1 * dr1) + wr * (dq0 * dq0 + dq1 * dq1)
+        w = area[f]  # w n / a2 = area x (s1 / s2 + s2 / s1)
+        en += w * n / a2
+        if derivatives:  # quadratic n over linear a2: exact derivatives
+            ga, gb = qr1, -qr0  # gradient of a2
+            n0, n1 = 2 * (wq * dr0 + wr * dq0), 2 * (wq * dr1 + wr * dq1)
+            nn = 2 * (wq + wr)
+            kk = 2 * n / a2 ** 3
+            q0 += w * (n0 / a2 - n * ga / a2 ** 2)
+            q1 += w * (n1 / a2 - n * gb / a2 ** 2)
+            r00 += w * (nn / a2 - 2 * n0 * ga / a2 ** 2 + kk * ga * ga)
+            r01 += w * (-(n0 * gb + n1 * ga) / a2 ** 2 + kk * ga * gb)
+            r11 += w * (nn / a2 - 2 * n1 * gb / a2 ** 2 + kk * gb * gb)
+    return True, en, q0, q1, r00, r01, r11
 
 
 def mips_uv(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, uv: np.ndarray,

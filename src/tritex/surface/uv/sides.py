@@ -14,17 +14,8 @@ increasing from 0 to 1 (each step at least ``SIDE_MIN_STEP`` times its arc-lengt
 the mean-value map fills the interior as before (:mod:`~tritex.surface.uv.harmonic`; a
 strictly monotone boundary on the convex tile keeps it free of flips).
 
-Measured (harmonic conformal p95 at 0.02 / 0.03 / 0.05, arc length -> these sides, before the
-armadillo's tips were refined): spot 1.427 / 1.419 / 1.527 -> 1.368 / 1.319 / 1.379, fandisk
-1.417 / 1.406 / 1.538 -> 1.309 / 1.262 / 1.428, bunny 1.428 / 1.463 / 1.917 -> 1.303 / 1.314 /
-1.721, armadillo 1.513 / 1.696 / 2.009 -> 1.364 / 1.584 / 1.893, alligator 1.618 / 1.765 /
-2.407 -> 1.507 / 1.719 / 2.173; no flipped face. The 400k-face armadillo at 0.01: 1.415 ->
-1.250, for about 0.8 s of its 15 s (faster kernels elsewhere paid for it). Solving
-one coupled LSCM for all patches with one shared unknown per side point instead of the mean did
-no better (armadillo at 0.03: 1.593 against 1.564 for the mean; bunny at 0.05: 1.636 against
-1.632), at 1.6-1.9 s of global solve; Schwarz-Christoffel side maps of the flat triangle with
-the patch's geodesic side lengths (no solve) did worse than arc length on the armadillo (1.738
-against 1.696): the surface between the sides, not the corner angles alone, sets the map.
+The mean of two per-patch maps, not one coupled solve: the coupled LSCM did no better at a
+global solve's cost (docs/decisions.md, conformal sides).
 """
 
 from __future__ import annotations
@@ -115,8 +106,7 @@ def distorted_patches(vertices: np.ndarray, faces: np.ndarray, face_patch: np.nd
     ``SIDE_REPARAM_AREA`` away from that triangle's, relatively (it is curved).
 
     The others are near-equilateral and near-flat: their sliding map is close to arc length,
-    and leaving them out is what keeps the 400k-face armadillo at 0.01 in budget (35% of its
-    patches mapped).
+    and leaving them out is what keeps large meshes in their time budget.
     """
 
     shape, patch_area, flat_area = patch_shapes(vertices, faces, face_patch, side_lengths)
