@@ -10,7 +10,7 @@ import numpy as np
 
 from ... import tolerances as tol
 from ...mesh import Mesh
-from ...mesh.surface_point import SurfacePoint, surface_positions
+from ...mesh.surface_point import surface_positions
 from ...mesh.topology import edge_topology
 from ...metrics.texture_mesh_quality import texture_mesh_quality
 
@@ -63,10 +63,6 @@ class TextureMesh:
         repairs and relaxation leave them) has on another surface point."""
         k = len(self.faces)
         return (other.faces[:k] != self.faces) | (other.bary[:k] != self.bary).any(axis=1)
-
-    def surface_point(self, i: int) -> SurfacePoint:
-        """Texture vertex ``i`` as a :class:`SurfacePoint` on :attr:`mesh`."""
-        return SurfacePoint(int(self.faces[i]), self.bary[i].copy())
 
     @cached_property
     def edges(self) -> np.ndarray:

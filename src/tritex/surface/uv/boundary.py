@@ -146,13 +146,6 @@ def side_points(sides: SideParameters, triangles, triangle_edges, edges,
                       tile_edge=row % 3, forward=forward[row])
 
 
-def side_tile_parameter(sides: SideParameters, forward: bool, i: int) -> np.ndarray:
-    """(q,) float64 tile-edge parameters along side ``i`` as seen by the patch that runs it
-    ``forward`` (``s``) or backward (``1 - s``)."""
-    s = sides.s[sides.ptr[i]:sides.ptr[i + 1]]
-    return s if forward else 1.0 - s
-
-
 def tile_edge_distance(points: np.ndarray) -> np.ndarray:
     """(q, 3) float64 signed distance of tile-space ``points`` (q, 2) to the line of each tile
     edge ``e0, e1, e2``: positive on the tile's side (all three >= 0 inside the tile)."""
