@@ -10,6 +10,7 @@ from tritex.mesh.topology import boundary_loops
 from tritex.metrics.texture_mesh_quality import facing
 from tritex.surface.texture_mesh.boundary_slide import BoundaryPath, slide_boundary
 from tritex.surface.texture_mesh.conformal_relax import mips_energy, relax_conformal
+from tritex.surface.texture_mesh.draft import Draft
 from tritex.surface.texture_mesh.valence_flips import flip_valence
 
 EXACT = 1e-12  # positions computed from exact inputs
@@ -44,7 +45,8 @@ def test_relax_centres_a_regular_hexagon():
     start, _ = hexagon_fan((0.3, -0.2))  # the texture mesh: same corners, centre off
     faces, bary = as_points(part, start)
     on_b = np.arange(7) > 0
-    faces, bary = relax_conformal(part, faces, bary, f, on_b, sweeps=3)
+    relaxed = relax_conformal(Draft(part, faces, bary, f, on_b), sweeps=3)
+    faces, bary = relaxed.faces, relaxed.bary
     x = surface_positions(part, faces, bary)
     # By symmetry the six triangles are equilateral with the centre at the origin.
     assert np.abs(x[0]).max() < 1e-6
@@ -93,7 +95,9 @@ def test_slide_evens_out_a_boundary_vertex_and_stays_on_the_side():
     faces, bary = as_points(part, x)
     loops = boundary_loops(f)
     before = mips_energy(x, f)[(f == 1).any(axis=1)].sum()
-    faces, bary = slide_boundary(part, (faces, bary), f, (loops, BoundaryPath(part)), 0.25)
+    on_b = np.isin(np.arange(len(faces)), np.concatenate(loops))
+    slid = slide_boundary(Draft(part, faces, bary, f, on_b), (loops, BoundaryPath(part)), 0.25)
+    faces, bary = slid.faces, slid.bary
     y = surface_positions(part, faces, bary)
     assert y[1, 1] == 0.0 and 0.0 < y[1, 0] < 0.33  # on the bottom side, moved back
     assert mips_energy(y, f)[(f == 1).any(axis=1)].sum() < before

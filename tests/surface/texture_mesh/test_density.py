@@ -12,6 +12,7 @@ from tritex.surface.texture_mesh.density import (
     collapsed_crowded_vertices,
     split_long_texture_edges,
 )
+from tritex.surface.texture_mesh.draft import Draft
 
 L = 1.0
 
@@ -45,7 +46,8 @@ def test_an_interior_vertex_in_a_strip_narrower_than_l_is_collapsed_into_a_zigza
     faces, bary = on_surface(part, pts)
     before = triangle_angles_deg(pts[g]).min()
     assert before < 20.0
-    f2, b2, g2, on_b2, n = collapsed_crowded_vertices(part, faces, bary, g, on_b, L, 0)
+    out, n = collapsed_crowded_vertices(Draft(part, faces, bary, g, on_b), L, 0)
+    f2, b2, g2, on_b2 = out.faces, out.bary, out.triangles, out.on_boundary
     assert n == 1 and on_b2.all() and len(g2) == 6
     x = surface_positions(part, f2, b2)
     # Each triangle of the zigzag is a right triangle of legs L and 0.6 L: atan(0.6) = 30.96
@@ -65,8 +67,9 @@ def test_a_short_edge_is_collapsed_only_while_the_count_has_room():
                   [2, 3, 7], [2, 7, 6]])
     on_b = np.r_[np.ones(8, bool), False]
     faces, bary = on_surface(part, pts)
-    assert collapsed_crowded_vertices(part, faces, bary, g, on_b, L, 0)[4] == 0
-    assert collapsed_crowded_vertices(part, faces, bary, g, on_b, L, 1)[4] == 1
+    draft = Draft(part, faces, bary, g, on_b)
+    assert collapsed_crowded_vertices(draft, L, 0)[1] == 0
+    assert collapsed_crowded_vertices(draft, L, 1)[1] == 1
 
 
 def test_long_spokes_are_split_at_their_midpoints_longest_first_no_triangle_twice():
@@ -79,9 +82,11 @@ def test_long_spokes_are_split_at_their_midpoints_longest_first_no_triangle_twic
     g = np.array([[6, i, (i + 1) % 6] for i in range(6)])
     on_b = np.r_[np.ones(6, bool), False]
     faces, bary = on_surface(part, pts)
-    f2, b2, g2, on_b2, n = split_long_texture_edges(part, faces, bary, g, on_b, L, 10)
+    draft = Draft(part, faces, bary, g, on_b)
+    out, n = split_long_texture_edges(draft, L, 10)
+    f2, b2, g2, on_b2 = out.faces, out.bary, out.triangles, out.on_boundary
     assert n == 3 and len(g2) == 12 and not on_b2[7:].any()
     x = surface_positions(part, f2, b2)
     np.testing.assert_allclose(x[7:], pts[[5, 3, 1]] / 2, atol=1e-12)
     assert (facing(x, g2, part.face_normals[f2]) > 0.999).all()
-    assert split_long_texture_edges(part, faces, bary, g, on_b, L, 1)[4] == 1  # room caps it
+    assert split_long_texture_edges(draft, L, 1)[1] == 1  # room caps it

@@ -8,10 +8,10 @@ import pytest
 import tritex.tolerances as tol
 from tests.conftest import shared_mesh
 from tritex import texture_mesh
-from tritex.mesh.surface_point import surface_positions
 from tritex.mesh.topology import boundary_loops, edge_topology
 from tritex.metrics.texture_mesh_quality import triangle_angles_deg
 from tritex.surface.texture_mesh import remesh
+from tritex.surface.texture_mesh.draft import Draft
 from tritex.surface.texture_mesh.edge_spread import (
     _objective,
     _Search,
@@ -32,7 +32,7 @@ def alligator_before():
     step (the step switched off)."""
     mesh = shared_mesh("alligator")
     off = pytest.MonkeyPatch()
-    off.setattr(remesh, "evened_edge_lengths", lambda p, f, b, g, o, length: (f, b, g, o))
+    off.setattr(remesh, "evened_edge_lengths", lambda draft, length: draft)
     try:
         return texture_mesh(mesh, scale=0.05, seed=0)
     finally:
@@ -60,9 +60,9 @@ def test_alligator_search_meets_the_cv_figure_and_keeps_the_outline(alligator_be
     tm = alligator_before
     mesh = tm.mesh
     assert edge_cv(tm.positions, tm.triangles) > 0.18  # measured 0.187 before the step
-    faces, bary, g, on_b = evened_edge_lengths(mesh, tm.faces, tm.bary, tm.triangles,
-                                               tm.on_boundary, tm.edge_length)
-    x = surface_positions(mesh, faces, bary)
+    evened = evened_edge_lengths(Draft(mesh, tm.faces, tm.bary, tm.triangles, tm.on_boundary),
+                                 tm.edge_length)
+    x, g = evened.positions, evened.triangles
     cv = edge_cv(x, g)
     assert cv <= 0.14  # measured 0.136
     angle = triangle_angles_deg(x[g]).min(axis=1)
@@ -93,10 +93,11 @@ def test_a_closed_component_is_settled_only_and_keeps_its_topology(monkeypatch):
     before = edge_cv(tm.positions, tm.triangles)  # 0.121, under the figure: not settled
     monkeypatch.setattr(tol, "SPREAD_CV", 0.0)
     monkeypatch.setattr(tol, "SPREAD_MAX_TRIANGLES", 0)  # settle only, no moves
-    faces, bary, g, on_b = evened_edge_lengths(tm.mesh, tm.faces, tm.bary, tm.triangles,
-                                               tm.on_boundary, tm.edge_length)
+    evened = evened_edge_lengths(Draft(tm.mesh, tm.faces, tm.bary, tm.triangles,
+                                       tm.on_boundary), tm.edge_length)
+    g, on_b = evened.triangles, evened.on_boundary
     assert g is tm.triangles or np.array_equal(g, tm.triangles)
-    x = surface_positions(tm.mesh, faces, bary)
+    x = evened.positions
     assert edge_cv(x, g) < before - 0.02  # measured 0.121 -> 0.083 with the moves too
     assert triangle_angles_deg(x[g]).min() >= 30.0
     assert not on_b.any()

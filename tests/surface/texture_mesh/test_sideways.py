@@ -9,12 +9,12 @@ from tests.conftest import shared_mesh
 from tritex.mesh.surface_point import surface_positions
 from tritex.metrics.texture_mesh_quality import facing
 from tritex.surface.texture_mesh import remesh
+from tritex.surface.texture_mesh.draft import Draft
 from tritex.surface.texture_mesh.sideways import fix_sideways_triangles
 
 
 def unfixed_texture_mesh(monkeypatch, name):
-    monkeypatch.setattr(remesh, "_without_sideways", lambda part, regular, on_b, length:
-                        (regular, on_b))
+    monkeypatch.setattr(remesh, "_without_sideways", lambda draft, length: draft)
     return tritex.texture_mesh(shared_mesh(name), scale=0.05)
 
 
@@ -27,8 +27,9 @@ def test_sideways_triangle_is_collapsed_or_split(monkeypatch, name, removed, add
     mesh = tm.mesh
     cos = facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces])
     assert (cos <= 0).sum() == 1  # measured -0.49 and -0.19
-    faces, bary, g, on_b = fix_sideways_triangles(mesh, tm.faces, tm.bary, tm.triangles,
-                                                  tm.on_boundary)
+    fixed = fix_sideways_triangles(Draft(mesh, tm.faces, tm.bary, tm.triangles,
+                                         tm.on_boundary))
+    faces, bary, g, on_b = fixed.faces, fixed.bary, fixed.triangles, fixed.on_boundary
     assert len(faces) == len(tm.faces) - removed + added
     assert len(g) == len(tm.triangles) - 2 * removed + 2 * added
     x = surface_positions(mesh, faces, bary)
@@ -41,9 +42,9 @@ def test_sideways_triangle_is_collapsed_or_split(monkeypatch, name, removed, add
 
 def test_nothing_to_fix_leaves_the_mesh_as_it_is():
     tm = tritex.texture_mesh(shared_mesh("spot"), scale=0.05)
-    faces, bary, g, on_b = fix_sideways_triangles(tm.mesh, tm.faces, tm.bary, tm.triangles,
-                                                  tm.on_boundary)
-    assert np.array_equal(faces, tm.faces) and np.array_equal(g, tm.triangles)
+    fixed = fix_sideways_triangles(Draft(tm.mesh, tm.faces, tm.bary, tm.triangles,
+                                         tm.on_boundary))
+    assert np.array_equal(fixed.faces, tm.faces) and np.array_equal(fixed.triangles, tm.triangles)
 
 
 def test_a_folded_triangle_on_three_boundary_vertices_is_flipped():

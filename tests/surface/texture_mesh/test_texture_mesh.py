@@ -220,7 +220,7 @@ def test_a_thin_part_no_denser_remesh_makes_valid_is_left_for_other_repairs(monk
     from tritex.surface.texture_mesh.remesh import refine_thin_parts_near
 
     tm = texture_mesh(torus(1.0, 0.1), edge_length=0.1)
-    monkeypatch.setattr(remesh, "_try_length", lambda *a: (None,) * 4 + ("folded",))
+    monkeypatch.setattr(remesh, "_try_length", lambda *a: (None, "folded"))
     assert refine_thin_parts_near(tm, tm.positions[:1]) is None
 
 
@@ -258,7 +258,7 @@ def test_a_fold_or_a_sliver_at_a_small_hole_is_redrawn_not_refined(monkeypatch):
     tm = texture_mesh(bunny, scale=0.05, seed=33)
     assert len(draws) == 1 and tm.summary()["min_angle_deg"] >= 15  # settled by edge_spread.py
     # Without the edge-spread settle (its CV was over 0.15), the sliver is redrawn away.
-    monkeypatch.setattr(remesh, "evened_edge_lengths", lambda p, f, b, g, o, length: (f, b, g, o))
+    monkeypatch.setattr(remesh, "evened_edge_lengths", lambda draft, length: draft)
     draws.clear()
     tm = texture_mesh(bunny, scale=0.05, seed=33)
     assert len(draws) >= 2 and tm.summary()["min_angle_deg"] >= 15
@@ -269,7 +269,6 @@ def test_a_sliver_by_a_small_hole_is_collapsed_away(monkeypatch):
 
     bunny = shared_mesh("stanford-bunny")
     assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] >= 15
-    monkeypatch.setattr(remesh, "_without_slivers", lambda part, regular, on_b, length:
-                        (regular, on_b))
+    monkeypatch.setattr(remesh, "_without_slivers", lambda draft, length: draft)
     # An interior vertex 0.12 L from a vertex of the 1.5 L hole: 7.6 degrees after 3 draws.
     assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] < 15

@@ -10,9 +10,10 @@ from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from .conformal_relax import undo_folds
+from .draft import Draft
 
 
-def slide_boundary(part, points, g, boundary, length):
+def slide_boundary(draft: Draft, boundary, length: float) -> Draft:
     """Slide texture boundary vertices along the input's boundary polylines, each to the best
     of ``2 SLIDE_CANDIDATES + 1`` positions ``SLIDE_STEP x length`` apart by the MIPS energy of
     its star.
@@ -23,10 +24,7 @@ def slide_boundary(part, points, g, boundary, length):
 
     Parameters
     ----------
-    part : Mesh
-    points : tuple
-        ``(faces, bary)``: the texture vertices as surface points, (k,) int64 and (k, 3).
-    g : (t, 3) int64
+    draft : Draft
     boundary : tuple
         ``(loops, path)``: the texture mesh's boundary loops (list of (n,) int64) and the
         input's, a :class:`BoundaryPath`.
@@ -35,10 +33,10 @@ def slide_boundary(part, points, g, boundary, length):
 
     Returns
     -------
-    faces, bary
-        The vertices, boundary ones moved along the input boundary.
+    Draft
+        Boundary vertices moved along the input boundary.
     """
-    faces, bary = points
+    part, faces, bary, g = draft.part, draft.faces, draft.bary, draft.triangles
     loops, path = boundary
     for phase in range(3):
         x = surface_positions(part, faces, bary)
@@ -72,7 +70,7 @@ def slide_boundary(part, points, g, boundary, length):
         new_faces, new_bary = faces.copy(), bary.copy()
         new_faces[movers], new_bary[movers] = f2, b2
         faces, bary = undo_folds(part, (faces, bary), (new_faces, new_bary), g)
-    return faces, bary
+    return draft.moved(faces, bary)
 
 
 def _phase_of(n: int) -> np.ndarray:

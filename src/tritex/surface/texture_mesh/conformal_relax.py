@@ -21,41 +21,36 @@ from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from ...mesh.topology import grouped
 from ...metrics.texture_mesh_quality import facing
+from .draft import Draft
 
 
-def relax_conformal(part, faces, bary, g, on_b, sweeps: int):
+def relax_conformal(draft: Draft, sweeps: int, held: np.ndarray | None = None) -> Draft:
     """Relax free texture vertices towards equilateral triangles, on the surface.
 
     Parameters
     ----------
-    part : Mesh
-        The input surface (one component).
-    faces : (k,) int64
-    bary : (k, 3) float64
-        Texture vertices as surface points of ``part``.
-    g : (t, 3) int64
-        Texture triangles, counter-clockwise seen from outside.
-    on_b : (k,) bool
-        Vertices on a boundary loop: they are not moved.
+    draft : Draft
     sweeps : int
         Gauss-Seidel sweeps over the free vertices, each followed by a projection onto the
         surface.
+    held : (k,) bool, optional
+        Vertices that do not move (default the boundary vertices).
 
     Returns
     -------
-    faces : (k,) int64
-    bary : (k, 3) float64
+    Draft
         The relaxed vertices; a move is undone where it would turn a triangle against the
         surface.
     """
+    part, faces, bary, g = draft.part, draft.faces, draft.bary, draft.triangles
     start, star = vertex_stars(g, len(faces))
-    free = ~on_b
+    free = ~(draft.on_boundary if held is None else held)
     new_faces, new_bary = faces.copy(), bary.copy()
     for _ in range(sweeps):
         moved = _sweep_kernel(surface_positions(part, new_faces, new_bary), g, start, star, free,
                               tol.RELAX_AREA_FLOOR, tol.RELAX_NEWTON_STEPS, tol.RELAX_BACKTRACKS)
         new_faces[free], new_bary[free], _ = closest_surface_points(part, moved[free])
-    return undo_folds(part, (faces, bary), (new_faces, new_bary), g)
+    return draft.moved(*undo_folds(part, (faces, bary), (new_faces, new_bary), g))
 
 
 def vertex_stars(g: np.ndarray, k: int):

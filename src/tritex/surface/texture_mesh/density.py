@@ -33,29 +33,23 @@ from ...mesh.surface_point import surface_positions
 from ...mesh.topology import edge_half_edges, edge_topology
 from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import vertex_stars
+from .draft import Draft
 from .sideways import alive_star, collapse_move
 
 _LOCAL = np.arange(12).reshape(4, 3)  # a split's four triangles, their corners laid out
 
 
-def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, hole_of):
+def rebalanced_density(draft: Draft, length: float, regularise, hole_of) -> Draft:
     """Collapse crowded interior texture vertices and split long edges, in rounds.
 
     Parameters
     ----------
-    part : Mesh
-        The input component, with boundary loops.
-    faces : (k,) int64
-    bary : (k, 3) float64
-        Texture vertices as surface points of ``part``.
-    g : (t, 3) int64
-        Texture triangles.
-    on_b : (k,) bool
-        Vertices on a boundary loop: never removed.
+    draft : Draft
+        On a component with boundary loops; its boundary vertices are never removed.
     length : float
         Target edge length ``L``.
     regularise : callable
-        ``regularise(faces, bary, g, on_b, band) -> (faces, bary, g)``, run after each round
+        ``regularise(draft, band) -> Draft``, run after each round
         that changed something, ``band`` (k,) bool the vertices within ``DENSITY_BAND_RINGS``
         rings of an outline: only those need to move, and relaxing the whole of a fine texture
         mesh each round would cost more than the step itself.
@@ -67,15 +61,15 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
 
     Returns
     -------
-    faces, bary, g, on_b
-        The texture mesh, vertices renumbered (the kept ones in order, the added ones after).
+    Draft
+        Vertices renumbered (the kept ones in order, the added ones after).
     """
-    target = part.area / (np.sqrt(3) / 4 * length * length)
+    target = draft.part.area / (np.sqrt(3) / 4 * length * length)
     margin = tol.DENSITY_COUNT_MARGIN
-    folds = _folded(part, faces, bary, g)
+    folds = _folded(draft)
     # Boundary vertices are neither removed nor added here, nor reordered, and slide along
     # their own loop: which of them lie on outlines is decided once.
-    on_outline = ~hole_of(surface_positions(part, faces[on_b], bary[on_b]))
+    on_outline = ~hole_of(draft.positions[draft.on_boundary])
 
     def outline(on_b):
         out = on_b.copy()
@@ -83,20 +77,19 @@ def rebalanced_density(part, faces, bary, g, on_b, length: float, regularise, ho
         return out
 
     for _ in range(tol.DENSITY_ROUNDS):
-        before = faces, bary, g, on_b
-        faces, bary, g, on_b, collapsed = collapsed_crowded_vertices(
-            part, faces, bary, g, on_b, length, int(max(len(g) - (1 - margin) * target, 0) // 2),
-            outline(on_b))
-        faces, bary, g, on_b, split = split_long_texture_edges(
-            part, faces, bary, g, on_b, length, int(max((1 + margin) * target - len(g), 0) // 2),
-            outline(on_b))
+        before = draft
+        room = int(max(len(draft.triangles) - (1 - margin) * target, 0) // 2)
+        draft, collapsed = collapsed_crowded_vertices(draft, length, room,
+                                                      outline(draft.on_boundary))
+        room = int(max((1 + margin) * target - len(draft.triangles), 0) // 2)
+        draft, split = split_long_texture_edges(draft, length, room, outline(draft.on_boundary))
         if not collapsed + split:
             break
-        faces, bary, g = regularise(faces, bary, g, on_b,
-                                    grown_rings(g, outline(on_b), tol.DENSITY_BAND_RINGS))
-        if _folded(part, faces, bary, g) > folds:  # a relaxed star folded round a limb
+        draft = regularise(draft, grown_rings(draft.triangles, outline(draft.on_boundary),
+                                              tol.DENSITY_BAND_RINGS))
+        if _folded(draft) > folds:  # a relaxed star folded round a limb
             return before
-    return faces, bary, g, on_b
+    return draft
 
 
 def grown_rings(g, seed, rings: int):
@@ -107,22 +100,19 @@ def grown_rings(g, seed, rings: int):
     return near
 
 
-def _folded(part, faces, bary, g) -> int:
+def _folded(draft: Draft) -> int:
     """Texture triangles facing against the surface or at a right angle to it."""
-    x = surface_positions(part, faces, bary)
-    return int((facing(x, g, part.face_normals[faces]) <= 0).sum())
+    return int((facing(draft.positions, draft.triangles, draft.up) <= 0).sum())
 
 
-def collapsed_crowded_vertices(part, faces, bary, g, on_b, length: float, room: int,
-                               ends=None):
-    """``(faces, bary, g, on_b, n)``: the texture mesh with ``n`` crowded interior vertices
-    collapsed into a neighbour (see the module docstring), at most one per star and at most
-    ``room`` of those whose star has no triangle under 30 degrees, among the vertices of
-    triangles with a corner among ``ends`` (k,) bool (``on_b`` when not given); arrays as
-    :func:`rebalanced_density`'s."""
-    x = surface_positions(part, faces, bary)
-    up = part.face_normals[faces]
-    g = np.array(g, dtype=np.int64)
+def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None):
+    """``(draft, n)``: ``draft`` with ``n`` crowded interior vertices collapsed into a
+    neighbour (see the module docstring), at most one per star and at most ``room`` of those
+    whose star has no triangle under 30 degrees, among the vertices of triangles with a corner
+    among ``ends`` (k,) bool (the boundary vertices when not given)."""
+    faces, bary, on_b = draft.faces, draft.bary, draft.on_boundary
+    x, up = draft.positions, draft.up
+    g = np.array(draft.triangles, dtype=np.int64)
     start, star = vertex_stars(g, len(x))
     alive = np.ones(len(g), bool)
     keep = np.ones(len(x), bool)
@@ -144,7 +134,8 @@ def collapsed_crowded_vertices(part, faces, bary, g, on_b, length: float, room: 
         alive[dead] = False
         keep[b] = False
     index = np.cumsum(keep) - 1
-    return faces[keep], bary[keep], index[g[alive]], on_b[keep], int((~keep).sum())
+    return Draft(draft.part, faces[keep], bary[keep], index[g[alive]], on_b[keep]), \
+        int((~keep).sum())
 
 
 def _crowded_first(x, g, on_b, ends, angle, length):
@@ -188,15 +179,16 @@ def _best_collapse(x, g, up, on_b, stars, angle, b, length):
     return best
 
 
-def split_long_texture_edges(part, faces, bary, g, on_b, length: float, room: int, ends=None):
-    """``(faces, bary, g, on_b, n)``: the texture mesh with ``n`` (at most ``room``) edges over
+def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None):
+    """``(draft, n)``: ``draft`` with ``n`` (at most ``room``) edges over
     ``DENSITY_LONG x L`` split at their midpoints on the surface, longest first, no triangle
     split twice, where the new triangles face the surface with a cosine over
     ``SIDEWAYS_FIX_FACING``. Only edges between vertices of triangles with a corner among
-    ``ends`` (k,) bool (``on_b`` when not given) are split, and not chords between two boundary
-    vertices (that would put interior vertices back into a strip); arrays as
-    :func:`rebalanced_density`'s."""
-    x = surface_positions(part, faces, bary)
+    ``ends`` (k,) bool (the boundary vertices when not given) are split, and not chords between
+    two boundary vertices (that would put interior vertices back into a strip)."""
+    part, faces, bary, g, on_b = (draft.part, draft.faces, draft.bary, draft.triangles,
+                                  draft.on_boundary)
+    x = draft.positions
     edges, tri_edges = edge_topology(g)
     lengths = np.linalg.norm(x[edges[:, 0]] - x[edges[:, 1]], axis=1)
     half = edge_half_edges(tri_edges, len(edges))
@@ -205,7 +197,7 @@ def split_long_texture_edges(part, faces, bary, g, on_b, length: float, room: in
                           & ~on_b[edges].all(axis=1))
     cand = cand[np.argsort(-lengths[cand], kind="stable")]
     if not len(cand) or room <= 0:
-        return faces, bary, g, on_b, 0
+        return draft, 0
     mid_faces, mid_bary, _ = closest_surface_points(part, x[edges[cand]].mean(axis=1))
     mid = surface_positions(part, mid_faces, mid_bary)
     up = part.face_normals[faces]
@@ -230,11 +222,12 @@ def split_long_texture_edges(part, faces, bary, g, on_b, length: float, room: in
         if len(kept) == room:
             break
     if not kept:
-        return faces, bary, g, on_b, 0
+        return draft, 0
     alive = np.ones(len(g), bool)
     alive[dead] = False
-    return (np.r_[faces, mid_faces[kept]], np.vstack([bary, mid_bary[kept]]),
-            np.vstack([g[alive], *rows]), np.r_[on_b, np.zeros(len(kept), bool)], len(kept))
+    return Draft(part, np.r_[faces, mid_faces[kept]], np.vstack([bary, mid_bary[kept]]),
+                 np.vstack([g[alive], *rows]), np.r_[on_b, np.zeros(len(kept), bool)]), \
+        len(kept)
 
 
 def _split_rows(g, pair, edge, k):

@@ -40,43 +40,36 @@ from ...metrics.texture_mesh_quality import triangle_angles_deg
 from .boundary_slide import BoundaryPath
 from .conformal_relax import tangent_frames
 from .density import grown_rings
+from .draft import Draft
 
 COS_MIN = np.cos(np.radians(tol.SPREAD_ANGLE_DEG))
 
 
-def evened_edge_lengths(part, faces, bary, g, on_b, length: float):
-    """The texture mesh with its edge-length spread lowered where its edge CV is over
-    ``SPREAD_CV``: positions settled, and with at most ``SPREAD_MAX_TRIANGLES`` triangles the
-    connectivity searched too; else as given.
+def evened_edge_lengths(draft: Draft, length: float) -> Draft:
+    """``draft`` with its edge-length spread lowered where its edge CV is over ``SPREAD_CV``:
+    positions settled, and with at most ``SPREAD_MAX_TRIANGLES`` triangles the connectivity
+    searched too; else as given.
 
     Parameters
     ----------
-    part : Mesh
-        The input component.
-    faces : (k,) int64
-    bary : (k, 3) float64
-        Texture vertices as surface points of ``part``.
-    g : (t, 3) int64
-        Texture triangles.
-    on_b : (k,) bool
-        Vertices on a boundary loop.
+    draft : Draft
     length : float
         Target edge length ``L``.
 
     Returns
     -------
-    faces, bary, g, on_b
-        The texture mesh after the search, renumbered; the input arrays when the search found
-        nothing better.
+    Draft
+        After the search, renumbered; ``draft`` itself when the search found nothing better.
     """
-    x = surface_positions(part, faces, bary)
-    if edge_cv(x, g) <= tol.SPREAD_CV:
-        return faces, bary, g, on_b
-    search = _Search(part, x, faces, np.asarray(g, np.int64), on_b, length)
+    x = draft.positions
+    if edge_cv(x, draft.triangles) <= tol.SPREAD_CV:
+        return draft
+    search = _Search(draft.part, x, draft.faces, np.asarray(draft.triangles, np.int64),
+                     draft.on_boundary, length)
     if not search.run():
-        return faces, bary, g, on_b
-    f, b, _ = closest_surface_points(part, search.x)
-    return f, b, search.g, search.on_b
+        return draft
+    f, b, _ = closest_surface_points(draft.part, search.x)
+    return Draft(draft.part, f, b, search.g, search.on_b)
 
 
 def edge_cv(x: np.ndarray, g: np.ndarray) -> float:

@@ -10,39 +10,32 @@ from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
+from .draft import Draft
 
 
-def improve_texture_mesh(part, faces, bary, g, on_b, rounds: int = 4):
+def improve_texture_mesh(draft: Draft, rounds: int = 4) -> Draft:
     """Flip edges and relax vertices around poor triangles until nothing improves.
 
     Parameters
     ----------
-    part : Mesh
-        The input surface (one component).
-    faces : (k,) int64
-    bary : (k, 3) float64
-        Texture vertices as surface points of ``part``.
-    g : (t, 3) int64
-        Texture triangles.
-    on_b : (k,) bool
-        Vertices on a boundary loop: they are never moved.
+    draft : Draft
+        Its boundary vertices are never moved.
     rounds : int
         Flip + relax rounds at most.
 
     Returns
     -------
-    faces, bary, g
-        The improved texture mesh (same vertices, possibly other triangles).
+    Draft
+        The same vertices, possibly moved on the surface, possibly other triangles.
     """
     for _ in range(rounds):
-        x = surface_positions(part, faces, bary)
-        up = part.face_normals[faces]
-        g, flipped = flip_poor_edges(x, g, up)
-        poor = poor_triangles(x, g, up)
+        x, up = draft.positions, draft.up
+        draft = draft.with_triangles(flip_poor_edges(x, draft.triangles, up)[0])
+        poor = poor_triangles(x, draft.triangles, up)
         if not poor.any():
             break
-        faces, bary = _relax_around(part, faces, bary, g, on_b, poor)
-    return faces, bary, g
+        draft = draft.moved(*_relax_around(draft, poor))
+    return draft
 
 
 def poor_triangles(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
@@ -113,10 +106,10 @@ def _flip_is_better(x, up, old, new) -> bool:
     return triangle_angles_deg(x[new]).min() > triangle_angles_deg(x[old]).min() + 1e-9
 
 
-def _relax_around(part, faces, bary, g, on_b, poor):
+def _relax_around(draft: Draft, poor):
     """Move the free vertices of poor triangles and their neighbours to their neighbours'
-    centroid within the tangent plane, then exactly back onto the surface."""
-
+    centroid within the tangent plane, then exactly back onto the surface: ``(faces, bary)``."""
+    part, faces, bary, g = draft.part, draft.faces, draft.bary, draft.triangles
     k = len(faces)
     rows = g[:, [0, 1, 1, 2, 2, 0]].ravel()
     cols = g[:, [1, 0, 2, 1, 0, 2]].ravel()
@@ -125,7 +118,7 @@ def _relax_around(part, faces, bary, g, on_b, poor):
     move = np.zeros(k, bool)
     move[g[poor].ravel()] = True
     move = (adj @ move.astype(float) > 0) | move
-    move &= ~on_b
+    move &= ~draft.on_boundary
     if not move.any():
         return faces, bary
     x = surface_positions(part, faces, bary)

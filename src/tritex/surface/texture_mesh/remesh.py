@@ -64,6 +64,7 @@ from .boundary_samples import boundary_sample_parameters, extended_loop
 from .boundary_slide import BoundaryPath, slide_boundary
 from .conformal_relax import relax_conformal
 from .density import collapsed_crowded_vertices, rebalanced_density
+from .draft import Draft
 from .edge_spread import evened_edge_lengths
 from .improve import improve_texture_mesh
 from .proxy import remesh_source, split_long_edges
@@ -106,10 +107,10 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
         part = _component(mesh, face_ids)
         dense = (lambda h, p=part: (thin_vertices(p, h), tol.THIN_REFINE)) if refine_thin \
             else None
-        f, b, t, on_b, refined = _component_texture_mesh(part, edge_length, rng, comp, dense)
+        draft, refined = _component_texture_mesh(part, edge_length, rng, comp, dense)
         if refined is not None:
             refinements.append(refined)
-        parts.append((face_ids[f], b, t, on_b))
+        parts.append((face_ids[draft.faces], draft.bary, draft.triangles, draft.on_boundary))
     return TextureMesh(mesh=mesh, edge_length=float(edge_length), **_joined(parts),
                        refinements=tuple(refinements), thin_parts_refined=refine_thin)
 
@@ -240,8 +241,8 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None):
         if built is None:
             parts.append(_texture_part(tm, vertex_comp == comp))
             continue
-        f, b, t, on_b, refined = built
-        parts.append((face_ids[f], b, t, on_b))
+        draft, refined = built
+        parts.append((face_ids[draft.faces], draft.bary, draft.triangles, draft.on_boundary))
         refinements += [refined] if refined is not None else []
         rebuilt = True
     if not rebuilt:
@@ -284,7 +285,7 @@ def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
 
 
 def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dense=None):
-    """``(faces, bary, triangles, on_boundary, ComponentRefinement or None)`` of one component;
+    """``(Draft, ComponentRefinement or None)`` of one component;
     ``dense(length)``, given, says which input vertices of a closed ``part`` keep the vertices
     of a finer remesh, and how much finer: ``((n,) bool, factor)``.
 
@@ -298,21 +299,21 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dens
     while lengths < tol.REFINE_MAX_TRIES:
         if draws == 0:
             first = _first_remesh(part, length, dense)
-        *draw, problem = _try_length(part, length, rng, first)
+        draw, problem = _try_length(part, length, rng, first)
         draws += 1
         if problem is None:
-            least = _least_angle(part, *draw[:3])
+            least = _least_angle(draw)
             if best is None or least > best[0]:
                 best = (least, length, draw)
         first_problem = first_problem or problem
         redraw = (bool(part.boundary_loops) and draws < tol.BOUNDARY_DRAWS
-                  and (problem is None or _folds_at_loops(part, *draw)))
+                  and (problem is None or _folds_at_loops(draw)))
         if best is not None and (best[0] >= tol.SLIVER_ANGLE_DEG or not redraw):
             _, length, draw = best
             refined = None
             if length < edge_length:
                 refined = ComponentRefinement(comp, float(length), first_problem)
-            return *draw, refined
+            return draw, refined
         if not redraw:
             length, lengths, draws = length / tol.REFINE_FACTOR, lengths + 1, 0
     raise MeshError(
@@ -322,17 +323,17 @@ def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dens
     )
 
 
-def _folds_at_loops(part: Mesh, faces, bary, g, on_b) -> bool:
+def _folds_at_loops(draft: Draft) -> bool:
     """Whether the texture mesh folds triangles over against the surface, each of them with a
     corner on a boundary loop."""
-    cos = facing(surface_positions(part, faces, bary), g, part.face_normals[faces])
-    folded = g[cos <= tol.FOLDED_FACING]
-    return bool(len(folded)) and bool(on_b[folded].any(axis=1).all())
+    cos = facing(draft.positions, draft.triangles, draft.up)
+    folded = draft.triangles[cos <= tol.FOLDED_FACING]
+    return bool(len(folded)) and bool(draft.on_boundary[folded].any(axis=1).all())
 
 
-def _least_angle(part: Mesh, faces, bary, g) -> float:
+def _least_angle(draft: Draft) -> float:
     """The least angle of the texture triangles, degrees."""
-    return float(triangle_angles_deg(surface_positions(part, faces, bary)[g]).min())
+    return float(triangle_angles_deg(draft.positions[draft.triangles]).min())
 
 
 def _first_remesh(part: Mesh, length: float, dense):
@@ -359,77 +360,68 @@ def _try_length(part: Mesh, length: float, rng, first):
     on_b = np.zeros(len(u), bool)
     for loop in boundary_loops(g):
         on_b[loop] = True
-    faces, bary, g = improve_texture_mesh(part, faces, bary, g, on_b, tol.IMPROVE_ROUNDS)
-    regular = _regularise(part, (faces, bary), g, on_b, length)
+    improved = improve_texture_mesh(Draft(part, faces, bary, g, on_b), tol.IMPROVE_ROUNDS)
+    regular = _regularise(improved, length)
     if part.boundary_loops:
-        *regular, on_b = rebalanced_density(
-            part, *regular, on_b, length, lambda f, b, t, o, band: _regularise(
-                part, (f, b), t, o, length, tol.DENSITY_REGULARISE_ROUNDS, band),
+        regular = rebalanced_density(
+            regular, length, lambda d, band: _regularise(
+                d, length, tol.DENSITY_REGULARISE_ROUNDS, band),
             _hole_vertices(part))
-    regular, on_b = _without_sideways(part, regular, on_b, length)
-    regular, on_b = _without_slivers(part, regular, on_b, length)
+    regular = _without_sideways(regular, length)
+    regular = _without_slivers(regular, length)
     if kept is None:  # a remesh made denser on purpose is not evened out
-        *regular, on_b = evened_edge_lengths(part, *regular, on_b, length)
-    problem = _problem(part, *regular)
+        regular = evened_edge_lengths(regular, length)
+    problem = _problem(regular)
     if problem is None:
-        return *regular, on_b, None
+        return regular, None
     # Relaxing a star wrapped round a limb thinner than L can fold it: judge the texture mesh
     # as it was before, and keep that one if it is valid.
-    problem = _problem(part, faces, bary, g)
-    return faces, bary, g, on_b, problem
+    return improved, _problem(improved)
 
 
-def _without_sideways(part: Mesh, regular, on_b, length: float):
-    """``(regular, on_b)`` with texture triangles laid sideways across thin limbs collapsed or
-    split away (:func:`~tritex.surface.texture_mesh.sideways.fix_sideways_triangles`) and the mesh
+def _without_sideways(draft: Draft, length: float) -> Draft:
+    """``draft`` with texture triangles laid sideways across thin limbs collapsed or split away
+    (:func:`~tritex.surface.texture_mesh.sideways.fix_sideways_triangles`) and the mesh
     regularised again, when that leaves fewer of them; else as given. More than
     ``SIDEWAYS_MAX_FRACTION`` of them say the scale is too coarse for the component, which
     :func:`_problem` then refines: they are left for it to see."""
 
-    def sideways(faces, bary, g):
-        x = surface_positions(part, faces, bary)
-        return int((facing(x, g, part.face_normals[faces]) <= 0).sum())
+    def sideways(d):
+        return int((facing(d.positions, d.triangles, d.up) <= 0).sum())
 
-    before = sideways(*regular)
-    if before == 0 or before > tol.SIDEWAYS_MAX_FRACTION * len(regular[2]):
-        return regular, on_b
-    faces, bary, g, fixed_b = fix_sideways_triangles(part, *regular, on_b)
-    fixed = _regularise(part, (faces, bary), g, fixed_b, length)
-    return (fixed, fixed_b) if sideways(*fixed) < before else (regular, on_b)
+    before = sideways(draft)
+    if before == 0 or before > tol.SIDEWAYS_MAX_FRACTION * len(draft.triangles):
+        return draft
+    fixed = _regularise(fix_sideways_triangles(draft), length)
+    return fixed if sideways(fixed) < before else draft
 
 
-def _without_slivers(part: Mesh, regular, on_b, length: float):
-    """``(regular, on_b)`` with the crowded interior vertices round triangles with an angle
-    under ``SLIVER_ANGLE_DEG`` collapsed into a neighbour
+def _without_slivers(draft: Draft, length: float) -> Draft:
+    """``draft`` with the crowded interior vertices round triangles with an angle under
+    ``SLIVER_ANGLE_DEG`` collapsed into a neighbour
     (:func:`~tritex.surface.texture_mesh.density.collapsed_crowded_vertices`, which lowers no
-    star's least
-    angle), when that raises the least angle; else as given. At a hole about L across, an
-    interior vertex left close to a loop vertex makes slivers."""
-    faces, bary, g = regular
-    angle = triangle_angles_deg(surface_positions(part, faces, bary)[g]).min(axis=1)
+    star's least angle), when that raises the least angle; else as given. At a hole about L
+    across, an interior vertex left close to a loop vertex makes slivers."""
+    angle = triangle_angles_deg(draft.positions[draft.triangles]).min(axis=1)
     if angle.min() >= tol.SLIVER_ANGLE_DEG:
-        return regular, on_b
-    ends = np.zeros(len(faces), bool)
-    ends[g[angle < tol.SLIVER_ANGLE_DEG]] = True
-    *fixed, fixed_b, n = collapsed_crowded_vertices(part, faces, bary, g, on_b, length, 0, ends)
-    if n and _least_angle(part, *fixed) > angle.min():
-        return tuple(fixed), fixed_b
-    return regular, on_b
+        return draft
+    ends = np.zeros(len(draft.faces), bool)
+    ends[draft.triangles[angle < tol.SLIVER_ANGLE_DEG]] = True
+    fixed, n = collapsed_crowded_vertices(draft, length, 0, ends)
+    if n and _least_angle(fixed) > angle.min():
+        return fixed
+    return draft
 
 
-def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.REGULARISE_ROUNDS,
-                band=None):
+def _regularise(draft: Draft, length: float, rounds: int = tol.REGULARISE_ROUNDS,
+                band=None) -> Draft:
     """Valence flips, then ``rounds`` rounds of conformal relaxation of the interior vertices
     and slides of the boundary ones; flips and relaxation only within ``band`` (k,) bool, when
     given.
 
     Parameters
     ----------
-    part : Mesh
-    points : tuple
-        ``(faces, bary)``: the texture vertices as surface points, (k,) int64 and (k, 3).
-    g : (t, 3) int64
-    on_b : (k,) bool
+    draft : Draft
     length : float
         Target edge length ``L``.
     rounds : int
@@ -439,20 +431,19 @@ def _regularise(part: Mesh, points, g, on_b, length: float, rounds: int = tol.RE
 
     Returns
     -------
-    faces, bary, g
+    Draft
         The vertices moved on the surface, and the triangles after the flips.
     """
-    faces, bary = points
-    g = flip_valence(surface_positions(part, faces, bary), g, part.face_normals[faces], on_b,
-                     band)
-    loops = boundary_loops(g)
+    part, on_b = draft.part, draft.on_boundary
+    draft = draft.with_triangles(flip_valence(draft.positions, draft.triangles, draft.up, on_b,
+                                              band))
+    loops = boundary_loops(draft.triangles)
     path = BoundaryPath(part, _hole_loops(part)) if loops else None
     for _ in range(rounds):
-        faces, bary = relax_conformal(part, faces, bary, g, on_b if band is None else on_b | ~band,
-                                      tol.RELAX_SWEEPS)
+        draft = relax_conformal(draft, tol.RELAX_SWEEPS, None if band is None else on_b | ~band)
         if loops:
-            faces, bary = slide_boundary(part, (faces, bary), g, (loops, path), length)
-    return faces, bary, g
+            draft = slide_boundary(draft, (loops, path), length)
+    return draft
 
 
 def _remesh(u, g, length, iterations, feature=None):
@@ -926,11 +917,12 @@ def _split_long_boundary_pass(u, g, length):
     return np.vstack(new_u), np.vstack([g[keep], *new_g]), False
 
 
-def _problem(part: Mesh, faces, bary, g) -> str | None:
-    """Why this texture mesh is unusable for ``part``, or None when it is valid."""
+def _problem(draft: Draft) -> str | None:
+    """Why this texture mesh is unusable for its component, or None when it is valid."""
+    part, faces, g = draft.part, draft.faces, draft.triangles
     if len(g) < 4:
         return "fewer than 4 texture triangles"
-    tm = Mesh(surface_positions(part, faces, bary), g, part.name)
+    tm = Mesh(draft.positions, g, part.name)
     if (tm.edge_face_count > 2).any():
         return "non-manifold texture edges"
     if len(np.unique(face_components(g, tm.face_edges, len(tm.edges)))) != 1:

@@ -22,13 +22,12 @@ from __future__ import annotations
 import numpy as np
 
 from ... import tolerances as tol
-from ...mesh.surface_point import surface_positions
 from ...metrics.texture_mesh_quality import facing
 from .conformal_relax import vertex_stars
+from .draft import Draft
 
 
-def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndarray,
-                           on_b: np.ndarray):
+def fix_sideways_triangles(draft: Draft) -> Draft:
     """Collapse, flip or split every texture triangle facing the surface at a right angle or
     against it, where the triangles that result all face along the surface (with a cosine over
     ``SIDEWAYS_FIX_FACING`` for a collapse or a split, over 0 for a flip, which the
@@ -36,25 +35,17 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
 
     Parameters
     ----------
-    part : Mesh
-        The input component.
-    faces : (k,) int64
-    bary : (k, 3) float64
-        Texture vertices as surface points of ``part``.
-    g : (t, 3) int64
-        Texture triangles.
-    on_b : (k,) bool
-        Vertices on a boundary loop (never removed).
+    draft : Draft
+        Its boundary vertices are never removed.
 
     Returns
     -------
-    faces, bary, g, on_b
-        The texture mesh with the vertices collapsed away removed and the tip vertices
-        appended, renumbered.
+    Draft
+        With the vertices collapsed away removed and the tip vertices appended, renumbered.
     """
-    x = surface_positions(part, faces, bary)
-    up = part.face_normals[faces]
-    g = np.array(g, dtype=np.int64)
+    part, faces, bary, on_b = draft.part, draft.faces, draft.bary, draft.on_boundary
+    x, up = draft.positions, draft.up
+    g = np.array(draft.triangles, dtype=np.int64)
     keep = np.ones(len(x), bool)
     alive = np.ones(len(g), bool)
     start, star = vertex_stars(g, len(x))
@@ -86,8 +77,8 @@ def fix_sideways_triangles(part, faces: np.ndarray, bary: np.ndarray, g: np.ndar
     alive[np.asarray(splits, np.int64)[np.isin(splits, rows[:, 3])]] = False
     index = np.r_[np.cumsum(keep) - 1, keep.sum() + np.arange(len(new_faces))]
     g = np.vstack([g[alive], rows[:, :3]])
-    return (np.r_[faces[keep], new_faces], np.concatenate([bary[keep], new_bary]), index[g],
-            np.r_[on_b[keep], np.zeros(len(new_faces), bool)])
+    return Draft(part, np.r_[faces[keep], new_faces], np.concatenate([bary[keep], new_bary]),
+                 index[g], np.r_[on_b[keep], np.zeros(len(new_faces), bool)])
 
 
 def _flip_move(x, g, up, start, star, alive, t):
