@@ -24,7 +24,7 @@ def triangle_normals(x: np.ndarray) -> np.ndarray:
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
 
 
-def facing(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
+def facing(x: np.ndarray, triangles: np.ndarray, up: np.ndarray) -> np.ndarray:
     """(t,) float64 cosine between each triangle's normal and the sum of the surface normals
     ``up`` (k, 3) at its vertices ``x`` (k, 3): negative for a triangle facing against the
     surface under it, near -1 for one folded flat over it.
@@ -32,12 +32,12 @@ def facing(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     x : (k, 3) float64
-    g : (t, 3) int64
+    triangles : (t, 3) int64
     up : (k, 3) float64
     """
-    ref = up[g].sum(axis=1)
+    ref = up[triangles].sum(axis=1)
     ref /= np.maximum(np.linalg.norm(ref, axis=1, keepdims=True), 1e-300)
-    return np.einsum("ij,ij->i", triangle_normals(x[g]), ref)
+    return np.einsum("ij,ij->i", triangle_normals(x[triangles]), ref)
 
 
 def texture_mesh_quality(tm) -> dict:

@@ -36,7 +36,7 @@ def slide_boundary(draft: Draft, boundary, length: float) -> Draft:
     Draft
         Boundary vertices moved along the input boundary.
     """
-    part, faces, bary, g = draft.part, draft.faces, draft.bary, draft.triangles
+    part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
     loops, path = boundary
     for phase in range(3):
         x = surface_positions(part, faces, bary)
@@ -65,11 +65,11 @@ def slide_boundary(draft: Draft, boundary, length: float) -> Draft:
         mid = ratio[:, tol.SLIDE_CANDIDATES][:, None]
         bulges = (ratio > np.maximum(mid, tol.SLIDE_MAX_ARC_RATIO)).any(axis=2)
         keeps &= ~bulges | path.on_hole[seg][:, None]
-        best = _best_candidates(x, g, movers, cand, part.face_normals[faces], keeps)
+        best = _best_candidates(x, triangles, movers, cand, part.face_normals[faces], keeps)
         f2, b2, _ = closest_surface_points(part, cand[np.arange(len(movers)), best])
         new_faces, new_bary = faces.copy(), bary.copy()
         new_faces[movers], new_bary[movers] = f2, b2
-        faces, bary = undo_folds(part, (faces, bary), (new_faces, new_bary), g)
+        faces, bary = undo_folds(part, (faces, bary), (new_faces, new_bary), triangles)
     return draft.moved(faces, bary)
 
 
@@ -81,21 +81,21 @@ def _phase_of(n: int) -> np.ndarray:
     return phase
 
 
-def _best_candidates(x, g, movers, cand, up, keeps):
+def _best_candidates(x, triangles, movers, cand, up, keeps):
     """(b,) int64 index of the candidate position (b, c, 3) of each mover giving its star the
     least MIPS energy among those ``keeps`` (b, c) allows; the current position (the middle
     one) where no other is allowed."""
     slot = -np.ones(len(x), np.int64)
     slot[movers] = np.arange(len(movers))
-    tri, corner = np.nonzero(slot[g] >= 0)
-    owner = slot[g[tri, corner]]
-    ref = up[g[tri]].sum(axis=1)
+    tri, corner = np.nonzero(slot[triangles] >= 0)
+    owner = slot[triangles[tri, corner]]
+    ref = up[triangles[tri]].sum(axis=1)
     ref /= np.maximum(np.linalg.norm(ref, axis=1, keepdims=True), 1e-300)
-    floor = tol.RELAX_AREA_FLOOR * _twice_area(x[g[tri]], ref)
+    floor = tol.RELAX_AREA_FLOOR * _twice_area(x[triangles[tri]], ref)
     energy = np.zeros(cand.shape[:2])
     allowed = keeps.copy()
     for c in range(cand.shape[1]):
-        y = x[g[tri]]
+        y = x[triangles[tri]]
         y[np.arange(len(tri)), corner] = cand[owner, c]
         twice_area = _twice_area(y, ref)
         e = y[:, [1, 2, 0]] - y

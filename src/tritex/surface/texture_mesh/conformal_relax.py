@@ -42,23 +42,24 @@ def relax_conformal(draft: Draft, sweeps: int, held: np.ndarray | None = None) -
         The relaxed vertices; a move is undone where it would turn a triangle against the
         surface.
     """
-    part, faces, bary, g = draft.part, draft.faces, draft.bary, draft.triangles
-    start, star = vertex_stars(g, len(faces))
+    part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
+    start, star = vertex_stars(triangles, len(faces))
     free = ~(draft.on_boundary if held is None else held)
     new_faces, new_bary = faces.copy(), bary.copy()
     for _ in range(sweeps):
-        moved = _sweep_kernel(surface_positions(part, new_faces, new_bary), g, start, star, free,
-                              tol.RELAX_AREA_FLOOR, tol.RELAX_NEWTON_STEPS, tol.RELAX_BACKTRACKS)
+        moved = _sweep_kernel(surface_positions(part, new_faces, new_bary), triangles, start,
+                              star, free, tol.RELAX_AREA_FLOOR, tol.RELAX_NEWTON_STEPS,
+                              tol.RELAX_BACKTRACKS)
         new_faces[free], new_bary[free], _ = closest_surface_points(part, moved[free])
-    return draft.moved(*undo_folds(part, (faces, bary), (new_faces, new_bary), g))
+    return draft.moved(*undo_folds(part, (faces, bary), (new_faces, new_bary), triangles))
 
 
-def vertex_stars(g: np.ndarray, k: int):
+def vertex_stars(triangles: np.ndarray, k: int):
     """Triangles around each vertex, as CSR arrays.
 
     Parameters
     ----------
-    g : (t, 3) int64
+    triangles : (t, 3) int64
     k : int
         Number of vertices.
 
@@ -69,10 +70,10 @@ def vertex_stars(g: np.ndarray, k: int):
     star : (3t,) int64
         ``3 * triangle + corner`` of each incidence, grouped by vertex.
     """
-    return grouped(g.ravel(), k)
+    return grouped(triangles.ravel(), k)
 
 
-def undo_folds(part, old, new, g):
+def undo_folds(part, old, new, triangles):
     """Undo the moves of vertices of triangles that the moves turned against the surface, or
     further against it, until none is left (undoing one vertex can fold a triangle of a
     neighbour that moved).
@@ -82,7 +83,7 @@ def undo_folds(part, old, new, g):
     part : Mesh
     old, new : tuple
         ``(faces, bary)`` before and after the moves: (k,) int64 and (k, 3) float64.
-    g : (t, 3) int64
+    triangles : (t, 3) int64
 
     Returns
     -------
@@ -92,7 +93,8 @@ def undo_folds(part, old, new, g):
     faces, bary = old
     new_faces, new_bary = new
     changed = (new_faces != faces) | (new_bary != bary).any(axis=1)
-    near = g[changed[g].any(axis=1)]  # only triangles with a moved corner can get worse
+    # only triangles with a moved corner can get worse
+    near = triangles[changed[triangles].any(axis=1)]
     f0 = facing(surface_positions(part, faces, bary), near, part.face_normals[faces])
     while True:
         x1 = surface_positions(part, new_faces, new_bary)
@@ -107,7 +109,7 @@ def undo_folds(part, old, new, g):
 
 
 @njit(cache=True)
-def _sweep_kernel(x, g, start, star, free, floor_frac, newton_steps, backtracks):
+def _sweep_kernel(x, triangles, start, star, free, floor_frac, newton_steps, backtracks):
     """One Gauss-Seidel sweep in place over ``x`` (k, 3); returns ``x``.
 
     Each free vertex's star is laid in its tangent plane (``q``: the other two corners of each
@@ -127,8 +129,8 @@ def _sweep_kernel(x, g, start, star, free, floor_frac, newton_steps, backtracks)
         for i in range(m):
             t, c = divmod(star[start[v] + i], 3)
             for j in range(3):
-                rel[i, 0, j] = x[g[t, (c + 1) % 3], j] - x[v, j]
-                rel[i, 1, j] = x[g[t, (c + 2) % 3], j] - x[v, j]
+                rel[i, 0, j] = x[triangles[t, (c + 1) % 3], j] - x[v, j]
+                rel[i, 1, j] = x[triangles[t, (c + 2) % 3], j] - x[v, j]
         if not _tangent_basis(rel[:m], basis):
             continue
         for i in range(m):
@@ -242,16 +244,16 @@ def _star_terms(q, floor, px, py):
         hyy += 4.0 / d - 2.0 * cy * by / d2 + 2.0 * s * by * by / d3
     return e, gx, gy, hxx, hxy, hyy
 
-def mips_energy(x: np.ndarray, g: np.ndarray) -> np.ndarray:
+def mips_energy(x: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """(t,) float64 MIPS energy ``K + 1/K`` of each triangle's affine map onto the equilateral
     triangle (2 when equilateral, inf when degenerate).
 
     Parameters
     ----------
     x : (k, 3) float64
-    g : (t, 3) int64
+    triangles : (t, 3) int64
     """
-    p = x[g]
+    p = x[triangles]
     e = p[:, [1, 2, 0]] - p
     s = (e * e).sum(axis=(1, 2))
     d = np.linalg.norm(np.cross(e[:, 0], -e[:, 2]), axis=1)

@@ -92,11 +92,11 @@ def rebalanced_density(draft: Draft, length: float, regularise, hole_of) -> Draf
     return draft
 
 
-def grown_rings(g, seed, rings: int):
-    """(k,) bool: ``seed`` (k,) bool grown by ``rings`` rings of triangles ``g``."""
+def grown_rings(triangles, seed, rings: int):
+    """(k,) bool: ``seed`` (k,) bool grown by ``rings`` rings of triangles ``triangles``."""
     near = seed.copy()
     for _ in range(rings):
-        near[g[near[g].any(axis=1)].ravel()] = True
+        near[triangles[near[triangles].any(axis=1)].ravel()] = True
     return near
 
 
@@ -112,46 +112,46 @@ def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None
     among ``ends`` (k,) bool (the boundary vertices when not given)."""
     faces, bary, on_b = draft.faces, draft.bary, draft.on_boundary
     x, up = draft.positions, draft.up
-    g = np.array(draft.triangles, dtype=np.int64)
-    start, star = vertex_stars(g, len(x))
-    alive = np.ones(len(g), bool)
+    triangles = np.array(draft.triangles, dtype=np.int64)
+    start, star = vertex_stars(triangles, len(x))
+    alive = np.ones(len(triangles), bool)
     keep = np.ones(len(x), bool)
     touched = np.zeros(len(x), bool)
-    angle = triangle_angles_deg(x[g]).min(axis=1)
-    for b in _crowded_first(x, g, on_b, on_b if ends is None else ends, angle, length):
+    angle = triangle_angles_deg(x[triangles]).min(axis=1)
+    for b in _crowded_first(x, triangles, on_b, on_b if ends is None else ends, angle, length):
         if touched[b]:
             continue
         poor = angle[alive_star(start, star, alive, b)].min() < tol.POOR_ANGLE_DEG
         if not poor and room <= 0:
             continue
-        best = _best_collapse(x, g, up, on_b, (start, star, alive), angle, b, length)
+        best = _best_collapse(x, triangles, up, on_b, (start, star, alive), angle, b, length)
         if best is None:
             continue
         room -= not poor
         moved, rows, dead = best
-        touched[np.unique(g[np.r_[moved, dead]])] = True
-        g[moved] = rows
+        touched[np.unique(triangles[np.r_[moved, dead]])] = True
+        triangles[moved] = rows
         alive[dead] = False
         keep[b] = False
     index = np.cumsum(keep) - 1
-    return Draft(draft.part, faces[keep], bary[keep], index[g[alive]], on_b[keep]), \
+    return Draft(draft.part, faces[keep], bary[keep], index[triangles[alive]], on_b[keep]), \
         int((~keep).sum())
 
 
-def _crowded_first(x, g, on_b, ends, angle, length):
+def _crowded_first(x, triangles, on_b, ends, angle, length):
     """Interior vertices of triangles with a corner among ``ends``, with an edge under
     ``DENSITY_SHORT x L`` or a star triangle under 30 degrees, the most crowded (least of min
     angle / 60 and shortest edge / L) first."""
-    tri_score = np.minimum(angle / 60.0, _edge_lengths(x, g).min(axis=1) / length)
+    tri_score = np.minimum(angle / 60.0, _edge_lengths(x, triangles).min(axis=1) / length)
     tri_score[(angle >= tol.POOR_ANGLE_DEG) & (tri_score >= tol.DENSITY_SHORT)] = np.inf
     score = np.full(len(x), np.inf)
-    np.minimum.at(score, g.ravel(), np.repeat(tri_score, 3))
-    score[on_b | ~grown_rings(g, ends, 1)] = np.inf
+    np.minimum.at(score, triangles.ravel(), np.repeat(tri_score, 3))
+    score[on_b | ~grown_rings(triangles, ends, 1)] = np.inf
     order = np.argsort(score, kind="stable")
     return order[np.isfinite(score[order])].tolist()
 
 
-def _best_collapse(x, g, up, on_b, stars, angle, b, length):
+def _best_collapse(x, triangles, up, on_b, stars, angle, b, length):
     """The collapse of ``b`` (:func:`~tritex.surface.texture_mesh.sideways.collapse_move`) into the
     neighbour that leaves the largest minimum angle, among those that keep every edge under
     ``DENSITY_LONG x L``, the minimum angle at least min(what it was, 30 degrees), and raise it
@@ -159,10 +159,10 @@ def _best_collapse(x, g, up, on_b, stars, angle, b, length):
     start, star, alive = stars
     tris = alive_star(start, star, alive, b)
     old_angle = angle[tris].min()
-    old_off = np.abs(_edge_lengths(x, g[tris]) / length - 1.0).max()
+    old_off = np.abs(_edge_lengths(x, triangles[tris]) / length - 1.0).max()
     best, best_key = None, None
-    for a in np.setdiff1d(np.unique(g[tris]), [b]).tolist():
-        move = collapse_move(x, g, up, on_b, start, star, alive, a, b)
+    for a in np.setdiff1d(np.unique(triangles[tris]), [b]).tolist():
+        move = collapse_move(x, triangles, up, on_b, start, star, alive, a, b)
         if move is None:
             continue
         rows = move[1]
@@ -186,13 +186,13 @@ def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None):
     ``SIDEWAYS_FIX_FACING``. Only edges between vertices of triangles with a corner among
     ``ends`` (k,) bool (the boundary vertices when not given) are split, and not chords between
     two boundary vertices (that would put interior vertices back into a strip)."""
-    part, faces, bary, g, on_b = (draft.part, draft.faces, draft.bary, draft.triangles,
+    part, faces, bary, triangles, on_b = (draft.part, draft.faces, draft.bary, draft.triangles,
                                   draft.on_boundary)
     x = draft.positions
-    edges, tri_edges = edge_topology(g)
+    edges, tri_edges = edge_topology(triangles)
     lengths = np.linalg.norm(x[edges[:, 0]] - x[edges[:, 1]], axis=1)
     half = edge_half_edges(tri_edges, len(edges))
-    near = grown_rings(g, on_b if ends is None else ends, 1)[edges].all(axis=1)
+    near = grown_rings(triangles, on_b if ends is None else ends, 1)[edges].all(axis=1)
     cand = np.flatnonzero((lengths > tol.DENSITY_LONG * length) & (half[:, 1] >= 0) & near
                           & ~on_b[edges].all(axis=1))
     cand = cand[np.argsort(-lengths[cand], kind="stable")]
@@ -201,14 +201,14 @@ def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None):
     mid_faces, mid_bary, _ = closest_surface_points(part, x[edges[cand]].mean(axis=1))
     mid = surface_positions(part, mid_faces, mid_bary)
     up = part.face_normals[faces]
-    used = np.zeros(len(g), bool)
+    used = np.zeros(len(triangles), bool)
     dead, rows, kept = [], [], []
     for i, e in enumerate(cand.tolist()):
         pair = half[e] // 3
         if used[pair].any():
             continue
         k = len(x) + len(kept)
-        new = _split_rows(g, pair, edges[e], k)
+        new = _split_rows(triangles, pair, edges[e], k)
         # The four triangles alone, the new vertex at the midpoint.
         at = np.minimum(new, len(x) - 1)
         pts = np.where((new == k)[..., None], mid[i], x[at]).reshape(-1, 3)
@@ -223,20 +223,20 @@ def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None):
             break
     if not kept:
         return draft, 0
-    alive = np.ones(len(g), bool)
+    alive = np.ones(len(triangles), bool)
     alive[dead] = False
     return Draft(part, np.r_[faces, mid_faces[kept]], np.vstack([bary, mid_bary[kept]]),
-                 np.vstack([g[alive], *rows]), np.r_[on_b, np.zeros(len(kept), bool)]), \
+                 np.vstack([triangles[alive], *rows]), np.r_[on_b, np.zeros(len(kept), bool)]), \
         len(kept)
 
 
-def _split_rows(g, pair, edge, k):
+def _split_rows(triangles, pair, edge, k):
     """(4, 3) int64: the two triangles ``pair`` on ``edge`` each split in two at new vertex
     ``k``, orientation kept."""
     a, b = int(edge[0]), int(edge[1])
     rows = []
     for t in pair.tolist():
-        tri = g[t].tolist()
+        tri = triangles[t].tolist()
         j = next(i for i in range(3) if {tri[i], tri[(i + 1) % 3]} == {a, b})
         u, v, w = tri[j], tri[(j + 1) % 3], tri[(j + 2) % 3]
         rows += [[u, k, w], [k, v, w]]

@@ -69,13 +69,13 @@ def evened_edge_lengths(draft: Draft, length: float) -> Draft:
     if not search.run():
         return draft
     f, b, _ = closest_surface_points(draft.part, search.x)
-    return Draft(draft.part, f, b, search.g, search.on_b)
+    return Draft(draft.part, f, b, search.triangles, search.on_b)
 
 
-def edge_cv(x: np.ndarray, g: np.ndarray) -> float:
-    """Coefficient of variation (std / mean) of the lengths of the edges of triangles ``g``
+def edge_cv(x: np.ndarray, triangles: np.ndarray) -> float:
+    """Coefficient of variation (std / mean) of the lengths of the edges of triangles ``triangles``
     (t, 3) int64 on vertices ``x`` (k, 3) float64."""
-    e = edge_topology(g)[0]
+    e = edge_topology(triangles)[0]
     d = np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1)
     return float(d.std() / d.mean())
 
@@ -103,23 +103,23 @@ class _Loops:
 
 class _Search:
     """The state of the search, changed in place by :meth:`run`: vertex positions ``x``
-    (k, 3), triangles ``g`` (t, 3), ``on_b`` (k,), the input face under each vertex
+    (k, 3), triangles ``triangles`` (t, 3), ``on_b`` (k,), the input face under each vertex
     ``under`` (k,), and for boundary vertices their loop's first segment ``first`` (k,) (-1
     inside) and arc length ``arc`` (k,) along it."""
 
-    _FIELDS = ("x", "g", "on_b", "under", "first", "arc")
+    _FIELDS = ("x", "triangles", "on_b", "under", "first", "arc")
 
-    def __init__(self, part, x, under, g, on_b, length):
+    def __init__(self, part, x, under, triangles, on_b, length):
         self.part, self.length = part, length
         self.loops = _Loops(part)
         self.ideal = part.area / (np.sqrt(3) / 4 * length * length)
-        self.x, self.under, self.g, self.on_b = x.copy(), under, g, on_b.copy()
+        self.x, self.under, self.triangles, self.on_b = x.copy(), under, triangles, on_b.copy()
         self.first = np.full(len(x), -1)
         self.arc = np.zeros(len(x))
         if on_b.any():
             self.first[on_b], self.arc[on_b], _ = self.loops.locate(x[on_b])
-        self.euler = _euler(g, len(x))
-        self.n_loops = len(boundary_loops(g))
+        self.euler = _euler(triangles, len(x))
+        self.n_loops = len(boundary_loops(triangles))
         self.arc_allowance = self.arc_excess() + tol.SPREAD_ARC_SLACK
 
     def state(self):
@@ -134,24 +134,25 @@ class _Search:
         """Parameters and their maps for the vertices ``free`` (k,) bool (interior ones move in
         their tangent planes, boundary ones by arc length), and the edges and triangles they
         touch (all of them when ``whole``); the other edges enter the CV by their sums."""
-        x, on_b, g = self.x, self.on_b, self.g
+        x, on_b, triangles = self.x, self.on_b, self.triangles
         inner = np.flatnonzero(free & ~on_b)
         rim = np.flatnonzero(free & on_b)
         e1, e2 = tangent_frames(self.part.face_normals[self.under[inner]])
-        ends, side = edge_topology(g)
+        ends, side = edge_topology(triangles)
         rim_edges = ends[np.bincount(side.ravel(), minlength=len(ends)) == 1]
         if not whole:
-            g = g[free[g].any(axis=1)]
+            triangles = triangles[free[triangles].any(axis=1)]
             rim_edges = rim_edges[free[rim_edges].any(axis=1)]
         local = free[ends].any(axis=1) | whole
         fixed = np.linalg.norm(x[ends[~local, 0]] - x[ends[~local, 1]], axis=1)
-        up = self.part.face_normals[self.under][g].sum(axis=1)
+        up = self.part.face_normals[self.under][triangles].sum(axis=1)
         up /= np.maximum(np.linalg.norm(up, axis=1, keepdims=True), 1e-300)
         slot = np.full(len(x), -1)
         slot[rim] = np.arange(len(rim))
         fr = dict(inner=inner, rim=rim, e=(e1, e2), base=x[inner].copy(), first=self.first[rim],
-                  t0=self.arc[rim], ends=ends[local], g=g, up=up, rim_edges=rim_edges,
-                  sums=np.array([fixed.sum(), (fixed * fixed).sum(), len(ends)]), slot=slot)
+                  t0=self.arc[rim], ends=ends[local], triangles=triangles, up=up,
+                  rim_edges=rim_edges, slot=slot,
+                  sums=np.array([fixed.sum(), (fixed * fixed).sum(), len(ends)]))
         fr["arc_limit"] = np.maximum(self._arc_ratios(fr), tol.SLIDE_MAX_ARC_RATIO)
         return fr
 
@@ -179,7 +180,7 @@ class _Search:
         frame = (self.x, fr["inner"], fr["base"], fr["e"][0], fr["e"][1])
         path = (fr["rim"], fr["first"], fr["t0"], p.a, p.b, p.seg_len, p.seg_arc, p.size,
                 p.loop_len)
-        shape = (fr["ends"], fr["sums"], fr["g"], fr["up"], fr["rim_edges"], fr["slot"],
+        shape = (fr["ends"], fr["sums"], fr["triangles"], fr["up"], fr["rim_edges"], fr["slot"],
                  self.arc, self.first, fr["arc_limit"])
         weights = (float(self.length), float(tol.SPREAD_PENALTY), float(COS_MIN),
                    float(tol.SPREAD_MIN_AREA), float(tol.HOLE_EDGE_MIN))
@@ -234,10 +235,10 @@ class _Search:
         """Settle, then (on at most ``SPREAD_MAX_TRIANGLES`` triangles) keep the first move
         that lowers the objective until none does, at most ``SPREAD_MAX_MOVES``. Returns
         whether the edge CV fell with every figure kept."""
-        start_cv = edge_cv(self.x, self.g)
+        start_cv = edge_cv(self.x, self.triangles)
         best = self.settle_whole()
         kept = 0
-        while kept < tol.SPREAD_MAX_MOVES and len(self.g) <= tol.SPREAD_MAX_TRIANGLES:
+        while kept < tol.SPREAD_MAX_MOVES and len(self.triangles) <= tol.SPREAD_MAX_TRIANGLES:
             found = False
             for move in self._moves():
                 saved = self.state()
@@ -254,13 +255,13 @@ class _Search:
                 break
         if kept:
             self.settle_whole()
-        return self._valid() and edge_cv(self.x, self.g) < start_cv
+        return self._valid() and edge_cv(self.x, self.triangles) < start_cv
 
     def _moves(self):
         """Candidate moves on the edges more than ``SPREAD_MIN_DEVIATION`` off the mean length,
         the farthest first: ``("flip", a, b)``, then ``("split", a, b)`` for a long edge or
         ``("collapse", a, b)`` (a into b) and ``("collapse", b, a)`` for a short one."""
-        e = edge_topology(self.g)[0]
+        e = edge_topology(self.triangles)[0]
         d = np.linalg.norm(self.x[e[:, 0]] - self.x[e[:, 1]], axis=1)
         dev = d / d.mean() - 1
         order = np.argsort(-np.abs(dev), kind="stable")
@@ -277,44 +278,45 @@ class _Search:
         """Apply ``move``; returns the vertices within two rings of it (k,) bool, or None
         (and changes nothing) where the move is not allowed."""
         kind, a, b = move
-        g = self.g
-        both = np.flatnonzero(((g == a) | (g == b)).sum(axis=1) == 2)
+        triangles = self.triangles
+        both = np.flatnonzero(((triangles == a) | (triangles == b)).sum(axis=1) == 2)
         if kind == "flip":
             if len(both) != 2:
                 return None
-            g = _flipped(g, both, a, b)
-            moved = [a, b] + list(np.setdiff1d(g[both].ravel(), [a, b]))
+            triangles = _flipped(triangles, both, a, b)
+            moved = [a, b] + list(np.setdiff1d(triangles[both].ravel(), [a, b]))
             keep = None
         elif kind == "split":
-            g = _split(g, both, a, b, len(self.x))
+            triangles = _split(triangles, both, a, b, len(self.x))
             moved = [a, b, len(self.x)]
             keep = None
         else:
             if self.on_b[a] and not (self.on_b[b] and len(both) == 1):
                 return None
-            g = np.delete(g, both, axis=0)
-            g = np.where(g == a, b, g)
+            triangles = np.delete(triangles, both, axis=0)
+            triangles = np.where(triangles == a, b, triangles)
             keep = np.ones(len(self.x), bool)
             keep[a] = False
             index = np.cumsum(keep) - 1
-            g = index[g]
+            triangles = index[triangles]
             moved = [index[b]]
         on_b = self.on_b if keep is None else self.on_b[keep]
         if kind == "split":
             on_b = np.r_[on_b, len(both) == 1]
-        off = abs(len(g) / self.ideal - 1)
-        if (off > tol.DENSITY_COUNT_MARGIN and off >= abs(len(self.g) / self.ideal - 1)) or \
-                not _topology_kept(g, on_b, len(on_b), self.euler, self.n_loops):
+        off = abs(len(triangles) / self.ideal - 1)
+        was = abs(len(self.triangles) / self.ideal - 1)
+        if (off > tol.DENSITY_COUNT_MARGIN and off >= was) or \
+                not _topology_kept(triangles, on_b, len(on_b), self.euler, self.n_loops):
             return None
         if kind == "split":
             self._add_midpoint(a, b, on_b[-1])
         elif keep is not None:
             for f in ("x", "under", "first", "arc"):
                 setattr(self, f, getattr(self, f)[keep])
-        self.g, self.on_b = g, on_b
+        self.triangles, self.on_b = triangles, on_b
         near = np.zeros(len(on_b), bool)
         near[moved] = True
-        return grown_rings(g, near, 2)
+        return grown_rings(triangles, near, 2)
 
     def _add_midpoint(self, a, b, rim):
         m = (self.x[a] + self.x[b]) / 2
@@ -334,12 +336,12 @@ class _Search:
         """The figures the search must keep: no angle under ``SLIVER_ANGLE_DEG``, at most
         ``SPREAD_MAX_POOR`` under 30, no triangle against the surface, boundary edges of
         ``HOLE_EDGE_MIN`` x L or more, no more of the outline cut off."""
-        angle = triangle_angles_deg(self.x[self.g]).min(axis=1)
+        angle = triangle_angles_deg(self.x[self.triangles]).min(axis=1)
         if angle.min() < tol.SLIVER_ANGLE_DEG or (angle < 30).mean() > tol.SPREAD_MAX_POOR:
             return False
         fr = self._frame(self.on_b, whole=True)
-        n = np.cross(self.x[self.g[:, 1]] - self.x[self.g[:, 0]],
-                     self.x[self.g[:, 2]] - self.x[self.g[:, 0]])
+        n = np.cross(self.x[self.triangles[:, 1]] - self.x[self.triangles[:, 0]],
+                     self.x[self.triangles[:, 2]] - self.x[self.triangles[:, 0]])
         if ((n * fr["up"]).sum(axis=1) <= 0).any():
             return False
         if self.arc_excess(fr) > self.arc_allowance:
@@ -349,47 +351,48 @@ class _Search:
                      >= tol.HOLE_EDGE_MIN * self.length).all())
 
 
-def _flipped(g, both, a, b):
-    t1, t2 = g[both[0]], g[both[1]]
+def _flipped(triangles, both, a, b):
+    t1, t2 = triangles[both[0]], triangles[both[1]]
     c = next(v for v in t1 if v not in (a, b))
     d = next(v for v in t2 if v not in (a, b))
     r = list(t1).index(c)
     p, q = t1[(r + 1) % 3], t1[(r + 2) % 3]
-    g = g.copy()
-    g[both[0]] = (c, p, d)
-    g[both[1]] = (c, d, q)
-    return g
+    triangles = triangles.copy()
+    triangles[both[0]] = (c, p, d)
+    triangles[both[1]] = (c, d, q)
+    return triangles
 
 
-def _split(g, both, a, b, m):
-    rows = [g[np.setdiff1d(np.arange(len(g)), both)]]
-    for t in g[both]:
+def _split(triangles, both, a, b, m):
+    rows = [triangles[np.setdiff1d(np.arange(len(triangles)), both)]]
+    for t in triangles[both]:
         r = next(r for r in range(3) if {t[r], t[(r + 1) % 3]} == {a, b})
         p, q, o = t[r], t[(r + 1) % 3], t[(r + 2) % 3]
         rows.append(np.array([[p, m, o], [m, q, o]]))
     return np.vstack(rows)
 
 
-def _euler(g, k):
-    return k - len(edge_topology(g)[0]) + len(g)
+def _euler(triangles, k):
+    return k - len(edge_topology(triangles)[0]) + len(triangles)
 
 
-def _topology_kept(g, on_b, k, euler, n_loops) -> bool:
-    """Whether ``g`` is a manifold triangulation of all ``k`` vertices with the given Euler
+def _topology_kept(triangles, on_b, k, euler, n_loops) -> bool:
+    """Whether ``triangles`` is a manifold triangulation of all ``k`` vertices with the given Euler
     characteristic and loop count, its boundary vertices exactly ``on_b``."""
-    if (g[:, 0] == g[:, 1]).any() or (g[:, 1] == g[:, 2]).any() or (g[:, 0] == g[:, 2]).any():
+    t0, t1, t2 = triangles.T
+    if (t0 == t1).any() or (t1 == t2).any() or (t0 == t2).any():
         return False
-    edges, side = edge_topology(g)
+    edges, side = edge_topology(triangles)
     count = np.bincount(side.ravel(), minlength=len(edges))
-    if count.max() > 2 or len(unique_rows(np.sort(g, axis=1))[0]) < len(g):
+    if count.max() > 2 or len(unique_rows(np.sort(triangles, axis=1))[0]) < len(triangles):
         return False
-    if len(np.unique(g)) != k:
+    if len(np.unique(triangles)) != k:
         return False
     rim = np.zeros(k, bool)
     rim[edges[count == 1].ravel()] = True
-    if (rim != on_b).any() or k - len(edges) + len(g) != euler:
+    if (rim != on_b).any() or k - len(edges) + len(triangles) != euler:
         return False
-    return len(boundary_loops(g)) == n_loops
+    return len(boundary_loops(triangles)) == n_loops
 
 
 @njit(cache=True)
@@ -431,12 +434,12 @@ def _objective(z, frame, path, shape, weights):
     terms (see the module docstring). ``shape`` and ``weights`` are as in
     :meth:`_Spread._args`."""
     x, tangent = _placed(z, frame, path)
-    ends, sums, g, up, rim_edges, slot, arc, vertex_first, arc_limit = shape
+    ends, sums, triangles, up, rim_edges, slot, arc, vertex_first, arc_limit = shape
     grad = np.zeros_like(x)
     grad_arc = np.zeros(len(path[0]))
     terms = np.zeros(5)
     terms[0] = _cv_term(x, grad, ends, sums)
-    terms[1], terms[2] = _triangle_terms(x, grad, g, up, weights)
+    terms[1], terms[2] = _triangle_terms(x, grad, triangles, up, weights)
     terms[3] = _short_rim_term(x, grad, rim_edges, weights)
     terms[4] = _arc_term(z, x, grad, grad_arc, shape, path[8], weights[1])
     return terms.sum(), _parameter_gradient(z, grad, grad_arc, tangent, frame, path[0]), terms
@@ -459,15 +462,15 @@ def _cv_term(x, grad, ends, sums):
 
 
 @njit(cache=True)
-def _triangle_terms(x, grad, g, up, weights):
+def _triangle_terms(x, grad, triangles, up, weights):
     """Penalties on corner angles under the least angle (by their cosines) and on areas along
     the surface normal ``up`` (t, 3) under the least area; gradients added to ``grad``."""
     length, w8, cos_min, min_area = weights[0], weights[1], weights[2], weights[3]
     angles = 0.0
     areas = 0.0
-    for t in range(len(g)):
+    for t in range(len(triangles)):
         for r in range(3):
-            i, j, k = g[t, r], g[t, (r + 1) % 3], g[t, (r + 2) % 3]
+            i, j, k = triangles[t, r], triangles[t, (r + 1) % 3], triangles[t, (r + 2) % 3]
             nu, nv = max(_dist(x, j, i), 1e-300), max(_dist(x, k, i), 1e-300)
             uv = 0.0
             for c in range(3):
@@ -486,7 +489,7 @@ def _triangle_terms(x, grad, g, up, weights):
                     grad[i, c] -= w * (du + dv)
         # the derivative of up . (b - a) x (c - a) in a is (b - c) x up, in b (c - a) x up,
         # in c (a - b) x up
-        a, b, c3 = g[t, 0], g[t, 1], g[t, 2]
+        a, b, c3 = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         area = 0.0
         for c in range(3):
             c1, c2 = (c + 1) % 3, (c + 2) % 3

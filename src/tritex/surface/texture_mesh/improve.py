@@ -38,63 +38,63 @@ def improve_texture_mesh(draft: Draft, rounds: int = 4) -> Draft:
     return draft
 
 
-def poor_triangles(x: np.ndarray, g: np.ndarray, up: np.ndarray) -> np.ndarray:
+def poor_triangles(x: np.ndarray, triangles: np.ndarray, up: np.ndarray) -> np.ndarray:
     """(t,) bool: triangles with an angle under 30 or over 120 degrees, or folded over."""
-    ang = triangle_angles_deg(x[g])
+    ang = triangle_angles_deg(x[triangles])
     too_small = ang.min(axis=1) < tol.POOR_ANGLE_DEG
     bad_angle = too_small | (ang.max(axis=1) > 180.0 - 2 * tol.POOR_ANGLE_DEG)
-    return bad_angle | (facing(x, g, up) <= 0)
+    return bad_angle | (facing(x, triangles, up) <= 0)
 
 
-def flip_poor_edges(x: np.ndarray, g: np.ndarray, up: np.ndarray):
+def flip_poor_edges(x: np.ndarray, triangles: np.ndarray, up: np.ndarray):
     """Flip interior edges of poor triangles where that raises the smaller triangle's min angle.
 
     Parameters
     ----------
     x : (k, 3) float64
         Vertex positions.
-    g : (t, 3) int64
+    triangles : (t, 3) int64
         Triangles (counter-clockwise).
     up : (k, 3) float64
         Surface normal at each vertex: a flip must leave both new triangles facing along it.
 
     Returns
     -------
-    g : (t, 3) int64
+    triangles : (t, 3) int64
         Triangles after the flips.
     flips : int
         How many edges were flipped.
     """
-    g = g.copy()
+    triangles = triangles.copy()
     sides = {}
-    for f, tri in enumerate(g.tolist()):
+    for f, tri in enumerate(triangles.tolist()):
         for k in range(3):
             sides[(tri[k], tri[(k + 1) % 3])] = f
     flips = 0
-    for f in np.flatnonzero(poor_triangles(x, g, up)).tolist():
+    for f in np.flatnonzero(poor_triangles(x, triangles, up)).tolist():
         for k in range(3):
-            a, b = int(g[f, k]), int(g[f, (k + 1) % 3])
+            a, b = int(triangles[f, k]), int(triangles[f, (k + 1) % 3])
             h = sides.get((b, a))
             if h is None or sides.get((a, b)) != f:
                 continue
-            c = int(g[f, (k + 2) % 3])
-            d = next(int(v) for v in g[h] if v != a and v != b)
+            c = int(triangles[f, (k + 2) % 3])
+            d = next(int(v) for v in triangles[h] if v != a and v != b)
             if (c, d) in sides or (d, c) in sides or c == d:
                 continue
             old = np.array([[a, b, c], [b, a, d]])
             new = np.array([[a, d, c], [d, b, c]])
             if not _flip_is_better(x, up, old, new):
                 continue
-            for tri in (g[f], g[h]):
+            for tri in (triangles[f], triangles[h]):
                 for j in range(3):
                     sides.pop((int(tri[j]), int(tri[(j + 1) % 3])), None)
-            g[f], g[h] = new
+            triangles[f], triangles[h] = new
             for face in (f, h):
                 for j in range(3):
-                    sides[(int(g[face, j]), int(g[face, (j + 1) % 3]))] = face
+                    sides[(int(triangles[face, j]), int(triangles[face, (j + 1) % 3]))] = face
             flips += 1
             break
-    return g, flips
+    return triangles, flips
 
 
 def _flip_is_better(x, up, old, new) -> bool:
@@ -109,14 +109,14 @@ def _flip_is_better(x, up, old, new) -> bool:
 def _relax_around(draft: Draft, poor):
     """Move the free vertices of poor triangles and their neighbours to their neighbours'
     centroid within the tangent plane, then exactly back onto the surface: ``(faces, bary)``."""
-    part, faces, bary, g = draft.part, draft.faces, draft.bary, draft.triangles
+    part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
     k = len(faces)
-    rows = g[:, [0, 1, 1, 2, 2, 0]].ravel()
-    cols = g[:, [1, 0, 2, 1, 0, 2]].ravel()
+    rows = triangles[:, [0, 1, 1, 2, 2, 0]].ravel()
+    cols = triangles[:, [1, 0, 2, 1, 0, 2]].ravel()
     adj = sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(k, k))
     adj.data[:] = 1.0
     move = np.zeros(k, bool)
-    move[g[poor].ravel()] = True
+    move[triangles[poor].ravel()] = True
     move = (adj @ move.astype(float) > 0) | move
     move &= ~draft.on_boundary
     if not move.any():
@@ -133,23 +133,23 @@ def _relax_around(draft: Draft, poor):
     # smaller minimum angle (on a thin feature the closest point can jump to the far side).
     # Undoing one vertex can make a triangle of a neighbour that moved worse: repeat.
     while True:
-        worse = _worse_triangles(part, (faces, bary), (new_faces, new_bary), g)
+        worse = _worse_triangles(part, (faces, bary), (new_faces, new_bary), triangles)
         undo = np.zeros(k, bool)
-        undo[g[worse].ravel()] = True
+        undo[triangles[worse].ravel()] = True
         undo &= (new_faces != faces) | (new_bary != bary).any(axis=1)
         if not undo.any():
             return new_faces, new_bary
         new_faces[undo], new_bary[undo] = faces[undo], bary[undo]
 
 
-def _worse_triangles(part, old, new, g) -> np.ndarray:
+def _worse_triangles(part, old, new, triangles) -> np.ndarray:
     """(t,) bool: triangles that fold or lose minimum angle going from ``old`` to ``new``
     vertex surface points (each a ``(faces, bary)`` pair)."""
     x0, x1 = surface_positions(part, *old), surface_positions(part, *new)
-    f0 = facing(x0, g, part.face_normals[old[0]])
-    f1 = facing(x1, g, part.face_normals[new[0]])
-    a0 = triangle_angles_deg(x0[g]).min(axis=1)
-    a1 = triangle_angles_deg(x1[g]).min(axis=1)
+    f0 = facing(x0, triangles, part.face_normals[old[0]])
+    f1 = facing(x1, triangles, part.face_normals[new[0]])
+    a0 = triangle_angles_deg(x0[triangles]).min(axis=1)
+    a1 = triangle_angles_deg(x1[triangles]).min(axis=1)
     was_fine = f0 > 0
     return was_fine & ((f1 <= 0) | (a1 < np.minimum(a0, tol.POOR_ANGLE_DEG)))
 

@@ -337,8 +337,8 @@ def _least_angle(draft: Draft) -> float:
 
 
 def _first_remesh(part: Mesh, length: float, dense):
-    """``(u, g, kept)``: the remesh of ``part`` at ``length`` that no draw changes (the denser
-    one of :func:`_remesh_denser` with the positions it kept, or the plain one and None),
+    """``(u, triangles, kept)``: the remesh of ``part`` at ``length`` that no draw changes (the
+    denser one of :func:`_remesh_denser` with the positions it kept, or the plain one and None),
     made once for all the draws at that length (it is most of a draw's time)."""
     fine, factor = (None, 1.0) if dense is None else dense(length)
     if fine is not None and fine.any():
@@ -347,20 +347,20 @@ def _first_remesh(part: Mesh, length: float, dense):
 
 
 def _try_length(part: Mesh, length: float, rng, first):
-    u, g, kept = first
+    u, triangles, kept = first
     if kept is not None:
         if part.boundary_loops:
-            u, g = _resampled_keeping_fine(part, u, g, length, kept, rng)
+            u, triangles = _resampled_keeping_fine(part, u, triangles, length, kept, rng)
     else:
         if part.boundary_loops:
-            u, g = resample_boundary_loops(part, u, g, length, rng)
-            u, g = _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS)
-        u, g = _calibrate_count(part, u, g, length)
+            u, triangles = resample_boundary_loops(part, u, triangles, length, rng)
+            u, triangles = _remesh(u, triangles, length, tol.REMESH_BOUNDARY_ITERATIONS)
+        u, triangles = _calibrate_count(part, u, triangles, length)
     faces, bary, _ = closest_surface_points(part, u)
     on_b = np.zeros(len(u), bool)
-    for loop in boundary_loops(g):
+    for loop in boundary_loops(triangles):
         on_b[loop] = True
-    improved = improve_texture_mesh(Draft(part, faces, bary, g, on_b), tol.IMPROVE_ROUNDS)
+    improved = improve_texture_mesh(Draft(part, faces, bary, triangles, on_b), tol.IMPROVE_ROUNDS)
     regular = _regularise(improved, length)
     if part.boundary_loops:
         regular = rebalanced_density(
@@ -446,14 +446,14 @@ def _regularise(draft: Draft, length: float, rounds: int = tol.REGULARISE_ROUNDS
     return draft
 
 
-def _remesh(u, g, length, iterations, feature=None):
+def _remesh(u, triangles, length, iterations, feature=None):
     """gpytoolbox's Botsch-Kobbelt remesher at ``length``, ``feature`` and boundary vertices
     kept. It calls the C++ binding as gpytoolbox's ``remesh_botsch`` does, without the
     wrapper's manifoldness check and its own boundary search (a fifth of the call's time):
     the mesh here is validated, and its boundary is known from the sorted edge keys."""
     from gpytoolbox_bindings import _remesh_botsch_cpp_impl
 
-    loops = boundary_loops(g)
+    loops = boundary_loops(triangles)
     keep = np.concatenate([np.zeros(0, np.int64) if feature is None else feature,
                            np.unique(np.concatenate(loops)) if loops else np.zeros(0, np.int64)])
     uniq, first = np.unique(keep, return_index=True)
@@ -461,10 +461,10 @@ def _remesh(u, g, length, iterations, feature=None):
     order = np.r_[keep, np.setdiff1d(np.arange(len(u)), keep, assume_unique=True)]
     rank = np.zeros(len(u), np.int64)
     rank[order] = np.arange(len(u))
-    u, g = _remesh_botsch_cpp_impl(
-        np.ascontiguousarray(u[order], np.float64), rank[g].astype(np.int32), iterations,
+    u, triangles = _remesh_botsch_cpp_impl(
+        np.ascontiguousarray(u[order], np.float64), rank[triangles].astype(np.int32), iterations,
         length, np.arange(len(keep), dtype=np.int32), np.zeros((0, 2), np.int32), True)
-    return np.asarray(u, np.float64), np.asarray(g, np.int64)
+    return np.asarray(u, np.float64), np.asarray(triangles, np.int64)
 
 
 def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
@@ -480,76 +480,80 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
     input vertex nearest to them, so that a thin part whose faces are longer than L still has
     faces to remesh finely (docs/decisions.md, proxy).
 
-    Returns ``(u (n', 3) float64, g (m', 3) int64, kept (k, 3) float64)``: the mesh and the
+    Returns ``(u (n', 3) float64, triangles (m', 3) int64, kept (k, 3) float64)``: the mesh and the
     positions of the fine vertices it kept.
     """
     from scipy.spatial import cKDTree
 
-    u, g = split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length)
+    u, triangles = split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length)
     if len(u) > len(fine):  # the midpoints, appended after the input's vertices
         fine = np.r_[fine, fine[cKDTree(part.vertices).query(u[len(fine):])[1]]]
-    fine_u, fine_g = _spliced_remesh(u, g, _faces_near(u, g, fine, length), length / factor)
+    near = _faces_near(u, triangles, fine, length)
+    fine_u, fine_g = _spliced_remesh(u, triangles, near, length / factor)
     _, nearest = cKDTree(u).query(fine_u)
     keep = fine[nearest]
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
         return fine_u, fine_g, fine_u
-    u, g = _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS, feature=np.flatnonzero(keep))
-    return u, g, fine_u[keep]
+    u, triangles = _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS,
+                           feature=np.flatnonzero(keep))
+    return u, triangles, fine_u[keep]
 
 
-def _faces_near(u: np.ndarray, g: np.ndarray, marked: np.ndarray, length: float) -> np.ndarray:
-    """(m,) bool faces ``g`` (m, 3) of vertices ``u`` (n, 3) with every corner within
+def _faces_near(u: np.ndarray, triangles: np.ndarray, marked: np.ndarray,
+                length: float) -> np.ndarray:
+    """(m,) bool faces ``triangles`` (m, 3) of vertices ``u`` (n, 3) with every corner within
     ``length`` of a ``marked`` (n,) bool vertex, and the faces round any vertex where those
     touch only at that vertex: the remesher crashes on such a (bow-tie) vertex."""
     from scipy.spatial import cKDTree
 
     near = cKDTree(u[marked]).query(u, distance_upper_bound=length)[0] <= length
-    inside = near[g].all(axis=1)
+    inside = near[triangles].all(axis=1)
     while inside.any():
-        sub = g[inside]
+        sub = triangles[inside]
         edges, face_edges = edge_topology(sub)
         _, source = split_nonmanifold_vertices(sub, face_edges, len(edges))
         bowtie = np.flatnonzero(np.bincount(source) > 1)
         if not len(bowtie):
             break
-        inside |= np.isin(g, bowtie).any(axis=1)
+        inside |= np.isin(triangles, bowtie).any(axis=1)
     return inside
 
 
-def _resampled_keeping_fine(part: Mesh, u, g, length: float, kept: np.ndarray, rng):
+def _resampled_keeping_fine(part: Mesh, u, triangles, length: float, kept: np.ndarray, rng):
     """The boundary loops of a denser remesh resampled at ``length``, and the interior next to
     them settled again, its vertices at the fine positions ``kept`` (k, 3) staying where they
     are."""
     from scipy.spatial import cKDTree
 
-    u, g = resample_boundary_loops(part, u, g, length, rng)
+    u, triangles = resample_boundary_loops(part, u, triangles, length, rng)
     dist, _ = cKDTree(kept).query(u) if len(kept) else (np.full(len(u), np.inf), None)
-    return _remesh(u, g, length, tol.REMESH_BOUNDARY_ITERATIONS,
+    return _remesh(u, triangles, length, tol.REMESH_BOUNDARY_ITERATIONS,
                    feature=np.flatnonzero(dist == 0.0))
 
 
 def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray,
                     length: float):
     """The mesh ``vertices`` (n, 3), ``faces`` (m, 3) with its faces ``inside`` (m,) bool
-    remeshed at ``length`` and the rest as they are: ``(u (n', 3) float64, g (m', 3) int64)``.
+    remeshed at ``length`` and the rest as they are: ``(u (n', 3) float64, triangles (m', 3)
+    int64)``.
     The remesher keeps the rim of the inside faces where it is (its first vertices, in order),
     so both sides share it exactly."""
     if not inside.any():  # the remesher crashes on an empty mesh
         return vertices, faces
     used, local = np.unique(faces[inside], return_inverse=True)
-    u, g = _remesh(vertices[used], local.reshape(-1, 3), length, tol.REMESH_ITERATIONS)
+    u, triangles = _remesh(vertices[used], local.reshape(-1, 3), length, tol.REMESH_ITERATIONS)
     if inside.all():
-        return u, g
+        return u, triangles
     rim = used[np.unique(np.concatenate(boundary_loops(local.reshape(-1, 3))))]
     outside = faces[~inside]
     kept = np.setdiff1d(np.unique(outside), rim)
     index = np.full(len(vertices), -1, np.int64)
     index[rim] = np.arange(len(rim))  # the remesher's first vertices, in the same order
     index[kept] = len(u) + np.arange(len(kept))
-    return np.vstack([u, vertices[kept]]), np.vstack([g, index[outside]])
+    return np.vstack([u, vertices[kept]]), np.vstack([triangles, index[outside]])
 
 
-def _calibrate_count(part: Mesh, u, g, length):
+def _calibrate_count(part: Mesh, u, triangles, length):
     """Remesh the coarse result at a corrected length until the triangle count is close to
     ``area / (sqrt(3)/4 L^2)``.
 
@@ -560,15 +564,15 @@ def _calibrate_count(part: Mesh, u, g, length):
     target = part.area / (np.sqrt(3) / 4 * length * length)
     h = length
     for _ in range(tol.REMESH_CALIBRATION_ROUNDS):
-        ratio = len(g) / target
+        ratio = len(triangles) / target
         if abs(ratio - 1.0) <= tol.REMESH_COUNT_TOLERANCE:
             break
         h *= float(np.clip(np.sqrt(ratio), 0.6, 1.5))
-        u, g = _remesh(u, g, h, tol.REMESH_BOUNDARY_ITERATIONS)
-    return u, g
+        u, triangles = _remesh(u, triangles, h, tol.REMESH_BOUNDARY_ITERATIONS)
+    return u, triangles
 
 
-def resample_boundary_loops(part: Mesh, u: np.ndarray, g: np.ndarray, length: float, rng):
+def resample_boundary_loops(part: Mesh, u: np.ndarray, triangles: np.ndarray, length: float, rng):
     """Resample every boundary loop of a remesh of ``part`` at spacing close to ``length``.
 
     Vertices stay on the loops' polylines: long edges are split, vertices nearest to target
@@ -584,7 +588,7 @@ def resample_boundary_loops(part: Mesh, u: np.ndarray, g: np.ndarray, length: fl
         to a loop are those of triangles L across, too tilted to tell).
     u : (n, 3) float64
         The remesh, its boundary vertices on ``part``'s boundary.
-    g : (m, 3) int64
+    triangles : (m, 3) int64
     length : float
     rng : numpy.random.Generator
         Draws the phase of the targets along each loop.
@@ -592,15 +596,15 @@ def resample_boundary_loops(part: Mesh, u: np.ndarray, g: np.ndarray, length: fl
     Returns
     -------
     u : (n', 3) float64
-    g : (m', 3) int64
+    triangles : (m', 3) int64
         The resampled mesh, without unreferenced vertices.
     """
-    u, g = _split_long_boundary_edges(u, g, length)
+    u, triangles = _split_long_boundary_edges(u, triangles, length)
     u = u.copy()
-    normals = vertex_normals(u, g)
+    normals = vertex_normals(u, triangles)
     hole_of = _hole_vertices(part)
     merges = []
-    for loop in boundary_loops(g):
+    for loop in boundary_loops(triangles):
         p = u[loop]
         s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
         if hole_of(p).mean() > 0.5:  # a hole: the surface lies outside the loop
@@ -626,8 +630,8 @@ def resample_boundary_loops(part: Mesh, u: np.ndarray, g: np.ndarray, length: fl
             ds = (d_before[i], d_after[i])
             order = (0, 1) if near_first[i] else (1, 0)
             merges.append((int(loop[i]), [(float(ds[o]), int(loop[ks[o]])) for o in order]))
-    g = _collapse_boundary_vertices(u, g, merges)
-    used, inverse = np.unique(g, return_inverse=True)
+    triangles = _collapse_boundary_vertices(u, triangles, merges)
+    used, inverse = np.unique(triangles, return_inverse=True)
     return u[used], inverse.reshape(-1, 3)
 
 
@@ -662,7 +666,7 @@ def _turning(p: np.ndarray, normals: np.ndarray) -> float:
     return float(np.arctan2(sin, np.einsum("ij,ij->i", d_in, d_out)).sum())
 
 
-def _collapse_boundary_vertices(u, g, merges):
+def _collapse_boundary_vertices(u, triangles, merges):
     """Collapse boundary vertices into kept neighbours along their loop.
 
     ``merges`` holds ``(v, [(distance, k), (distance, k2)])``: ``v`` goes into ``k`` if that
@@ -671,10 +675,10 @@ def _collapse_boundary_vertices(u, g, merges):
 
     Returns the (m', 3) int64 triangles left.
     """
-    g = g.copy()
-    alive = np.ones(len(g), bool)
+    triangles = triangles.copy()
+    alive = np.ones(len(triangles), bool)
     star = [set() for _ in range(len(u))]
-    for f, tri in enumerate(g.tolist()):
+    for f, tri in enumerate(triangles.tolist()):
         for v in tri:
             star[v].add(f)
     refused = [(v, choices) for v, choices in merges]
@@ -682,26 +686,26 @@ def _collapse_boundary_vertices(u, g, merges):
         tries = sorted(
             ((c[attempt][0], v, c[attempt][1]) for v, c in refused), key=lambda t: t[0]
         )
-        refused_now = {v for _, v, k in tries if not _collapse(g, alive, star, v, k)}
+        refused_now = {v for _, v, k in tries if not _collapse(triangles, alive, star, v, k)}
         refused = [(v, c) for v, c in refused if v in refused_now]
-    return g[alive]
+    return triangles[alive]
 
 
-def _collapse(g, alive, star, v, k) -> bool:
+def _collapse(triangles, alive, star, v, k) -> bool:
     """Collapse boundary vertex ``v`` into its neighbour ``k`` in place; False if refused."""
-    shared = [f for f in star[v] if k in g[f]]
+    shared = [f for f in star[v] if k in triangles[f]]
     if len(shared) != 1:  # not a boundary edge (yet): the chain before it was refused
         return False
-    opposite = {int(w) for w in g[shared[0]]} - {v, k}
-    ring_v = {int(w) for f in star[v] for w in g[f]} - {v}
-    ring_k = {int(w) for f in star[k] for w in g[f]} - {k}
+    opposite = {int(w) for w in triangles[shared[0]]} - {v, k}
+    ring_v = {int(w) for f in star[v] for w in triangles[f]} - {v}
+    ring_k = {int(w) for f in star[k] for w in triangles[f]} - {k}
     if (ring_v & ring_k) != opposite:
         return False
     moved = [f for f in star[v] if f != shared[0]]
     for f in moved:
-        g[f][g[f] == v] = k
+        triangles[f][triangles[f] == v] = k
     alive[shared[0]] = False
-    for w in g[shared[0]]:
+    for w in triangles[shared[0]]:
         star[int(w)].discard(shared[0])
     star[k].update(moved)
     star[v] = set()
@@ -881,18 +885,18 @@ def _polyline_point(p: np.ndarray, s: np.ndarray, t: np.ndarray) -> np.ndarray:
     return (1 - w) * p[i] + w * p[(i + 1) % len(p)]
 
 
-def _split_long_boundary_edges(u, g, length):
+def _split_long_boundary_edges(u, triangles, length):
     """Split boundary edges longer than ``length`` into equal pieces (a fan in their face)."""
     while True:
-        u, g, done = _split_long_boundary_pass(u, g, length)
+        u, triangles, done = _split_long_boundary_pass(u, triangles, length)
         if done:
-            return u, g
+            return u, triangles
 
 
-def _split_long_boundary_pass(u, g, length):
+def _split_long_boundary_pass(u, triangles, length):
     """One pass of :func:`_split_long_boundary_edges`: a face with two long boundary sides
     (a corner) has one split now, the other in the next pass."""
-    directed = g[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    directed = triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     n = len(u)
     key = directed[:, 0] * n + directed[:, 1]
     is_b = ~np.isin(key, directed[:, 1] * n + directed[:, 0])
@@ -901,12 +905,12 @@ def _split_long_boundary_pass(u, g, length):
     _, first = np.unique(long_sides // 3, return_index=True)
     long_sides = long_sides[first]
     if len(long_sides) == 0:
-        return u, g, True
-    new_u, keep, new_g = [u], np.ones(len(g), bool), []
+        return u, triangles, True
+    new_u, keep, new_g = [u], np.ones(len(triangles), bool), []
     count = n
     for side in long_sides:
         face, k = divmod(int(side), 3)
-        a, b, c = g[face, k], g[face, (k + 1) % 3], g[face, (k + 2) % 3]
+        a, b, c = triangles[face, k], triangles[face, (k + 1) % 3], triangles[face, (k + 2) % 3]
         pieces = int(np.ceil(d[side] / length))
         w = (np.arange(1, pieces) / pieces)[:, None]
         new_u.append((1 - w) * u[a] + w * u[b])
@@ -914,18 +918,18 @@ def _split_long_boundary_pass(u, g, length):
         count += pieces - 1
         new_g.append(np.stack([chain[:-1], chain[1:], np.full(pieces, c)], axis=1))
         keep[face] = False
-    return np.vstack(new_u), np.vstack([g[keep], *new_g]), False
+    return np.vstack(new_u), np.vstack([triangles[keep], *new_g]), False
 
 
 def _problem(draft: Draft) -> str | None:
     """Why this texture mesh is unusable for its component, or None when it is valid."""
-    part, faces, g = draft.part, draft.faces, draft.triangles
-    if len(g) < 4:
+    part, faces, triangles = draft.part, draft.faces, draft.triangles
+    if len(triangles) < 4:
         return "fewer than 4 texture triangles"
-    tm = Mesh(draft.positions, g, part.name)
+    tm = Mesh(draft.positions, triangles, part.name)
     if (tm.edge_face_count > 2).any():
         return "non-manifold texture edges"
-    if len(np.unique(face_components(g, tm.face_edges, len(tm.edges)))) != 1:
+    if len(np.unique(face_components(triangles, tm.face_edges, len(tm.edges)))) != 1:
         return "the texture mesh fell apart"
     euler_in, euler_tm = int(part.component_euler()[0]), int(tm.component_euler()[0])
     if euler_in != euler_tm or len(part.boundary_loops) != len(tm.boundary_loops):
@@ -933,7 +937,7 @@ def _problem(draft: Draft) -> str | None:
             f"topology changed (Euler characteristic {euler_in} -> {euler_tm}, boundary loops "
             f"{len(part.boundary_loops)} -> {len(tm.boundary_loops)})"
         )
-    cos = facing(tm.vertices, g, part.face_normals[faces])
+    cos = facing(tm.vertices, triangles, part.face_normals[faces])
     if (cos <= tol.FOLDED_FACING).any():
         return "texture triangles folded over against the surface"
     if (cos <= 0).mean() > tol.SIDEWAYS_MAX_FRACTION:

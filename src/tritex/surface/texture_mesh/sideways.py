@@ -45,49 +45,49 @@ def fix_sideways_triangles(draft: Draft) -> Draft:
     """
     part, faces, bary, on_b = draft.part, draft.faces, draft.bary, draft.on_boundary
     x, up = draft.positions, draft.up
-    g = np.array(draft.triangles, dtype=np.int64)
+    triangles = np.array(draft.triangles, dtype=np.int64)
     keep = np.ones(len(x), bool)
-    alive = np.ones(len(g), bool)
-    start, star = vertex_stars(g, len(x))
+    alive = np.ones(len(triangles), bool)
+    start, star = vertex_stars(triangles, len(x))
     touched = np.zeros(len(x), bool)
     splits = []
-    for t in np.flatnonzero(facing(x, g, up) <= 0):
-        if touched[g[t]].any():
+    for t in np.flatnonzero(facing(x, triangles, up) <= 0):
+        if touched[triangles[t]].any():
             continue  # its neighbourhood changed: judged again on the next call
-        for a, b in _edges_shortest_first(x, g[t]):
-            move = collapse_move(x, g, up, on_b, start, star, alive, a, b)
+        for a, b in _edges_shortest_first(x, triangles[t]):
+            move = collapse_move(x, triangles, up, on_b, start, star, alive, a, b)
             if move is None:
                 continue
             moved, rows, dead = move
-            touched[np.unique(g[np.r_[moved, dead]])] = True
-            g[moved] = rows
+            touched[np.unique(triangles[np.r_[moved, dead]])] = True
+            triangles[moved] = rows
             alive[dead] = False
             keep[b] = False
             break
         else:
-            flip = _flip_move(x, g, up, start, star, alive, t)
+            flip = _flip_move(x, triangles, up, start, star, alive, t)
             if flip is not None:
                 pair, rows = flip
-                g[pair] = rows
+                triangles[pair] = rows
             else:
                 splits.append(t)
-            touched[g[t]] = True
-    new_faces, new_bary, rows = _tip_splits(part, x, g, up, alive,
+            touched[triangles[t]] = True
+    new_faces, new_bary, rows = _tip_splits(part, x, triangles, up, alive,
                                             np.asarray(splits, np.int64))
     alive[np.asarray(splits, np.int64)[np.isin(splits, rows[:, 3])]] = False
     index = np.r_[np.cumsum(keep) - 1, keep.sum() + np.arange(len(new_faces))]
-    g = np.vstack([g[alive], rows[:, :3]])
+    triangles = np.vstack([triangles[alive], rows[:, :3]])
     return Draft(part, np.r_[faces[keep], new_faces], np.concatenate([bary[keep], new_bary]),
-                 index[g], np.r_[on_b[keep], np.zeros(len(new_faces), bool)])
+                 index[triangles], np.r_[on_b[keep], np.zeros(len(new_faces), bool)])
 
 
-def _flip_move(x, g, up, start, star, alive, t):
+def _flip_move(x, triangles, up, start, star, alive, t):
     """``(the two triangles, their new rows)`` for flipping the longest edge of triangle ``t``
     that has a triangle across it, where the two new triangles face along the surface; or
     None. A triangle on three vertices of one small hole (a few L round) spans the hole
     where its middle vertex dents in: no vertex of it may be collapsed,
     and flipping its chord joins the dent to the surface beyond."""
-    tri = g[t]
+    tri = triangles[t]
     for j in np.argsort(-np.linalg.norm(x[np.roll(tri, -1)] - x[tri], axis=1)):
         a, b, c = tri[j], tri[(j + 1) % 3], tri[(j + 2) % 3]
         across = set(alive_star(start, star, alive, a).tolist()) & set(
@@ -95,8 +95,8 @@ def _flip_move(x, g, up, start, star, alive, t):
         if len(across) != 1:
             continue
         other = across.pop()
-        d = int(np.setdiff1d(g[other], [a, b])[0])
-        ring_c = g[alive_star(start, star, alive, c)].ravel()
+        d = int(np.setdiff1d(triangles[other], [a, b])[0])
+        ring_c = triangles[alive_star(start, star, alive, c)].ravel()
         if d in ring_c:
             continue  # c and d already joined: the flip would double that edge
         rows = np.array([[a, d, c], [d, b, c]], np.int64)
@@ -105,7 +105,7 @@ def _flip_move(x, g, up, start, star, alive, t):
     return None
 
 
-def _tip_splits(part, x, g, up, alive, tris):
+def _tip_splits(part, x, triangles, up, alive, tris):
     """The tip of each triangle of ``tris`` as a surface point, and the rows splitting it there:
     ``(faces (s,), bary (s, 3), rows (3s, 4))``, each row three corners (the ``i``-th tip
     numbered ``len(x) + i``) and the triangle it replaces; triangles whose split would not face
@@ -117,22 +117,23 @@ def _tip_splits(part, x, g, up, alive, tris):
     faces, bary, rows = [], [], []
     if len(tris):
         live = np.flatnonzero(alive)
-        d2, nearest, _ = igl.point_mesh_squared_distance(part.vertices, x, g[live])
+        d2, nearest, _ = igl.point_mesh_squared_distance(part.vertices, x, triangles[live])
         nearest = live[nearest]
     for t in tris.tolist():
-        reach = (tol.SIDEWAYS_TIP_REACH * np.linalg.norm(x[g[t]] - x[np.roll(g[t], 1)],
-                                                         axis=1).mean()) ** 2
+        sides = np.linalg.norm(x[triangles[t]] - x[np.roll(triangles[t], 1)], axis=1)
+        reach = (tol.SIDEWAYS_TIP_REACH * sides.mean()) ** 2
         mine = np.flatnonzero((nearest == t) & (d2 <= reach))
         if not len(mine):
             continue
         v = int(mine[np.argmax(d2[mine])])
         face = int(np.flatnonzero((part.faces == v).any(axis=1))[0])
-        pos = np.vstack([x[g[t]], part.vertices[v]])
-        ups = np.vstack([up[g[t]], part.face_normals[face]])
+        pos = np.vstack([x[triangles[t]], part.vertices[v]])
+        ups = np.vstack([up[triangles[t]], part.face_normals[face]])
         if (facing(pos, _FAN, ups) <= tol.SIDEWAYS_FIX_FACING).any():
             continue
         tip = len(x) + len(faces)
-        rows.append(np.c_[np.where(_FAN == 3, tip, g[t][np.minimum(_FAN, 2)]), np.full(3, t)])
+        corners = np.where(_FAN == 3, tip, triangles[t][np.minimum(_FAN, 2)])
+        rows.append(np.c_[corners, np.full(3, t)])
         faces.append(face)
         bary.append((part.faces[face] == v).astype(np.float64))
     if not faces:
@@ -150,7 +151,7 @@ def _edges_shortest_first(x, tri):
     return [q for a, b in pairs for q in ((a, b), (b, a))]
 
 
-def collapse_move(x, g, up, on_b, start, star, alive, a, b):
+def collapse_move(x, triangles, up, on_b, start, star, alive, a, b):
     """``(moved triangles, their new rows, deleted triangles)`` for collapsing ``b`` onto
     ``a``, or None if that is not allowed."""
     if on_b[b]:
@@ -162,14 +163,14 @@ def collapse_move(x, g, up, on_b, start, star, alive, a, b):
     shared = set(star_a.tolist()) & around_b
     if len(shared) != 2:
         return None
-    ring_a = set(g[star_a].ravel().tolist()) - {a}
-    ring_b = set(g[star_b].ravel().tolist()) - {b}
-    opposite = set(g[sorted(shared)].ravel().tolist()) - {a, b}
+    ring_a = set(triangles[star_a].ravel().tolist()) - {a}
+    ring_b = set(triangles[star_b].ravel().tolist()) - {b}
+    opposite = set(triangles[sorted(shared)].ravel().tolist()) - {a, b}
     if len(ring_a & ring_b) != len(opposite):  # link condition
         return None
     moved = np.array(sorted(around_b - shared), np.int64)
     shared = np.array(sorted(shared), np.int64)
-    rows = np.where(g[moved] == b, a, g[moved])
+    rows = np.where(triangles[moved] == b, a, triangles[moved])
     if (facing(x, rows, up) <= tol.SIDEWAYS_FIX_FACING).any():
         return None
     return moved, rows, shared

@@ -12,7 +12,7 @@ from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import mips_energy
 
 
-def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray,
+def flip_valence(x: np.ndarray, triangles: np.ndarray, up: np.ndarray, on_b: np.ndarray,
                  movable: np.ndarray | None = None):
     """Flip interior edges where that brings vertex valences closer to their targets.
 
@@ -26,7 +26,7 @@ def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray,
     Parameters
     ----------
     x : (k, 3) float64
-    g : (t, 3) int64
+    triangles : (t, 3) int64
     up : (k, 3) float64
     on_b : (k,) bool
     movable : (k,) bool, optional
@@ -36,15 +36,16 @@ def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray,
     -------
     (t, 3) int64 triangles after the flips.
     """
-    g = g.copy()
-    angle = np.bincount(g.ravel(), triangle_angles_deg(x[g]).ravel(), minlength=len(x))
+    triangles = triangles.copy()
+    angle = np.bincount(triangles.ravel(), triangle_angles_deg(x[triangles]).ravel(),
+                        minlength=len(x))
     target = np.where(on_b, np.round(angle / 60.0) + 1, 6.0)
     weight = np.where(on_b, tol.FLIP_BOUNDARY_WEIGHT, 1.0)  # boundary vertices cannot move
     n = len(x)
     for _ in range(tol.FLIP_ROUNDS):
-        valence = np.bincount(g.ravel(), minlength=n) + on_b
+        valence = np.bincount(triangles.ravel(), minlength=n) + on_b
         dev = valence - target
-        f, h, a, b, c, d = _interior_quads(g, n)
+        f, h, a, b, c, d = _interior_quads(triangles, n)
         if movable is not None:
             inside = movable[a] & movable[b] & movable[c] & movable[d]
             f, h, a, b, c, d = (v[inside] for v in (f, h, a, b, c, d))
@@ -56,30 +57,30 @@ def flip_valence(x: np.ndarray, g: np.ndarray, up: np.ndarray, on_b: np.ndarray,
         worst_new = np.maximum(mips_energy(x, new[0]), mips_energy(x, new[1]))
         ok = (change < 0) & (facing(x, new[0], up) > 0) & (facing(x, new[1], up) > 0)
         ok &= worst_new <= np.maximum(worst_old, tol.FLIP_VALENCE_MAX_MIPS)
-        ok &= ~_is_edge(g, c, d, n)
+        ok &= ~_is_edge(triangles, c, d, n)
         order = np.flatnonzero(ok)[np.argsort(change[ok], kind="stable")]
         chosen = _non_conflicting(order, np.stack([a, b, c, d], 1), None, n)
         if len(chosen) == 0:
             break
-        g[f[chosen]], g[h[chosen]] = new[0][chosen], new[1][chosen]
-    return g
+        triangles[f[chosen]], triangles[h[chosen]] = new[0][chosen], new[1][chosen]
+    return triangles
 
 
-def _interior_quads(g: np.ndarray, n: int):
+def _interior_quads(triangles: np.ndarray, n: int):
     """Each interior edge as its two triangles ``f``, ``h`` and corners: ``(a, b)`` the edge as
     ``f`` runs it, ``c`` opposite in ``f``, ``d`` opposite in ``h``; all (e,) int64."""
-    tri = np.repeat(np.arange(len(g)), 3)
-    k = np.tile(np.arange(3), len(g))
-    a, b, c = g[tri, k], g[tri, (k + 1) % 3], g[tri, (k + 2) % 3]
+    tri = np.repeat(np.arange(len(triangles)), 3)
+    k = np.tile(np.arange(3), len(triangles))
+    a, b, c = triangles[tri, k], triangles[tri, (k + 1) % 3], triangles[tri, (k + 2) % 3]
     twin = index_of(a * n + b, b * n + a)
     has = (twin >= 0) & (a < b)
     i, j = np.flatnonzero(has), twin[has]
     return tri[i], tri[j], a[i], b[i], c[i], c[j]
 
 
-def _is_edge(g, c, d, n):
-    """(e,) bool: whether ``c``-``d`` is already an edge of ``g``."""
-    sides = np.sort(g[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+def _is_edge(triangles, c, d, n):
+    """(e,) bool: whether ``c``-``d`` is already an edge of ``triangles``."""
+    sides = np.sort(triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
     return np.isin(np.minimum(c, d) * n + np.maximum(c, d), sides[:, 0] * n + sides[:, 1])
 
 
