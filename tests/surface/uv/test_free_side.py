@@ -6,6 +6,7 @@ import numpy as np
 
 from tests.surface.conftest import N, patch_grid
 from tritex.metrics.distortion import face_distortion
+from tritex.surface.cut.patch_mesh import PatchMesh
 from tritex.surface.uv.boundary import (
     TILE_CORNERS,
     boundary_uv,
@@ -39,12 +40,12 @@ def one_patch(vertices, faces, sides, free):
     triangles = np.array([[sides[0][0], sides[1][0], sides[2][0]]])
     edges = np.array([[s[0], s[-1]] for s in sides])
     triangle_edges = np.array([[0, 1, 2]])
-    bkey, buv = boundary_uv(params, triangles, triangle_edges, edges, len(vertices))
+    boundary = boundary_uv(params, triangles, triangle_edges, edges, len(vertices))
     is_boundary = np.isin(np.arange(len(vertices)), nodes)
     face_patch = np.zeros(len(faces), np.int64)
-    uv = harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv)
-    freed = free_side_uv(vertices, faces, face_patch, uv, np.array([free]), params,
-                         triangle_edges, bkey, buv)
+    mesh = PatchMesh(vertices, faces, face_patch)
+    uv = harmonic_uv(mesh, is_boundary, boundary)
+    freed = free_side_uv(mesh, uv, np.array([free]), params, triangle_edges, boundary)
     return uv, freed
 
 

@@ -8,7 +8,8 @@ import pytest
 from tests.surface.conftest import patch_grid
 from tritex import tolerances as tol
 from tritex.metrics.distortion import face_distortion
-from tritex.surface.uv.boundary import TILE_CORNERS
+from tritex.surface.cut.patch_mesh import PatchMesh
+from tritex.surface.uv.boundary import TILE_CORNERS, BoundaryUV
 from tritex.surface.uv.harmonic import harmonic_uv, mean_value_weights
 
 CORNERS = np.array([[0.0, 0.0, 0.0], [1.3, 0.0, 0.2], [0.35, 0.9, -0.1]])  # not equilateral
@@ -31,7 +32,7 @@ def solve(vertices, faces, sides):
     is_boundary = np.zeros(len(vertices), bool)
     is_boundary[np.concatenate(sides)] = True
     face_patch = np.zeros(len(faces), np.int64)
-    return harmonic_uv(vertices, faces, face_patch, is_boundary, key, uv)
+    return harmonic_uv(PatchMesh(vertices, faces, face_patch), is_boundary, BoundaryUV(key, uv))
 
 
 def curved(bary):
@@ -96,6 +97,7 @@ def test_patches_solved_together_as_alone(block, monkeypatch):
     is_boundary = np.zeros(2 * n, bool)
     is_boundary[np.concatenate(sides)] = True
     is_boundary[n + np.concatenate(sides)] = True
-    joined = harmonic_uv(vertices, both, face_patch, is_boundary, key, np.vstack([uv0, uv1]))
+    joined = harmonic_uv(PatchMesh(vertices, both, face_patch), is_boundary,
+                         BoundaryUV(key, np.vstack([uv0, uv1])))
     assert np.allclose(joined[: len(faces)], solve(a, faces, sides), rtol=0, atol=1e-13)
     assert np.allclose(joined[len(faces):], solve(b, faces, sides), rtol=0, atol=1e-13)

@@ -125,7 +125,8 @@ def test_the_alligator_tiling_is_refined_without_a_flip_inside_the_tile_seams_ex
     # Every point of a shared side and every corner sits exactly where the glided parameters
     # put it, in both patches: the seams agree bit for bit.
     tm, nv = tiling.texture_mesh, len(tiling.vertices)
-    bkey, buv = boundary_uv(tiling.sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+    boundary = boundary_uv(tiling.sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+    bkey, buv = boundary.key, boundary.uv
     # Free sides (one patch: texture edges on the input's boundary) may leave their edge.
     one_patch = np.bincount(tm.triangle_edges.ravel(), minlength=len(tm.edges)) == 1
     free_key, _ = free_side_points(tiling.sides, one_patch[tm.triangle_edges], tm.triangle_edges,

@@ -7,6 +7,7 @@ import numpy as np
 
 from tests.surface.conftest import patch_grid
 from tritex.metrics.distortion import face_distortion
+from tritex.surface.cut.patch_mesh import PatchMesh
 from tritex.surface.uv.boundary import TILE_CORNERS, boundary_uv, side_parameters
 from tritex.surface.uv.harmonic import harmonic_uv
 from tritex.surface.uv.sides import conformal_side_parameters, distorted_patches
@@ -42,18 +43,18 @@ def square_patches():
 def mapped(vertices, faces, face_patch, sides, triangles, triangle_edges, edges):
     """The mean-value map with these side parameters: (f, 3, 2) float64."""
     nv = len(vertices)
-    bkey, buv = boundary_uv(sides, triangles, triangle_edges, edges, nv)
+    boundary = boundary_uv(sides, triangles, triangle_edges, edges, nv)
     is_boundary = np.zeros(nv, bool)
     is_boundary[sides.node] = True
-    return harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv)
+    return harmonic_uv(PatchMesh(vertices, faces, face_patch), is_boundary, boundary)
 
 
 def test_the_diagonal_is_reparameterised_symmetrically_and_lowers_distortion():
     vertices, faces, face_patch, sides, triangles, triangle_edges, edges, lengths = \
         square_patches()
-    assert distorted_patches(vertices, faces, face_patch, lengths[triangle_edges]).all()
-    new = conformal_side_parameters(vertices, faces, face_patch, sides, triangles,
-                                    triangle_edges, edges, lengths)
+    mesh = PatchMesh(vertices, faces, face_patch)
+    assert distorted_patches(mesh, lengths[triangle_edges]).all()
+    new = conformal_side_parameters(mesh, sides, triangles, triangle_edges, edges, lengths)
     assert np.array_equal(new.ptr, sides.ptr) and np.array_equal(new.node, sides.node)
     for i in range(len(new.ptr) - 1):
         s = new.s[new.ptr[i]:new.ptr[i + 1]]
@@ -84,6 +85,6 @@ def test_an_equilateral_flat_patch_keeps_arc_length():
     triangles = np.array([[paths[0][0], paths[1][0], paths[2][0]]])
     edges = np.array([[p[0], p[-1]] for p in paths])
     face_patch = np.zeros(len(faces), np.int64)
-    new = conformal_side_parameters(vertices, faces, face_patch, sides, triangles,
+    new = conformal_side_parameters(PatchMesh(vertices, faces, face_patch), sides, triangles,
                                     np.array([[0, 1, 2]]), edges, np.ones(3))
     assert np.array_equal(new.s, sides.s)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .patch_mesh import PatchMesh
+
 
 def triangle_shape_distortion(lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Conformal distortion of the map from flat triangles with the given side lengths onto
@@ -35,17 +37,14 @@ def triangle_shape_distortion(lengths: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return np.where(y > 0, ratio, np.inf), 0.5 * l0 * y
 
 
-def patch_shapes(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
+def patch_shapes(mesh: PatchMesh,
                  side_lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each patch against the flat triangle with its geodesic sides.
 
     Parameters
     ----------
-    vertices : (v, 3) float64
-    faces : (f, 3) int64
-        The cut mesh's faces.
-    face_patch : (f,) int64
-        Patch of each face.
+    mesh : PatchMesh
+        The cut surface and each face's patch.
     side_lengths : (t, 3) float64
         Geodesic length of each patch side.
 
@@ -57,6 +56,6 @@ def patch_shapes(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray
         The patch's area on the surface and the flat triangle's.
     """
     shape, flat_area = triangle_shape_distortion(side_lengths)
-    c = vertices[faces]
+    c = mesh.vertices[mesh.faces]
     area = 0.5 * np.linalg.norm(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), axis=1)
-    return shape, np.bincount(face_patch, area, len(side_lengths)), flat_area
+    return shape, np.bincount(mesh.face_patch, area, len(side_lengths)), flat_area

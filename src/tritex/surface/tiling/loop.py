@@ -22,6 +22,7 @@ from ..cut.flat_faces import split_flat_faces
 from ..cut.geodesics import TracedBefore, geodesic_paths
 from ..cut.insert_points import insert_points
 from ..cut.overlay import cut_along_paths
+from ..cut.patch_mesh import PatchMesh
 from ..cut.patch_shapes import patch_shapes
 from ..cut.patches import label_patches, left_triangles
 from ..texture_mesh import refine_cut_off_tips
@@ -263,8 +264,8 @@ def _wrapped_area_fraction(tm: TextureMesh, cut) -> float:
     the flat triangle with their geodesic sides (patches wrapping a tip)."""
 
     ov = cut.overlay
-    _, patch_area, flat_area = patch_shapes(ov.vertices, ov.faces, cut.patches.face_patch,
-                                            cut.paths.length[tm.triangle_edges])
+    mesh = PatchMesh(ov.vertices, ov.faces, cut.patches.face_patch)
+    _, patch_area, flat_area = patch_shapes(mesh, cut.paths.length[tm.triangle_edges])
     wrapped = ~(patch_area <= tol.TIP_WRAPPED_RATIO * flat_area)
     return float(patch_area[wrapped].sum() / patch_area.sum())
 
@@ -319,8 +320,8 @@ def _relax_round(mesh, tm: TextureMesh, cut: _Cut, move: str, timings):
 def _conformal_p95(tm: TextureMesh, cut: _Cut, uv_method) -> float:
     """Area-weighted conformal p95 of the tiling's UV map."""
 
-    vertices, faces, _, _, uv, _ = _uv_map(tm, cut, uv_method)
-    d = face_distortion(vertices, faces, uv, tm.edge_length)
+    mesh, _, uv, _ = _uv_map(tm, cut, uv_method)
+    d = face_distortion(mesh.vertices, mesh.faces, uv, tm.edge_length)
     return weighted_percentile(d.conformal, d.area, 95)
 
 
@@ -357,14 +358,15 @@ def _open_flat_faces(ov, face_patch, sides, tm):
     vertices, faces, face_source = ov.vertices, ov.faces, ov.face_source
     for _ in range(tol.FLAT_FACE_PASSES):
         nv = len(vertices)
-        bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+        boundary = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+        bkey = boundary.key
         on_side = np.zeros(nv, bool)
         on_side[bkey % nv] = True
         # Faces with every corner on a patch side (of any patch, first: a cheap test).
         maybe = np.flatnonzero(on_side[faces].all(axis=1))
         pos = index_of(bkey, face_patch[maybe, None] * nv + faces[maybe], presorted=True)
         fixed = (pos >= 0).all(axis=1)
-        all_fixed, q = maybe[fixed], buv[pos[fixed]]
+        all_fixed, q = maybe[fixed], boundary.uv[pos[fixed]]
         a, b = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
         area = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
         flat = np.zeros(len(faces), bool)
@@ -383,8 +385,8 @@ def _open_flat_faces(ov, face_patch, sides, tm):
 
 
 def _uv_map(tm, cut, uv_method):
-    """The cut mesh (flat faces split open) and its tile-space UVs: ``(vertices, faces,
-    face_source, face_patch, uv, sides)``, made once per cut and method."""
+    """The cut mesh (flat faces split open) and its tile-space UVs: ``(PatchMesh, face_source,
+    uv, sides)``, made once per cut and method."""
     if uv_method not in cut.uv_maps:
         cut.uv_maps[uv_method] = _new_uv_map(tm, cut, uv_method)
     return cut.uv_maps[uv_method]
@@ -396,23 +398,21 @@ def _new_uv_map(tm, cut, uv_method):
     sides = side_parameters(ov.vertices, cut.paths.ptr, cut.paths.node)
     vertices, faces, face_source, face_patch = _open_flat_faces(ov, cut.patches.face_patch, sides,
                                                                 tm)
+    mesh = PatchMesh(vertices, faces, face_patch)
     nv = len(vertices)
     is_boundary = np.zeros(nv, bool)
     is_boundary[sides.node] = True
     if uv_method == "harmonic":
-
-        sides = conformal_side_parameters(vertices, faces, face_patch, sides, tm.triangles,
-                                          tm.triangle_edges, tm.edges, cut.paths.length)
-        bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
-        uv = harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv)
+        sides = conformal_side_parameters(mesh, sides, tm.triangles, tm.triangle_edges, tm.edges,
+                                          cut.paths.length)
+        boundary = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+        uv = harmonic_uv(mesh, is_boundary, boundary)
         free = cut.paths.on_boundary[tm.triangle_edges]
-        uv = free_side_uv(vertices, faces, face_patch, uv, free, sides, tm.triangle_edges, bkey,
-                          buv)
+        uv = free_side_uv(mesh, uv, free, sides, tm.triangle_edges, boundary)
     else:
-
-        bkey, buv = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
-        uv = geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm)
-    return vertices, faces, face_source, face_patch, uv, sides
+        boundary = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
+        uv = geodesic_uv(mesh, is_boundary, boundary, sides, tm)
+    return mesh, face_source, uv, sides
 
 
 FINER_SCALE = "use a finer texture scale"
@@ -441,14 +441,14 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
                   relaxed):
 
     t0 = time.perf_counter()
-    vertices, faces, face_source, face_patch, uv, sides = _uv_map(tm, cut, uv_method)
+    mesh_uv, face_source, uv, sides = _uv_map(tm, cut, uv_method)
+    vertices, faces, face_patch = mesh_uv.vertices, mesh_uv.faces, mesh_uv.face_patch
     if uv_method == "harmonic":
         # Refined once, on the tiling kept: the repair, tip and relaxation rounds compare the
         # maps before it, and refining each round's map costs much more (docs/decisions.md, MIPS).
 
         free = cut.paths.on_boundary[tm.triangle_edges]
-        uv, sides = mips_uv(vertices, faces, face_patch, uv, sides, free, tm.triangles,
-                            tm.triangle_edges, tm.edges)
+        uv, sides = mips_uv(mesh_uv, uv, sides, free, tm.triangles, tm.triangle_edges, tm.edges)
     timings["parameterize"] = time.perf_counter() - t0
     dist = face_distortion(vertices, faces, uv, tm.edge_length)
     _refuse_smeared(mesh, tm, dist)

@@ -72,7 +72,24 @@ def unit_parameters(cum: np.ndarray, ptr: np.ndarray) -> np.ndarray:
     return s
 
 
-def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_vertices: int):
+@dataclass(frozen=True)
+class BoundaryUV:
+    """Tile-space positions of the patch boundary vertices.
+
+    Attributes
+    ----------
+    key : (b,) int64
+        Sorted ``patch * n_vertices + vertex`` of each patch boundary vertex.
+    uv : (b, 2) float64
+        Its tile-space position.
+    """
+
+    key: np.ndarray
+    uv: np.ndarray
+
+
+def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges,
+                n_vertices: int) -> BoundaryUV:
     """Tile-space position of every boundary vertex of every patch.
 
     Parameters
@@ -89,14 +106,11 @@ def boundary_uv(sides: SideParameters, triangles, triangle_edges, edges, n_verti
 
     Returns
     -------
-    key : (b,) int64
-        Sorted ``patch * n_vertices + vertex`` of each patch boundary vertex.
-    uv : (b, 2) float64
-        Its tile-space position.
+    BoundaryUV
     """
     pts = side_points(sides, triangles, triangle_edges, edges, n_vertices)
     key, first = np.unique(pts.key, return_index=True)
-    return key, side_point_uv(sides, pts)[first]
+    return BoundaryUV(key, side_point_uv(sides, pts)[first])
 
 
 def side_point_uv(sides: SideParameters, pts: SidePoints) -> np.ndarray:

@@ -29,7 +29,8 @@ from numba import njit
 from ... import tolerances as tol
 from ...mesh.topology import csr_rows, grouped, index_of
 from ...metrics.distortion import face_distortion
-from .boundary import TILE_CORNERS, SideParameters, tile_edge_distance
+from ..cut.patch_mesh import PatchMesh
+from .boundary import TILE_CORNERS, BoundaryUV, SideParameters, tile_edge_distance
 from .harmonic import solve_by_blocks
 
 
@@ -63,18 +64,14 @@ def conformal_gradients(vertices: np.ndarray, faces: np.ndarray) -> tuple:
     return dx, dy
 
 
-def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, triangle_edges,
-                 bkey, buv) -> np.ndarray:
+def free_side_uv(mesh: PatchMesh, uv, free, sides: SideParameters, triangle_edges,
+                 boundary: BoundaryUV) -> np.ndarray:
     """``uv`` with the patches that have a free side remapped by LSCM where that is better.
 
     Parameters
     ----------
-    vertices : (v, 3) float64
-        Output vertices.
-    faces : (f, 3) int64
-        Output faces.
-    face_patch : (f,) int64
-        Patch of each face.
+    mesh : PatchMesh
+        The cut surface and each face's patch.
     uv : (f, 3, 2) float64
         Per-corner tile-space UV with every side fixed at its parameters (the mean-value map).
     free : (t, 3) bool
@@ -82,7 +79,7 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     sides : SideParameters
     triangle_edges : (t, 3) int64
         Texture edge of each patch side.
-    bkey, buv :
+    boundary : BoundaryUV
         From :func:`tritex.surface.uv.boundary.boundary_uv`.
 
     Returns
@@ -90,6 +87,7 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     (f, 3, 2) float64
         Equal to ``uv`` on every patch without a free side and on every shared side.
     """
+    vertices, faces, face_patch = mesh.vertices, mesh.faces, mesh.face_patch
     nv = len(vertices)
     in_free = np.flatnonzero(free.any(axis=1)[face_patch])
     if len(in_free) == 0:
@@ -97,12 +95,12 @@ def free_side_uv(vertices, faces, face_patch, uv, free, sides: SideParameters, t
     sub_faces = faces[in_free]
     point_key, corner = np.unique(face_patch[in_free, None] * nv + sub_faces, return_inverse=True)
     corner = corner.reshape(-1, 3)
-    at = index_of(bkey, point_key, presorted=True)
+    at = index_of(boundary.key, point_key, presorted=True)
     free_key, free_edge = free_side_points(sides, free, triangle_edges, nv)
     on = index_of(free_key, point_key, presorted=True)
     side = np.full(len(on), -1, np.int64)  # tile edge of a free point (straight sides have none)
     side[on >= 0] = free_edge[on[on >= 0]]
-    fixed_uv = np.where(((at >= 0) & (side < 0))[:, None], buv[np.maximum(at, 0)], np.nan)
+    fixed_uv = np.where(((at >= 0) & (side < 0))[:, None], boundary.uv[np.maximum(at, 0)], np.nan)
     grad = (*conformal_gradients(vertices, sub_faces), corner)
     patch = point_key // nv
     maps = [uv[in_free]] + [

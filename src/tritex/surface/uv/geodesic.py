@@ -18,24 +18,21 @@ import numpy as np
 from numba import njit
 
 from ...mesh.topology import grouped
-from .boundary import TILE_CORNERS
+from ..cut.patch_mesh import PatchMesh
+from .boundary import TILE_CORNERS, BoundaryUV
 from .harmonic import corner_uv
 
 
-def geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm) -> np.ndarray:
+def geodesic_uv(mesh: PatchMesh, is_boundary, boundary: BoundaryUV, sides, tm) -> np.ndarray:
     """Per-corner tile-space UV of every face, interior by normalised distances to the sides.
 
     Parameters
     ----------
-    vertices : (v, 3) float64
-        Output vertices.
-    faces : (f, 3) int64
-        Output faces.
-    face_patch : (f,) int64
-        Patch (texture triangle) of each face.
+    mesh : PatchMesh
+        The cut surface and each face's patch.
     is_boundary : (v,) bool
         Vertices on a patch boundary.
-    bkey, buv :
+    boundary : BoundaryUV
         From :func:`tritex.surface.uv.boundary.boundary_uv`.
     sides : SideParameters
         The path of every texture edge.
@@ -46,6 +43,7 @@ def geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm) 
     -------
     (f, 3, 2) float64
     """
+    vertices, faces, face_patch = mesh.vertices, mesh.faces, mesh.face_patch
     pf_ptr, order = grouped(face_patch, len(tm.triangles))
     vf_ptr, vorder = grouped(faces, len(vertices))
     corner = _corner_vertices(sides, tm)
@@ -55,7 +53,7 @@ def geodesic_uv(vertices, faces, face_patch, is_boundary, bkey, buv, sides, tm) 
     )
     total = bary.sum(axis=1, keepdims=True)
     bary = np.divide(bary, total, out=np.full_like(bary, 1.0 / 3.0), where=total > 0)
-    return corner_uv(faces, face_patch, is_boundary, bkey, buv, bary @ TILE_CORNERS)
+    return corner_uv(mesh, is_boundary, boundary, bary @ TILE_CORNERS)
 
 
 def _corner_vertices(sides, tm):

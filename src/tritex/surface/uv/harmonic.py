@@ -24,6 +24,8 @@ from scipy.sparse.linalg import spsolve
 from ... import tolerances as tol
 from ..._numba import njit
 from ...mesh.topology import grouped
+from ..cut.patch_mesh import PatchMesh
+from .boundary import BoundaryUV
 
 
 def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarray):
@@ -85,26 +87,23 @@ def _mean_value_kernel(vertices, faces, corner, n_inner_corners):
     return rows, cols, vals
 
 
-def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarray:
+def harmonic_uv(mesh: PatchMesh, is_boundary, boundary: BoundaryUV) -> np.ndarray:
     """Per-corner tile-space UV of every face, interior by the mean-value map.
 
     Parameters
     ----------
-    vertices : (v, 3) float64
-        Output vertices.
-    faces : (f, 3) int64
-        Output faces.
-    face_patch : (f,) int64
-        Patch of each face.
+    mesh : PatchMesh
+        The cut surface and each face's patch.
     is_boundary : (v,) bool
         Vertices on a patch boundary (their UV is fixed, per patch).
-    bkey, buv :
+    boundary : BoundaryUV
         From :func:`tritex.surface.uv.boundary.boundary_uv`.
 
     Returns
     -------
     (f, 3, 2) float64
     """
+    vertices, faces, face_patch = mesh.vertices, mesh.faces, mesh.face_patch
     nv = len(vertices)
     vertex_patch = np.zeros(nv, np.int64)
     vertex_patch[faces.ravel()] = np.repeat(face_patch, 3)
@@ -125,12 +124,12 @@ def harmonic_uv(vertices, faces, face_patch, is_boundary, bkey, buv) -> np.ndarr
         shape=(n_in, n_in),
     )
     fixed = ~to_inner
-    value = lookup_boundary(bkey, buv, vertex_patch[r[fixed]] * nv + c[fixed], nv)
+    value = lookup_boundary(boundary, vertex_patch[r[fixed]] * nv + c[fixed], nv)
     rhs = np.zeros((n_in, 2))
     for d in range(2):
         rhs[:, d] = np.bincount(index[r[fixed]], weights=w[fixed] * value[:, d], minlength=n_in)
     solved = solve_by_blocks(A, rhs, vertex_patch[by_patch])
-    return corner_uv(faces, face_patch, is_boundary, bkey, buv, solved[index])
+    return corner_uv(mesh, is_boundary, boundary, solved[index])
 
 
 def solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
@@ -159,18 +158,19 @@ def solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
     return out
 
 
-def lookup_boundary(bkey, buv, key, n_vertices: int):
+def lookup_boundary(boundary: BoundaryUV, key, n_vertices: int):
     """(q, 2) float64 boundary UV of each ``patch * n_vertices + vertex`` key.
 
     Each query scans its vertex's few entries (a vertex lies on a handful of patches): a fifth
     of the time of a binary search through every key, for the millions of corners of a large
     mesh.
     """
+    bkey = boundary.key
     ptr, entry = grouped(bkey % n_vertices, n_vertices)
     pos = njit(_lookup_kernel)(ptr, entry, bkey, np.asarray(key, np.int64), n_vertices)
     if (pos < 0).any():
         raise RuntimeError("a patch boundary vertex has no tile-space position")
-    return buv[pos]
+    return boundary.uv[pos]
 
 
 def _lookup_kernel(ptr, entry, bkey, key, n_vertices):
@@ -184,11 +184,12 @@ def _lookup_kernel(ptr, entry, bkey, key, n_vertices):
     return out
 
 
-def corner_uv(faces, face_patch, is_boundary, bkey, buv, vertex_uv):
+def corner_uv(mesh: PatchMesh, is_boundary, boundary: BoundaryUV, vertex_uv):
     """(f, 3, 2) float64 per-corner UV: the patch's boundary position, else ``vertex_uv``."""
+    faces, face_patch = mesh.faces, mesh.face_patch
     nv = len(is_boundary)
     uv = vertex_uv[faces].copy()
     on = is_boundary[faces]
     key = (face_patch[:, None] * nv + faces)[on]
-    uv[on] = lookup_boundary(bkey, buv, key, nv)
+    uv[on] = lookup_boundary(boundary, key, nv)
     return uv

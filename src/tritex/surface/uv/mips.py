@@ -36,6 +36,7 @@ from numba import njit
 from ... import tolerances as tol
 from ...mesh.topology import csr_row_ids, grouped, index_of
 from ...metrics.distortion import face_distortion
+from ..cut.patch_mesh import PatchMesh
 from .boundary import TILE_CORNERS, SideParameters, side_point_uv, side_points
 from .free_side import free_side_points, uv_face_defects
 
@@ -282,21 +283,16 @@ def _star_energy(uv, p, y0, y1, derivatives, mesh, floor, en):
     return True, en, q0, q1, r00, r01, r11
 
 
-def mips_uv(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, uv: np.ndarray,
-            sides: SideParameters, free: np.ndarray, triangles: np.ndarray,
-            triangle_edges: np.ndarray, edges: np.ndarray) -> tuple:
+def mips_uv(mesh: PatchMesh, uv: np.ndarray, sides: SideParameters, free: np.ndarray,
+            triangles: np.ndarray, triangle_edges: np.ndarray, edges: np.ndarray) -> tuple:
     """The tiling's UVs refined by MIPS: interior points and free-side points move inside
     the tile, each shared side's points glide along their tile edges (both patches reading
     one new parameter), corners stay.
 
     Parameters
     ----------
-    vertices : (v, 3) float64
-        Output vertices.
-    faces : (f, 3) int64
-        Output faces.
-    face_patch : (f,) int64
-        Patch of each face.
+    mesh : PatchMesh
+        The cut surface and each face's patch.
     uv : (f, 3, 2) float64
         Per-corner tile-space UV, shared sides at the parameters of ``sides``.
     sides : SideParameters
@@ -316,6 +312,7 @@ def mips_uv(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, uv:
         With the shared sides' new parameters (free sides keep theirs).
     """
 
+    vertices, faces, face_patch = mesh.vertices, mesh.faces, mesh.face_patch
     # Only patches with a distorted face are refined (the others' faces are not even set up).
     hot = np.bincount(face_patch, face_distortion(vertices, faces, uv, 1.0).conformal
                       > tol.MIPS_PATCH_ACTIVE, len(triangles)) > 0

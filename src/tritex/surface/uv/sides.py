@@ -26,25 +26,21 @@ import numpy as np
 
 from ... import tolerances as tol
 from ...mesh.topology import csr_row_ids
+from ..cut.patch_mesh import PatchMesh
 from ..cut.patch_shapes import patch_shapes
 from .boundary import TILE_CORNERS, SideParameters, side_points, unit_parameters
 from .free_side import conformal_gradients, conformal_points
 
 
-def conformal_side_parameters(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
-                              sides: SideParameters, triangles: np.ndarray,
+def conformal_side_parameters(mesh: PatchMesh, sides: SideParameters, triangles: np.ndarray,
                               triangle_edges: np.ndarray, edges: np.ndarray,
                               lengths: np.ndarray) -> SideParameters:
     """``sides`` with ``s`` the mean of its patches' sliding conformal parameters.
 
     Parameters
     ----------
-    vertices : (v, 3) float64
-        Output vertices.
-    faces : (f, 3) int64
-        Output faces (flat faces opened: no face has all its corners on one side).
-    face_patch : (f,) int64
-        Patch of each face.
+    mesh : PatchMesh
+        The cut surface (flat faces opened: no face has all its corners on one side).
     sides : SideParameters
         Arc-length parameters (:func:`~tritex.surface.uv.boundary.side_parameters`).
     triangles, triangle_edges : (t, 3) int64
@@ -60,13 +56,14 @@ def conformal_side_parameters(vertices: np.ndarray, faces: np.ndarray, face_patc
     SideParameters
         Same paths; ``s`` strictly increasing along each, exactly 0 and 1 at its ends.
     """
+    vertices, faces, face_patch = mesh.vertices, mesh.faces, mesh.face_patch
     nv = len(vertices)
     pts = side_points(sides, triangles, triangle_edges, edges, nv)
     path = csr_row_ids(sides.ptr)[pts.index]
     inner = (pts.index != sides.ptr[:-1][path]) & (pts.index != sides.ptr[1:][path] - 1)
     n = len(sides.s)
     count = np.bincount(pts.index[inner], minlength=n)
-    solve = distorted_patches(vertices, faces, face_patch, lengths[triangle_edges])
+    solve = distorted_patches(mesh, lengths[triangle_edges])
     keep = solve[face_patch]
     mine = solve[pts.key // nv]
     if not (inner & mine).any():
@@ -98,8 +95,7 @@ def conformal_side_parameters(vertices: np.ndarray, faces: np.ndarray, face_patc
     return replace(sides, s=_strictly_increasing(s, sides))
 
 
-def distorted_patches(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
-                      side_lengths: np.ndarray) -> np.ndarray:
+def distorted_patches(mesh: PatchMesh, side_lengths: np.ndarray) -> np.ndarray:
     """(t,) bool: patches whose arc-length map is likely to be distorted, read from their
     geodesic sides: the flat triangle with those sides is far from equilateral (conformal
     distortion above ``SIDE_REPARAM_SHAPE``), or the patch's area is more than
@@ -109,7 +105,7 @@ def distorted_patches(vertices: np.ndarray, faces: np.ndarray, face_patch: np.nd
     and leaving them out is what keeps large meshes in their time budget.
     """
 
-    shape, patch_area, flat_area = patch_shapes(vertices, faces, face_patch, side_lengths)
+    shape, patch_area, flat_area = patch_shapes(mesh, side_lengths)
     with np.errstate(divide="ignore", invalid="ignore"):
         off = np.abs(patch_area / flat_area - 1.0)
     return (shape > tol.SIDE_REPARAM_SHAPE) | ~(off <= tol.SIDE_REPARAM_AREA)
