@@ -92,11 +92,8 @@ def insert_points(mesh, faces: np.ndarray, bary: np.ndarray) -> Insertion:
 
     Parameters
     ----------
-    mesh : Mesh
-    faces : (k,) int64
-        Face of each point.
-    bary : (k, 3) float64
-        Barycentric coordinates in that face.
+    mesh, faces, bary :
+        As :func:`locate_points`.
 
     Returns
     -------
