@@ -11,8 +11,8 @@ DEGENERATE_AREA_REL2 = 1e-16
 # Every texture vertex and output vertex lies this close to the input surface.
 ON_SURFACE_REL = 1e-9
 
-# Texture mesh remeshing (surface/remesh.py): Botsch-Kobbelt iterations of the main pass and of
-# the pass that re-settles the interior after boundary loops are resampled.
+# Texture mesh remeshing (surface/texture_mesh/remesh.py): Botsch-Kobbelt iterations of the main
+# pass and of the pass that re-settles the interior after boundary loops are resampled.
 REMESH_ITERATIONS = 5
 REMESH_BOUNDARY_ITERATIONS = 5
 # The count of texture triangles is corrected towards area / (sqrt(3)/4 L^2) when it is off by
@@ -21,21 +21,18 @@ REMESH_COUNT_TOLERANCE = 0.07
 REMESH_CALIBRATION_ROUNDS = 3
 # A closed component with more than max(PROXY_MIN_FACES, 2 x PROXY_FACES_PER_TRIANGLE) faces
 # per texture triangle is remeshed from a copy decimated to PROXY_FACES_PER_TRIANGLE faces per
-# texture triangle (surface/proxy.py; armadillo at 400k faces, scale 0.01: 9.8 s -> 3.8 s).
+# texture triangle (surface/texture_mesh/proxy.py; the remesher's first pass over the input is
+# most of its time: docs/decisions.md, proxy).
 PROXY_MIN_FACES = 200_000
 PROXY_FACES_PER_TRIANGLE = 3.0
 # A component with boundary loops is decimated from PROXY_OPEN_MIN_FACES faces (below, its
-# remesh costs less than the thickness rays and the collapses, about 0.45 s on the bunny),
-# keeping its faces within PROXY_OPEN_RIM x L of a loop (and on thin parts) as they are.
-# Bunny (69k faces), scale 0.02, seeds 0-11: 2.38 -> 1.38 s (median).
+# remesh costs less than the thickness rays and the collapses), keeping its faces within
+# PROXY_OPEN_RIM x L of a loop (and on thin parts) as they are.
 PROXY_OPEN_MIN_FACES = 50_000
 PROXY_OPEN_RIM = 1.0
 # The remesher splits no edge with a boundary or feature vertex at an end, so a source edge
 # longer than SOURCE_MAX_EDGE x the target length is split first (a CAD part's few long faces).
-# Harmonic p95 at scale 0.03 for 0.7 / 1.0 / 1.4 / 2.0: 12-face box 1.43 / 1.41 / 1.44 / 1.48,
-# thin disc 1.72 / 1.40 / 1.40 / 1.39, 1 x 1 x 0.02 sheet 1.64 / 1.59 / 1.42 / 1.54, flat
-# hexagon at L = 0.1 1.43 / 1.43 / 1.57 / 1.57 (without the split: box 1.39, the sheet and the
-# disc fail, the hexagon 8.96).
+# 1.0: best or near it on every CAD shape scanned (docs/decisions.md, proxy).
 SOURCE_MAX_EDGE = 1.0
 # A texture triangle whose normal has at most this cosine with the surface normals under its
 # corners is folded flat over the surface (a remeshing fold-over): the texture mesh is invalid.
@@ -47,17 +44,16 @@ FOLDED_FACING = -0.5
 BOUNDARY_BULGE_MAX = 0.15
 # A loop whose equal-chord points come out with a chord under HOLE_EDGE_MIN x L (a hole about L
 # across that wiggles) is walked from HOLE_PHASES phases, and keeps the longest shortest chord
-# (surface/remesh.py). The three points farthest apart instead (0.62 L on the bunny's smallest
-# hole at 0.05) raised its p95 from 1.92 to 1.98, 1.89 to 1.96 with seed 1.
+# (surface/texture_mesh/remesh.py; the three points farthest apart did worse: docs/decisions.md,
+# holes).
 HOLE_EDGE_MIN = 0.5
-# Outer boundary loops are sampled by dynamic programming (surface/boundary_samples.py):
+# Outer boundary loops are sampled by dynamic programming (texture_mesh/boundary_samples.py):
 # candidates every BOUNDARY_CANDIDATE_STEP x L, chords within BOUNDARY_CHORD_RANGE x L (arcs up to
 # BOUNDARY_ARC_REACH x the longest), edges
 # costing (chord / L - 1)^2 plus BOUNDARY_OUT_WEIGHT x (bulge out / L)^2 and BOUNDARY_IN_WEIGHT x
 # (inward bulge past BOUNDARY_BULGE_MAX x chord / L)^2, corners BOUNDARY_ANGLE_WEIGHT x (their
 # per-triangle angle's offset from 60 degrees / 60)^2, the best of BOUNDARY_STARTS starts.
-# Alligator / woody harmonic p95 means at 0.02-0.05 against out weights 3 / 5 / 8 and angle
-# weights 0.5 / 1 / 2: 5 and 0.5 lowest on both but for 0.05 (within 0.04 of the best).
+# Weights 5 and 0.5: the lowest p95 of those scanned (docs/decisions.md, boundary sampling).
 BOUNDARY_CANDIDATE_STEP = 0.1
 BOUNDARY_CHORD_RANGE = (0.6, 1.5)
 BOUNDARY_ARC_REACH = 1.5
@@ -67,31 +63,24 @@ BOUNDARY_ANGLE_WEIGHT = 0.5
 BOUNDARY_STARTS = 3
 HOLE_PHASES = 8
 # Texture meshes refined on thin parts (texture_mesh(refine_thin=True)): parts thinner than
-# THIN_THICKNESS x L keep the vertices of a remesh at L / THIN_REFINE (armadillo at 0.02-0.05:
-# 2 x / 2.5 left 24 crossing edges at 0.03; 3 x / 3 tiles).
+# THIN_THICKNESS x L keep the vertices of a remesh at L / THIN_REFINE (2 x and L / 2.5 left
+# crossings: docs/decisions.md, thin parts).
 THIN_THICKNESS = 3.0
 THIN_REFINE = 3.0
-# Repair (surface/repair.py) remeshes the thin parts within THIN_NEAR x L of the ends of texture
-# edges it would otherwise bisect there at L / THIN_REPAIR_REFINE. Armadillo, tiled texture mesh
-# at 0.02 / 0.05 (4012 / 632 triangles given): / 2: 4066 / 598 triangles, edge CV 0.21 / 0.26,
-# harmonic p95 1.59 / 2.12; / 3: 4796 / 808, CV 0.37 / 0.47, p95 1.59 / 2.11.
+# Repair (surface/tiling/repair.py) remeshes the thin parts within THIN_NEAR x L of the ends of
+# texture edges it would otherwise bisect there at L / THIN_REPAIR_REFINE (L / 3 tiled no better
+# than L / 2 and spread the edge lengths: docs/decisions.md, thin parts).
 THIN_NEAR = 2.0
 # Once a tiling is valid, input vertices farther than TIP_DISTANCE x L from the texture mesh
 # (and farther than (TIP_NEAR + 1) x L from a boundary loop) are on cut-off tips (claws, ear
 # tips); the farthest, TIP_SPACING x L apart, have the component remeshed at L / TIP_REFINE
 # within TIP_NEAR x L, kept if the tiling's conformal p95 falls. A rebuild that does not tile
 # is followed by the next (near, refine) of TIP_ATTEMPTS (a new draw of the holes' resampling
-# each: the bunny at 0.05's first left crossings at a hole). Armadillo at 0.05 with a sideways
-# triangle at a finger (before surface/sideways.py), unrelaxed p95 2.010: (1.5, 3), (1.5, 2.5)
-# and (1.0, 3) left crossings; (2.0, 3) 1.777 with 1314 triangles, (1.5, 3.5) 1.552 with 2778
-# (4.6 times the 598 asked for). Without it, (1.5, 3) tiles: 1.630 relaxed, 968 triangles.
-# Armadillo at 0.03 (16 tips): (near, refine, distance) (1.5, 3, 1.0) p95 1.584 -> 1.433;
-# (1.0, 3, 1.0) 1.463; (1.5, 3, 0.7) 1.395 but 10 repair rounds; (1.5, 2, 1.0) and
-# (2.0, 3, 1.0) left crossings after 12 rounds.
+# each: a rebuild can leave crossings at a torn hole). (1.5, 3, 1.0): the best of the
+# (near, refine, distance) scanned that tiles in few rounds (docs/decisions.md, thin parts).
 # Only tried where patches of more than TIP_WRAPPED_RATIO times their flat triangle's area
-# (geodesic sides) cover TIP_WRAPPED_AREA of the surface or more: p95 is about the worst 5%.
-# Armadillo: 1.8% / 6.8% / 15% at 0.02 / 0.03 / 0.05; at 400k faces and 0.01 0.35% (trying
-# there cost 40 s and kept nothing); spot at 0.06 4.2%.
+# (geodesic sides) cover TIP_WRAPPED_AREA of the surface or more: p95 is about the worst 5%,
+# and trying below that costs time and keeps nothing.
 TIP_WRAPPED_RATIO = 3.0
 TIP_WRAPPED_AREA = 0.01
 TIP_DISTANCE = 1.0
@@ -109,7 +98,7 @@ REFINE_FACTOR = 1.4
 REFINE_MAX_TRIES = 6
 # Draws of a component with boundary loops at each length before it is refined further,
 # while a draw is invalid or has an angle under SLIVER_ANGLE_DEG (issue 2: none under 15), round
-# which crowded interior vertices are collapsed first (remesh._without_slivers).
+# which crowded interior vertices are collapsed first (texture_mesh/remesh._without_slivers).
 BOUNDARY_DRAWS = 3
 SLIVER_ANGLE_DEG = 15.0
 
@@ -124,42 +113,32 @@ POINT_ON_SIDE_BARY = 1e-9
 # Geodesic path points are matched to mesh vertices and edges within this (x diagonal).
 PATH_POINT_REL = 1e-9
 # A path point matched farther than this (x diagonal) from its edge means the matching failed;
-# potpourri3d's points lie up to 2e-9 off on a disc's caps fanned into 96 slivers.
+# potpourri3d's points can lie a few 1e-9 off on fans of slivers (docs/decisions.md, geodesics).
 PATH_POINT_OFF_REL = 1e-7
 # Repair rounds trace their few new edges on the faces within this many chord lengths of each
-# edge's midpoint (surface/geodesics.py), not on the whole mesh.
+# edge's midpoint (surface/cut/geodesics.py), not on the whole mesh.
 GEODESIC_REGION = 2.0
 # More edges than this in a round are traced by boxes or one solver instead (finding the faces
 # around each costs more than a solver over a mesh of 100k faces).
 GEODESIC_LOCAL_MAX_EDGES = 500
 # A refined mesh of GEODESIC_CHUNKED_FACES faces or more is traced box by box, in worker
-# processes, each box holding about GEODESIC_CHUNK_FACES faces (a solver over 100k faces takes
-# 0.27 s to build, over 400k 1.56 s, over 1.6M 9.4 s; armadillo at 400k, scale 0.01: geodesics
-# 6.3 s on the whole mesh, 6.4 s in 3 boxes, 4.5 s in 7, in 2 processes).
+# processes, each box holding about GEODESIC_CHUNK_FACES faces (a solver's build time grows
+# faster than its size: docs/decisions.md, geodesics).
 GEODESIC_CHUNKED_FACES = 300_000
 GEODESIC_CHUNK_FACES = 60_000
 # A region holds the cells (faces nearest a texture vertex) of its texture vertices and of those
 # this many texture edges away.
 GEODESIC_CELL_RINGS = 2
-# Geodesic relaxation of the texture mesh after tiling (surface/geodesic_relax.py): when the
+# Geodesic relaxation of the texture mesh after tiling (surface/tiling/geodesic_relax.py): when the
 # geodesic shape p95 of its triangles is above GEODESIC_RELAX_ABOVE_P95, the interior vertices of
 # triangles distorted past GEODESIC_RELAX_DISTORTION take GEODESIC_RELAX_STEP of a step (to the
 # least MIPS energy of their geodesic star, or else to their neighbours' geodesic centroid), for
 # up to GEODESIC_RELAX_ROUNDS rounds that each lower the conformal p95 of the UV map by
 # GEODESIC_RELAX_MIN_GAIN; a vertex whose edges then cross is put back, up to
-# GEODESIC_RELAX_SETTLE_TRIES cuts a round. Harmonic p95 at 0.02/0.03/0.05, centroid rounds
-# judged by the shape p95 (2 at most) -> star-then-centroid rounds judged by the UV map (5):
-# armadillo 1.591/1.841/2.121 -> 1.506/1.696/2.009, bunny 1.428/1.484/1.919 -> 1.428/1.456/1.816
-# (1.917 at 0.05 once its smallest hole is walked from 8 phases: seed 1 gives 1.749),
-# alligator 1.618/1.777/2.384 -> 1.618/1.765/2.197, fandisk 1.430/1.438/1.628 ->
-# 1.417/1.406/1.522. The shape p95 misjudged rounds: on the armadillo at 0.03 star rounds took
-# it from 1.57 to 1.43 and the UV map's only from 1.84 to 1.71 (big patches with near-equal
-# sides: a patch of 5.6 tile areas with sides 0.97-1.02 L had mean distortion 1.86), and on the
-# alligator (free boundary sides) 2.89 -> 2.70 while the UV map's rose. Below 1.45 a round is
-# not worth its time (a cut of the whole mesh, 1.1 s on the bunny at 0.02, p95 1.43). Rounds
-# 2 / 3 / 5: bunny 0.03 p95 1.475 / 1.463 / 1.456 for 5.4 / 6.1 / 9.4 s of tiling, armadillo
-# 0.02 1.528 / 1.513 / 1.506 for 14.5 / 15.3 / 18.8 s: 3 (the small alligator would take 5:
-# 2.89 -> 2.41 with 3 and 2.20 with 5 at 0.05, in under a second).
+# GEODESIC_RELAX_SETTLE_TRIES cuts a round. Rounds are judged by the UV map's p95, not the
+# geodesic shapes' (which misjudge big patches with near-equal sides); below 1.45 a round (a cut
+# of the whole mesh) is not worth its time, and rounds past 3 gain little for their time
+# (docs/decisions.md, geodesic relaxation).
 GEODESIC_RELAX_ABOVE_P95 = 1.45
 GEODESIC_RELAX_DISTORTION = 1.2
 GEODESIC_RELAX_STEP = 0.8
@@ -167,36 +146,35 @@ GEODESIC_RELAX_ROUNDS = 3
 GEODESIC_RELAX_MIN_GAIN = 0.003
 GEODESIC_RELAX_SETTLE_TRIES = 3
 # The UV systems (mean-value, LSCM) are solved in runs of whole patches of about this many
-# unknowns, one factorisation each, UV_SOLVE_THREADS at a time (the bunny at 0.02 has 0.13M
-# harmonic unknowns, the armadillo at 1.6M faces 1.5M). The 400k armadillo's LSCM system (0.94M
-# unknowns): 1.93 s in runs of 250k, 1.59 s in runs of 50k, 0.98 s with 2 threads.
+# unknowns, one factorisation each, UV_SOLVE_THREADS at a time (smaller runs and two threads
+# solved faster: docs/decisions.md, UV).
 UV_BLOCK_UNKNOWNS = 50_000
 UV_SOLVE_THREADS = 2
 # Processes tracing those boxes at once (no more than the machine's cores).
 GEODESIC_WORKERS = 2
 # Rounds of local texture-mesh repair (slides, flips, bisections) before tiling gives up: a
-# slit tip in a boundary takes three (slide, slide back, split) and flips after; the bunny at
-# scale 0.05, with two slits, takes nine.
+# slit tip in a boundary takes three (slide, slide back, split) and flips after, two slits
+# about nine.
 REPAIR_MAX_ROUNDS = 12
 # A defective texture edge shorter than REPAIR_MIN_BISECT x L is not bisected again (three
-# halvings of L): where bisection keeps failing, edges went on to 0.024 L, then to zero length,
-# whose geodesic geometry-central does not return (armadillo at 0.03 refined on thin parts).
+# halvings of L): where bisection keeps failing, edges otherwise shrink to zero length, whose
+# geodesic geometry-central does not return.
 REPAIR_MIN_BISECT = 0.125
 # A tiling with BROKEN_AREA of its surface or more mapped with conformal distortion over
-# BROKEN_DISTORTION smears its tiles (surface/tiling.py): it fails like crossing geodesics.
+# BROKEN_DISTORTION smears its tiles (surface/tiling/loop.py): it fails like crossing geodesics.
 BROKEN_DISTORTION = 10.0
 BROKEN_AREA = 0.02
 # A tiling that fails suggests an edge length this many times the one it had.
 TILING_FINER_HINT = 0.7
 # A texture mesh draw that does not tile is followed by TILING_SEED_TRIES - 1 other seeds, then
 # the same at REFINE_FACTOR times finer lengths, at most TILING_FINER_TRIES times
-# (surface/tiled.py; the bunny at 0.06 tiles with seeds 0 and 3, not 1 and 2).
+# (surface/tiling/draws.py; a few seeds reach a draw that tiles: docs/decisions.md, draws).
 TILING_SEED_TRIES = 3
 TILING_FINER_TRIES = 2
 # No repair move puts a texture vertex within REPAIR_MIN_GAP x L of another: a slide to such a
-# place is dropped (a geodesic hugging the boundary up to the next boundary vertex: the
-# alligator at 0.1, seed 1), a bisection there splits its geodesic at these fractions instead
-# (an edge flipped back runs through the vertex that bisected it: the armadillo at 0.06).
+# place is dropped (its geodesic would hug the boundary up to the next boundary vertex), a
+# bisection there splits its geodesic at these fractions instead (an edge flipped back runs
+# through the vertex that bisected it).
 REPAIR_MIN_GAP = 0.01
 REPAIR_OFF_MIDDLE = (0.35, 0.65)
 # A repair flip needs its quad strictly convex: each of the two corners the flipped edge joins
@@ -209,28 +187,21 @@ FLAT_FACE_PASSES = 4
 # A face whose corners all lie on its patch's boundary and whose tile-space area (x2) is below
 # this (tile area 0.43) lies along one side: it is split open like an exactly collinear one.
 FLAT_FACE_UV_AREA = 1e-12
-# Boundary patches with their input-boundary sides free (surface/uv_free_side.py): a free
+# Boundary patches with their input-boundary sides free (surface/uv/free_side.py): a free
 # point further than FREE_SIDE_OUTSIDE outside the tile is put on the line of that tile edge
-# and the map solved again, up to FREE_SIDE_SOLVES solves (2-3 settle every shared mesh at
-# 0.02-0.05); a patch still outside keeps another map.
+# and the map solved again, up to FREE_SIDE_SOLVES solves (2-3 usually settle it); a patch
+# still outside keeps another map.
 FREE_SIDE_OUTSIDE = 1e-12
 FREE_SIDE_SOLVES = 5
-# Every patch's UVs are then refined by MIPS (surface/uv_mips.py): Gauss-Seidel sweeps of one
+# Every patch's UVs are then refined by MIPS (surface/uv/mips.py): Gauss-Seidel sweeps of one
 # Newton step per point (or per shared side point, gliding), halved up to MIPS_BACKTRACKS
 # times, until a sweep lowers the energy by under MIPS_SWEEP_GAIN of it or after MIPS_SWEEPS;
 # no face of a moved point's star falls below MIPS_AREA_FLOOR x its UV area at the start of
 # the sweep; a point stops when Newton's predicted decrease is below MIPS_DECREMENT x its
 # star's energy, and moves only with a face of distortion above MIPS_ACTIVE around it, in a
-# patch with a face above MIPS_PATCH_ACTIVE (the other patches are not even set up).
-# Alligator p95 at 0.03 / 0.05 after 10, 20, 40-50 sweeps: 1.418 / 1.676, 1.396 / 1.615,
-# 1.378 / 1.518-1.537 (the gain of 1e-4 stops it at 16 / 49). The bunny at 0.02 stops after a
-# few: p95 1.303 -> 1.270 / 1.275 / 1.287 with active 1.1 / 1.2 / 1.3 (every patch), for 0.9 /
-# 0.5 / 0.5 s. Patch bars 1.2 / 1.4 / 1.5 / 1.6 / 2.0 (active 1.2): bunny at 0.02 1.277 / 1.287 /
-# 1.292 / 1.295 / 1.301 in 0.38 / 0.18 / 0.2 / 0.10 / 0.07 s, alligator at 0.03 1.408 / 1.412 /
-# 1.418 / 1.420 / 1.453, at 0.05 1.543 / 1.546 / 1.547 / 1.545 / 1.613, armadillo at 0.03
-# 1.388 / 1.391 / 1.395 / 1.398 / 1.408, the armadillo subdivided to 400k faces at 0.01 (957k
-# output faces; 1.250 before) 1.226 / 1.235 / 1.239 / 1.243 / 1.247 in 3.1 / 2.3 / 1.7 / 1.5 /
-# 0.9 s.
+# patch with a face above MIPS_PATCH_ACTIVE (the other patches are not even set up). The gain
+# bar, not MIPS_SWEEPS, ends most runs; the active bars trade a little p95 for half the time
+# or less (docs/decisions.md, MIPS).
 MIPS_SWEEPS = 60
 MIPS_BACKTRACKS = 10
 MIPS_AREA_FLOOR = 0.2
@@ -238,14 +209,13 @@ MIPS_DECREMENT = 1e-6
 MIPS_ACTIVE = 1.2
 MIPS_PATCH_ACTIVE = 1.5
 MIPS_SWEEP_GAIN = 1e-4
-# Shared sides reparameterised (surface/uv_sides.py): each step along a side at least
-# SIDE_MIN_STEP times its arc-length step, so that the boundary stays strictly monotone (0.3 and
-# 0.6 measured the same: armadillo at 0.03 1.574 / 1.564, bunny at 0.05 1.632 / 1.634).
+# Shared sides reparameterised (surface/uv/sides.py): each step along a side at least
+# SIDE_MIN_STEP times its arc-length step, so that the boundary stays strictly monotone (0.3
+# and 0.6 measured the same: docs/decisions.md, conformal sides).
 SIDE_MIN_STEP = 0.3
 # Only patches whose flat triangle (geodesic sides) has conformal distortion above
 # SIDE_REPARAM_SHAPE, or whose area is more than SIDE_REPARAM_AREA off that triangle's, get the
-# sliding map; (1.2, 0.2) costs 0.01-0.02 of p95 against mapping all (armadillo at 0.02 1.364 /
-# 1.343, bunny at 0.02 1.303 / 1.287) and maps 35% of the 400k armadillo's patches at 0.01.
+# sliding map: a little p95 for about a third of the patches' work (docs/decisions.md).
 SIDE_REPARAM_SHAPE = 1.2
 SIDE_REPARAM_AREA = 0.2
 
@@ -273,12 +243,7 @@ TILE_BAND_SAMPLE_REL = 0.06
 # Worley: Poisson-disk distance r with density points per tile: r = sqrt(PACKING * area / n).
 WORLEY_PACKING = 0.7
 WORLEY_CANDIDATES_PER_AREA = 20  # dart-throwing candidates per r^2 of area
-WORLEY_ANCHOR_DISTANCE = (1.0, 1.1)  # corner anchors' distance range, in r
-WORLEY_BISECTOR = 1.85  # corner fill points on the bisectors, in anchor distances
 WORLEY_STRIP_REACH = 1.0  # strips extend this many r beyond the band
-# Strips keep this many r from the strips they may meet at a corner (any one of which may be
-# absent): looser than r, so that strips stay dense near corners.
-WORLEY_NEIGHBOUR_SPACING = 0.7
 WORLEY_DENSITY_RANGE = (2, 400)  # cells per tile
 WORLEY_MIN_SOFT_PX = 4.5  # cell borders fade over at least this many pixels
 TILE_MAX_BAND = 0.15  # band (gutter + filter reach) at most this fraction of the tile edge
@@ -293,7 +258,7 @@ PERLIN_KERNEL = 0.8
 PERLIN_MIN_SPACING_PX = 6.0  # octaves with a finer lattice than this are dropped
 PERLIN_SCALE = 21.5  # brings one octave's standard deviation to about 1
 PERLIN_ABS_SOFTNESS = 0.08  # ridge modes: |x| is sqrt(x^2 + s^2) - s
-PERLIN_RIDGE_LEVEL = 0.3  # ridge modes follow this level of the sum (corners sit at 0)
+PERLIN_RIDGE_LEVEL = 0.3  # ridge modes follow this level of the sum, not its zeros
 
 # Photo tiles (tiles/exemplar.py, tiles/graphcut.py, tiles/template.py)
 PHOTO_MIN_PX = 128  # shortest side of a usable photo
@@ -372,15 +337,16 @@ PHOTO_TRANSITION_WINDOW = 0.15
 PHOTO_TRANSITION_REACH = 0.3
 PHOTO_MATERIAL_DISK = 0.3
 
-# A texture triangle is poor, worth improving (surface/improve.py) and its star crowded
-# (surface/density.py), with an angle under this (issue 2 counts triangles with every angle at
+# A texture triangle is poor, worth improving (texture_mesh/improve.py) and its star crowded
+# (texture_mesh/density.py), with an angle under this (issue 2 counts triangles with every angle at
 # least 30 degrees); improve.py also counts one with an angle over 180 - 2 x this.
 POOR_ANGLE_DEG = 30.0
-# Regular texture triangles (surface/remesh.py, conformal_relax.py, valence_flips.py,
+# Regular texture triangles (texture_mesh/remesh.py, conformal_relax.py, valence_flips.py,
 # boundary_slide.py). Flip + relax rounds of the clean-up of poor triangles before the conformal
-# relaxation, which does the rest (4 rounds left the same figures; 1 left a fold on a thin torus).
+# relaxation, which does the rest (more rounds gained nothing, one can leave a fold on a thin
+# torus: docs/decisions.md, regularisation).
 IMPROVE_ROUNDS = 2
-# Conformal relaxation of the texture mesh (surface/conformal_relax.py): Gauss-Seidel sweeps of
+# Conformal relaxation of the texture mesh (texture_mesh/conformal_relax.py): Gauss-Seidel sweeps of
 # Newton steps on each free vertex's star (MIPS energy of the map onto the equilateral tile),
 # each step halved at most RELAX_BACKTRACKS times; no star triangle's area may fall below
 # RELAX_AREA_FLOOR of what it was at the start of the sweep.
@@ -388,37 +354,34 @@ RELAX_SWEEPS = 2
 RELAX_NEWTON_STEPS = 3
 RELAX_BACKTRACKS = 8
 RELAX_AREA_FLOOR = 0.2
-# Rounds of RELAX_SWEEPS sweeps and a boundary slide (3 x 3 sweeps: bunny 0.03 p95 1.61 for
-# 1.63, 0.02 s more; 3 x 1 or 2 x 3: 0.01-0.03 worse).
+# Rounds of RELAX_SWEEPS sweeps and a boundary slide (docs/decisions.md, regularisation).
 REGULARISE_ROUNDS = 3
 # A collapse or split that removes a texture triangle laid sideways across a thin limb must
-# leave every triangle it makes facing the surface with a cosine over this (surface/sideways.py).
+# leave every triangle it makes facing the surface with a cosine over this
+# (surface/texture_mesh/sideways.py).
 SIDEWAYS_FIX_FACING = 0.1
 # A sideways triangle is split at the input vertex farthest from it, among those closest to it
-# and within this x its mean edge length (the bunny's ear tip at 0.05 lies 2.5 L out: split
-# there, the three long edges took the edge CV from 0.146 to 0.170).
+# and within this x its mean edge length (a split at a far tip leaves three long edges).
 SIDEWAYS_TIP_REACH = 1.0
-# Density next to outlines (surface/density.py): interior vertices with an edge under
-# DENSITY_SHORT x L are collapsed and edges over DENSITY_LONG x L split, in at most
-# DENSITY_ROUNDS rounds (the alligator at 0.05, seeds 0-7, needs 4); short edges are collapsed
-# only while the triangle count is over (1 - DENSITY_COUNT_MARGIN), long ones split while under
-# (1 + DENSITY_COUNT_MARGIN) x area / (sqrt(3)/4 L^2) (issue 2 allows 10%). Scanned on the
-# alligator at 0.05, seeds 0-7: DENSITY_SHORT 0.6-0.75 changes nothing; DENSITY_LONG 1.25-1.35
-# splits more and raises the mean edge CV (0.183 -> 0.187-0.201); a margin of 0.08 lowers it to
-# 0.178 but lets the count reach 1.08.
+# Density next to outlines (surface/texture_mesh/density.py): interior vertices with an edge
+# under DENSITY_SHORT x L are collapsed and edges over DENSITY_LONG x L split, in at most
+# DENSITY_ROUNDS rounds; short edges are collapsed only while the triangle count is over
+# (1 - DENSITY_COUNT_MARGIN), long ones split while under (1 + DENSITY_COUNT_MARGIN) x
+# area / (sqrt(3)/4 L^2) (issue 2 allows 10%). A shorter DENSITY_LONG splits more and spreads
+# the edge lengths; a wider margin lets the count drift (docs/decisions.md, density).
 DENSITY_SHORT = 0.65
 DENSITY_LONG = 1.45
 DENSITY_ROUNDS = 4
 DENSITY_COUNT_MARGIN = 0.05
-# After each round, DENSITY_REGULARISE_ROUNDS relaxation rounds (1 left a triangle under 30
-# degrees on the alligator at 0.05, seed 3) within DENSITY_BAND_RINGS rings of the outlines.
+# After each round, DENSITY_REGULARISE_ROUNDS relaxation rounds (1 can leave a triangle under 30
+# degrees) within DENSITY_BAND_RINGS rings of the outlines.
 DENSITY_REGULARISE_ROUNDS = 2
 DENSITY_BAND_RINGS = 3
 # Components whose edge CV is over SPREAD_CV (issue 2's figure) have their positions settled
 # against it and, with at most SPREAD_MAX_TRIANGLES texture triangles, are searched for flips,
-# splits and collapses that lower it (surface/edge_spread.py): positions settled in up to
-# SPREAD_SETTLE_ROUNDS rounds of
-# SPREAD_ITERATIONS L-BFGS steps (each put back onto the surface), and
+# splits and collapses that lower it (surface/texture_mesh/edge_spread.py): positions settled in
+# up to SPREAD_SETTLE_ROUNDS rounds of SPREAD_ITERATIONS L-BFGS steps (each put back onto the
+# surface), and
 # SPREAD_MOVE_ITERATIONS within two rings of each move, which is kept when it lowers the
 # objective by SPREAD_MIN_GAIN, up to SPREAD_MAX_MOVES moves. Penalty weight SPREAD_PENALTY on
 # angles under SPREAD_ANGLE_DEG, on triangles with less than SPREAD_MIN_AREA x L^2 of area along the
@@ -431,8 +394,8 @@ SPREAD_ITERATIONS = 20
 SPREAD_SETTLE_ROUNDS = 20
 SPREAD_MOVE_ITERATIONS = 20
 SPREAD_MIN_GAIN = 1e-5
-# Moves are tried on the edges more than SPREAD_MIN_DEVIATION off the mean length (on the
-# alligator at 0.03, seed 1, all 21 moves kept were on edges 0.17-0.42 off it).
+# Moves are tried on the edges more than SPREAD_MIN_DEVIATION off the mean length (the moves
+# kept lie there: docs/decisions.md, edge spread).
 SPREAD_MIN_DEVIATION = 0.15
 SPREAD_MAX_MOVES = 200
 SPREAD_PENALTY = 50.0
@@ -456,13 +419,12 @@ SLIDE_MAX_SEGMENTS = 64
 # A slide keeps each boundary edge within this range x L (or no further out than it was).
 SLIDE_EDGE_RANGE = (0.8, 1.2)
 # Nor raise the ratio of the boundary's arc length to a boundary edge above this (or above what
-# it was): slides had walked the alligator's tail-tip vertex 0.36 L back, its last edge cutting
-# off a rounded tip 1.9 x its length, whose patch then shrank the texture 7 x there.
+# it was): slides otherwise walk a tip vertex back until its edge cuts the tip off, and that
+# patch shrinks the texture (docs/decisions.md, regularisation).
 SLIDE_MAX_ARC_RATIO = 1.25
-# Where a hole's arcs bulge (surface/remesh.py), points are added only while the boundary
-# edges stay longer than this x L (bunny edge CV at 0.02 / 0.05: 0.5 -> 0.139 / 0.170, 0.7 ->
-# 0.127 / 0.148, and p95 at 0.03 1.500 -> 1.496; the flipped UV face once seen at 0.7 was a
-# face flat along a patch side, split open since).
+# Where a hole's arcs bulge (surface/texture_mesh/remesh.py), points are added only while the
+# boundary edges stay longer than this x L (0.7 spreads the edge lengths less than 0.5:
+# docs/decisions.md, holes).
 BOUNDARY_EDGE_MIN = 0.7
 
 # Pictures (render/). The patch picture's views are as wide as the shape, up to

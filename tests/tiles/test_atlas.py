@@ -1,7 +1,14 @@
 import numpy as np
 import pytest
 
-from tritex.tiles.atlas import gutter_pixels, hexagonal_taps, layout_atlas, tile_to_px
+from tritex.tiles.atlas import (
+    ATLAS_APRON,
+    apron_px,
+    gutter_pixels,
+    hexagonal_taps,
+    layout_atlas,
+    tile_to_px,
+)
 from tritex.tiles.frames import CORNERS, distance_to_tile
 
 
@@ -41,3 +48,9 @@ def test_taps_are_invariant_under_turns_and_mirrors():
         moved = offsets @ m.T
         d = np.linalg.norm(moved[:, None] - offsets[None], axis=2).min(axis=1)
         assert d.max() < 1e-12
+
+
+@pytest.mark.parametrize(("size", "gutter", "expected"), [(256, 8, 24), (64, 8, 8), (512, 4, 48)])
+def test_apron_is_the_wider_of_the_gutter_and_a_fraction_of_the_tile(size, gutter, expected):
+    assert apron_px(size, gutter) == expected
+    assert apron_px(size, gutter) >= max(gutter, ATLAS_APRON * size)

@@ -1,9 +1,11 @@
 import numpy as np
 import pytest
 
+from tests.outside_checkers import check_tileset, outside_check
 from tests.tiles.conftest import SMALL, small_tileset
 from tritex.errors import ParameterError
 from tritex.tiles import PRESETS, generate_tileset
+from tritex.tiles.atlas import apron_px
 from tritex.tiles.continuity import edge_errors
 from tritex.tiles.frames import CORNERS
 from tritex.tiles.generate import material_weights
@@ -77,3 +79,25 @@ def test_worst_presets_are_continuous_at_256_px(preset):
     ts = generate_tileset(preset=preset, conditions=4, tile_size=256, seed=0)
     err = edge_errors(ts, np.linspace(0.1, 0.9, 33), (0.0, 1.0, 2.0, -1.0, -2.0))
     assert err.max() <= 3.0 and err.mean() <= 0.5
+
+
+def test_material_transition_tiles_keep_contrast_and_stay_continuous(tmp_path):
+    generate_tileset(materials={"forest": "fbm", "ground": "stone"}, conditions=1,
+                     tile_size=256).save(tmp_path)
+    # Held at seed 0 with the apron and picked Perlin draws.
+    assert outside_check("check_homogeneity.py", tmp_path)["worst"] <= 0.06
+    continuity = check_tileset(tmp_path)
+    assert continuity["edge_error_mean"] <= 0.5 and continuity["edge_error_max"] <= 3
+
+
+@pytest.mark.parametrize("preset", ["fbm", "cells"])
+def test_atlas_is_shaded_out_to_the_apron(preset):
+    # Beyond the gutter the tile's field goes on to the apron, not the flat fill.
+    ts = generate_tileset(preset=preset, conditions=2, tile_size=256)
+    outer = apron_px(256, ts.gutter_px)
+    assert outer > ts.gutter_px
+    t = np.linspace(0.3, 0.7, 60)
+    for k in range(len(ts)):
+        out = np.column_stack([t, np.full_like(t, -(outer - 2) / 256)])  # below edge 0
+        px = np.floor(ts.tile_px(k, out)).astype(int)
+        assert ts.atlas[px[:, 1], px[:, 0]].std(axis=0).max() > 2.0

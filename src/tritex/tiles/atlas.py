@@ -16,6 +16,11 @@ import numpy as np
 
 from .frames import SQRT3_2, distance_to_boundary, distance_to_tile
 
+# Beyond the gutter the atlas shades each tile's field on to this fraction of the tile edge:
+# three times the scale of features, what a local statistic or a coarse mip level reads past
+# an edge (else it reads the neighbour's gutter, a jump, or the flat fill).
+ATLAS_APRON = 3.0 / 32.0
+
 
 @dataclass(frozen=True)
 class AtlasLayout:
@@ -70,6 +75,12 @@ def layout_atlas(n_tiles: int, tile_size: int, gutter: int) -> AtlasLayout:
             corners[k] = [[x + t, top], [x, top], [x + t / 2, top + height]]
     width = int(np.ceil(g + (cols - 1) * step + t + g))
     return AtlasLayout((int(rows * row_h), width), corners)
+
+
+def apron_px(tile_size: int, gutter: int) -> int:
+    """Pixels round each tile the atlas is laid out for and shaded over: the gutter (the
+    guaranteed-continuous width) or ``ATLAS_APRON`` of the tile edge, whichever is wider."""
+    return max(gutter, int(np.ceil(ATLAS_APRON * tile_size)))
 
 
 def tile_to_px(corners_px, points) -> np.ndarray:

@@ -34,7 +34,7 @@ instead the *seams* carry the corner::
 1. A placement search puts every strip where both its ends fall on pixels of the photo's
    median colour ``c`` and median local detail (a calm end would show a flat disk at every
    vertex, a busy one a star of seams).
-2. An additive bump of radius ``PHOTO_CORNER_BUMP`` moves every source (strip ends; interior
+2. An additive bump of radius ``PHOTO_END_BUMP`` moves every source (strip ends; interior
    sources at all three tile corners) to exactly ``c`` at the corners it may show. It shifts
    the level only, by what the search left over, and keeps the photo's detail (no flat blob).
 3. Near a corner each band narrows to a thin cone (``in_band``), so the bands of two edges
@@ -50,6 +50,7 @@ See docs/tiles.md ("Tiles from a photo") and docs/images/photo-corner.png.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -58,7 +59,6 @@ from ..errors import ParameterError, TileSetError, check_range
 from ..tolerances import (
     PHOTO_BAND_SMOOTH_PX,
     PHOTO_CENTRE_DISK,
-    PHOTO_CORNER_BUMP,
     PHOTO_CORNER_CONE_DEG,
     PHOTO_CORNER_CORE_PX,
     PHOTO_CORNER_DISK,
@@ -84,7 +84,7 @@ from ..tolerances import (
     TILE_MAX_VARIANTS,
     TILE_SIZE_RANGE,
 )
-from .atlas import layout_atlas, render_atlas, tile_to_px
+from .atlas import apron_px, layout_atlas, render_atlas, tile_to_px
 from .conditions import ConditionSet
 from .frames import CORNERS, EDGE_DIR, EDGE_NORMAL, SQRT3_2, distance_to_tile, strip_transform
 from .graphcut import expand_labels, seam_mask
@@ -95,6 +95,42 @@ ANGLES = np.arange(6) * (np.pi / 3.0)
 # The rhombus of an edge in its strip frame: the two tiles sharing the edge.
 RHOMBUS = np.array([[0.0, 0.0], [1.0, 0.0], [0.5, SQRT3_2], [0.5, -SQRT3_2]])
 CENTROID = CORNERS.mean(axis=0)
+# Where a strip's statistics are scored: along its edge and either side, within the band the
+# homogeneity of edges is judged over (strip frame).
+EDGE_LINE = np.array([[x, y] for x in np.linspace(0.04, 0.96, 16) for y in (-0.03, 0.0, 0.03)])
+# ... and an interior source's: a ring round the centroid, where interiors show (tile space).
+INTERIOR_POINTS = CENTROID + 0.14 * np.array(
+    [[np.cos(a), np.sin(a)] for a in np.arange(6) * np.pi / 3] + [[0.0, 0.0]])
+# Where a strip's own contrast gain is judged (strip frame): along its edge, off its ends.
+STRIP_MIDDLE = np.array([[0.3, 0.0], [0.5, 0.0], [0.7, 0.0]])
+# Radius (tile units) of the additive bump that moves each source's level round a corner
+# it may show to the corner colour: the corner region and the reach of statistics about it.
+PHOTO_END_BUMP = 0.1
+# Local contrast round a strip end or tile corner is judged over a Gaussian of this many
+# times the scale of features: the corner region and the reach of statistics about it.
+PHOTO_END_WINDOW = 1.5
+# Contrast gains set round strip ends and tile corners blend into the source's own gain
+# within this radius (tile units): the corner region and the reach of statistics about it.
+PHOTO_END_GAIN_RADIUS = 0.22
+# The soft band's detail is restored relative to the photo smoothed by this sigma (tile px):
+# frequencies between it and PHOTO_BAND_SMOOTH_PX are amplified, at most by the gain below.
+PHOTO_RESTORE_PX = 4.0
+PHOTO_RESTORE_MAX_GAIN = 1.25
+# ... and frequencies between PHOTO_RESTORE_PX and this sigma (tile px, the scale of features
+# at 256 px tiles) make up the local contrast the finest ones lack, at most by this gain.
+PHOTO_RESTORE_MID_PX = 8.0
+PHOTO_RESTORE_MID_MAX_GAIN = 1.3
+# Gradient weighting of graph-cut seams (colour units, 0-1; graphcut.expand_labels): seams
+# through detail cost no more than through flat regions, so cuts do not favour flat ones.
+PHOTO_SEAM_DETAIL = 0.05
+# Bounds of the contrast gain that makes each source typical where it shows.
+PHOTO_GAIN_RANGE = (0.8, 1.5)
+# Weight of typical statistics along an edge (or over an interior) against typical corners.
+PHOTO_TYPICAL_WEIGHT = 10.0
+# Round each corner the detail is amplified so that local contrast over the scale of features
+# sees no flat core: at most by this gain (a ring brighter than the texture would show) ...
+PHOTO_CORNER_MAX_GAIN = 1.5
+PHOTO_CORNER_GAIN_ROUNDS = 4  # ... found by this many fixed-point rounds (converged by then)
 
 
 @dataclass(frozen=True)
@@ -179,15 +215,63 @@ def as_photo_image(image, name: str = "photo") -> np.ndarray:
 
 def prepare_photo(image, scale: float, name: str = "photo") -> Photo:
     """Smooth ``image`` by ``PHOTO_SMOOTH_PX`` and ``PHOTO_BAND_SMOOTH_PX`` tile pixels
-    (``scale`` photo pixels per tile pixel) and compute cubic-spline coefficients of both."""
+    (``scale`` photo pixels per tile pixel) and compute cubic-spline coefficients of both.
+
+    The softer image keeps the sharp one's detail energy: its band of frequencies between the
+    soft scale and the scale of features is amplified (:func:`restored_soft`)."""
     from scipy.ndimage import gaussian_filter, spline_filter
 
-    def coeffs(sigma):
-        return np.stack([spline_filter(gaussian_filter(image[..., c], sigma * scale,
-                                                       mode="mirror"), order=3, mode="mirror")
+    def smooth(sigma):
+        return np.stack([gaussian_filter(image[..., c], sigma * scale, mode="mirror")
                          for c in range(image.shape[2])])
 
-    return Photo(coeffs(PHOTO_SMOOTH_PX), coeffs(PHOTO_BAND_SMOOTH_PX), image, name)
+    def coeffs(img):
+        return np.stack([spline_filter(ch, order=3, mode="mirror") for ch in img])
+
+    sharp = smooth(PHOTO_SMOOTH_PX)
+    soft = restored_soft(sharp, smooth(PHOTO_BAND_SMOOTH_PX), smooth(PHOTO_RESTORE_PX),
+                         smooth(PHOTO_RESTORE_MID_PX), PHOTO_RESTORE_MID_PX * scale)
+    return Photo(coeffs(sharp), coeffs(soft), image, name)
+
+
+def restored_soft(sharp, soft, low, lower, sigma: float) -> np.ndarray:
+    """The soft image with the sharp one's detail energy, (c, h, w) float64 (every argument
+    (c, h, w), ``soft`` to ``lower`` smoothed ever more).
+
+    ``lower + g2 (low - lower) + g1 (soft - low)``: ``g1`` gives it the mean squared gradient
+    of ``sharp`` (the soft image's fine detail at full contrast, without the finest frequencies
+    that bilinear lookups on turned grids disagree on), within ``PHOTO_RESTORE_MAX_GAIN``;
+    ``g2`` then gives it the sharp image's local variance over ``sigma`` photo pixels (the
+    scale of features), within ``PHOTO_RESTORE_MID_MAX_GAIN`` (coarser detail costs continuity
+    little, as lookups interpolate it well).
+    """
+    from scipy.ndimage import gaussian_filter
+
+    def grad2(a, b):
+        ga, gb = np.gradient(a, axis=(1, 2)), np.gradient(b, axis=(1, 2))
+        return sum(float((x * y).sum()) for x, y in zip(ga, gb, strict=True))
+
+    def local_var(a, b):
+        def g(x):
+            return np.stack([gaussian_filter(ch, sigma, mode="mirror") for ch in x])
+        return float((g(a * b) - g(a) * g(b)).sum())
+
+    fine = soft - low
+    out = low + _gain(grad2, low, fine, grad2(sharp, sharp), PHOTO_RESTORE_MAX_GAIN) * fine
+    mid = low - lower
+    return out + (_gain(local_var, out, mid, local_var(sharp, sharp),
+                        PHOTO_RESTORE_MID_MAX_GAIN) - 1.0) * mid
+
+
+def _gain(form, base, part, target: float, cap: float) -> float:
+    """The ``g`` in [1, ``cap``] for which ``form(x, x) = target``, ``x = base + (g - 1)
+    part`` (``form`` bilinear and positive, ``base`` including ``part`` once)."""
+    rest = base - part
+    a, b, c = form(part, part), form(rest, part), form(rest, rest) - target
+    if a <= 0:
+        return 1.0
+    g = (-b + np.sqrt(max(b * b - a * c, 0.0))) / a  # a g^2 + 2 b g + c = 0
+    return float(min(max(g, 1.0), cap))
 
 
 @dataclass(frozen=True)
@@ -215,6 +299,13 @@ class Source:
         Half-width (frame units, vertically) of the blend across ``seam``: the two tiles on an
         edge sample the strip on differently turned pixel grids, which a hard step would set
         apart.
+    gain : float
+        Contrast about ``centre`` (c,) float64 (the corner colour), so that the region the
+        source shows has the photo's typical contrast (:meth:`Typical.gain`).
+    gain_points : (e, 2) float64
+        Frame points (strip ends, tile corners) round which the contrast is ``gains`` (e,)
+        float64 instead, blending back to ``gain`` at ``PHOTO_END_GAIN_RADIUS``: every tile
+        round a vertex shows these few photo spots, so they must be typical themselves.
     """
 
     maps: np.ndarray
@@ -224,6 +315,10 @@ class Source:
     frame: tuple = (np.eye(2), np.zeros(2))
     soft: np.ndarray | None = None
     feather: float = 0.0
+    gain: float = 1.0
+    centre: np.ndarray | None = None
+    gain_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    gains: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def laid(self, edge: int, flipped: bool) -> Source:
         """This strip laid on tile edge ``edge`` (turned 180 degrees for a ``Ē`` label)."""
@@ -253,6 +348,12 @@ class Source:
                 soft = _apply(photo, self.maps[j], q[sel][near], soft=True)
                 col[near] += w[sel][near, None] * (soft - col[near])
             out[sel] += part[sel, None] * col
+        if self.centre is not None:
+            gain = np.full(len(q), self.gain)
+            for centre, local in zip(self.gain_points, self.gains, strict=True):
+                r2 = ((q - centre) ** 2).sum(axis=1) / PHOTO_END_GAIN_RADIUS**2
+                gain += np.clip(1.0 - r2, 0.0, None) ** 2 * (local - self.gain)
+            out = self.centre + gain[:, None] * (out - self.centre)
         for centre, delta in zip(self.bumps, self.deltas, strict=True):
             r2 = ((q - centre) ** 2).sum(axis=1) / bump_radius**2
             out += (np.clip(1.0 - r2, 0.0, None) ** 2)[:, None] * delta
@@ -351,23 +452,15 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
     scale = _scale(image, tile_size, margin)
     prepared = prepare_photo(image, scale, name)
     rng = np.random.default_rng([seed, 0])
-    corner, cost = corner_cost(image, scale)
+    corner, cost = corner_cost(image, scale, tile_size)
     strips = place_strips(prepared, cs, cost, corner, scale, tile_size, margin, rng)
 
     sigs = np.repeat(cs.signatures(), variants, axis=0)
-    layout = layout_atlas(len(sigs), tile_size, gutter)
+    outer = apron_px(tile_size, gutter)
+    layout = layout_atlas(len(sigs), tile_size, outer)
     cut = Cutter(tile_size, gutter)
-    tiles = []
-    for k, sig in enumerate(sigs):
-        trng = np.random.default_rng([seed, 1, k])
-        edges = [strips[cs.label_type[s]].laid(i, bool(cs.flipped[s]))
-                 for i, s in enumerate(sig)]
-        interiors = [interior_source(prepared, cost, corner, scale, tile_size, margin, trng)
-                     for _ in range(PHOTO_INTERIOR_SOURCES)]
-        sources = edges + interiors
-        colours = [s.colour(prepared, cut.points, PHOTO_CORNER_BUMP) for s in sources]
-        tiles.append((sources, cut.compose(colours, corner)))
-
+    tiles = [compose_tile(prepared, cs, sig, strips, cost, corner, scale, margin, cut,
+                          np.random.default_rng([seed, 1, k])) for k, sig in enumerate(sigs)]
     labels = np.full(layout.shape, -1, dtype=np.int64)
     owner = np.full(layout.shape, -1, dtype=np.int64)
 
@@ -377,20 +470,38 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
         out = np.zeros((len(pts), prepared.coeffs.shape[0]))
         for lbl in np.unique(lab):
             sel = lab == lbl
-            out[sel] = sources[lbl].colour(prepared, pts[sel], PHOTO_CORNER_BUMP)
-        out += corner_core(pts, tile_size)[:, None] * (corner - out)
+            out[sel] = sources[lbl].colour(prepared, pts[sel], PHOTO_END_BUMP)
+        out = corner_pull(out, pts, corner, tile_size)
         px = np.floor(tile_to_px(layout.corners_px[k], pts)).astype(np.int64)
         labels[px[:, 1], px[:, 0]] = lab
         owner[px[:, 1], px[:, 0]] = k
         return np.repeat(out, 3 // out.shape[1], axis=1)
 
-    atlas = render_atlas(layout, tile_size, gutter, shade)
+    atlas = render_atlas(layout, tile_size, outer, shade)
     mats = np.zeros((len(sigs), 3), dtype=np.int64)
     generator = {"kind": "photo", "photo": name, "scale": round(float(scale), 6),
                  "variants": variants, "seed": seed,
                  "corner_colour": np.round(corner, 6).tolist()}
     ts = TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter, generator)
     return ExemplarResult(ts, labels, owner, prepared)
+
+
+def compose_tile(photo: Photo, cs, sig, strips, cost: Typical, corner, scale: float,
+                 margin: float, cut: Cutter, rng) -> tuple:
+    """The sources of the tile with signature ``sig`` (3,) (its edges' strips laid, then
+    ``PHOTO_INTERIOR_SOURCES`` interior sources) and its label raster (:meth:`Cutter.compose`).
+
+    Returns
+    -------
+    sources : list of Source
+    raster : (ny, nx) int64
+    """
+    edges = [strips[cs.label_type[s]].laid(i, bool(cs.flipped[s])) for i, s in enumerate(sig)]
+    interiors = [interior_source(photo, cost, corner, scale, cut.t, margin, rng)
+                 for _ in range(PHOTO_INTERIOR_SOURCES)]
+    sources = edges + interiors
+    colours = [s.colour(photo, cut.points, PHOTO_END_BUMP) for s in sources]
+    return sources, cut.compose(colours, corner)
 
 
 def check_tile_params(tile_size: int, gutter, variants: int, seed: int) -> int:
@@ -433,19 +544,59 @@ def _turn(theta: float) -> np.ndarray:
     return np.array([[c, -s], [s, c]]) @ np.diag([1.0, -1.0])
 
 
-def corner_cost(image, scale: float):
-    """The common corner colour and, per photo pixel, how bad a strip end it would be.
+@dataclass(frozen=True)
+class Typical:
+    """Where the photo is typical: what placements of strips and interior sources are scored by.
 
-    A good end is *typical*: close to the corner colour (the photo's median, smoothed over
-    ``PHOTO_CORNER_SMOOTH_PX``) and with the photo's median local detail (a calm end would
-    show a flat disk at every vertex, a busy one a star of seams).
+    Attributes
+    ----------
+    ends : (h, w) float64
+        How bad a corner each photo pixel would be: the squared distance of its local mean
+        to the corner colour (over the photo's variance) plus the squared relative distance of
+        its local detail to the photo's root-mean-square detail.
+    stats : (s, h, w) float64
+        Local statistics at the feature scale (grey mean, contrast, edge density), each over
+        its photo-wide mean: 1 where the photo is typical.
+    contrast : float
+        The photo's mean local contrast (grey standard deviation over ``PHOTO_END_WINDOW``
+        times the scale of features): what every source is brought to where it shows.
+    """
+
+    ends: np.ndarray
+    stats: np.ndarray
+    contrast: float = 1.0
+
+    def line_cost(self, origins, offsets) -> np.ndarray:
+        """(...) float64 squared departure from 1 of the statistics averaged over photo pixel
+        ``offsets`` (k, 2) int from each of ``origins`` (..., 2) int."""
+        acc = np.zeros((len(self.stats),) + origins.shape[:-1])
+        for d in offsets:
+            acc += self.stats[:, origins[..., 1] + d[1], origins[..., 0] + d[0]]
+        return (((acc / len(offsets)) - 1.0) ** 2).sum(axis=0)
+
+    def gain(self, origin, offsets) -> float:
+        """The contrast gain that makes the photo typical (contrast and edge density 1 on
+        average) over pixel ``offsets`` (k, 2) int from ``origin`` (2,) int, within
+        ``PHOTO_GAIN_RANGE``."""
+        px = np.clip(np.asarray(origin) + offsets, 0, np.array(self.ends.shape[::-1]) - 1)
+        level = self.stats[1:, px[:, 1], px[:, 0]].mean()
+        return float(np.clip(1.0 / max(level, 1e-6), *PHOTO_GAIN_RANGE))
+
+
+def corner_cost(image, scale: float, tile_size: int):
+    """The common corner colour (the photo's mean) and where the photo is typical.
+
+    A good strip end is *typical*: close to the corner colour and with the photo's
+    root-mean-square local detail over ``PHOTO_CORNER_SMOOTH_PX`` (a calm end would show a
+    flat disk at every vertex, a busy one a star of seams); a good strip or interior is typical
+    at the scale of features (1/32 of the tile edge) along its edge or over the tile.
 
     Returns
     -------
     corner : (c,) float64
-    cost : (h, w) float64
+    typical : Typical
     """
-    from scipy.ndimage import gaussian_filter
+    from scipy.ndimage import gaussian_filter, sobel
 
     r = PHOTO_CORNER_SMOOTH_PX * scale
     mean = np.stack([gaussian_filter(image[..., c], r, mode="mirror")
@@ -453,19 +604,36 @@ def corner_cost(image, scale: float):
     sq = np.stack([gaussian_filter(image[..., c] ** 2, r, mode="mirror")
                    for c in range(image.shape[2])], axis=-1)
     detail = np.sqrt(np.clip(sq - mean**2, 0.0, None).sum(axis=-1))
-    corner = np.median(mean.reshape(-1, mean.shape[2]), axis=0)
-    return corner, ((mean - corner) ** 2).sum(axis=-1) + (detail - np.median(detail)) ** 2
+    corner = image.reshape(-1, image.shape[2]).mean(axis=0)
+    spread = image.reshape(-1, image.shape[2]).var(axis=0).sum() + 1e-12
+    rms = np.sqrt((detail**2).mean()) + 1e-12
+    ends = ((mean - corner) ** 2).sum(axis=-1) / spread + (detail / rms - 1.0) ** 2
+    grey = image.mean(axis=-1)
+    sigma = max(scale * tile_size / 32.0, 1.0)  # the scale of features
+    m = gaussian_filter(grey, sigma, mode="mirror")
+    contrast = np.sqrt(np.clip(gaussian_filter(grey**2, sigma, mode="mirror") - m**2, 0, None))
+    s = gaussian_filter(grey, 0.8 * scale, mode="mirror")
+    edges = np.sqrt(gaussian_filter(sobel(s, 0) ** 2 + sobel(s, 1) ** 2, sigma, mode="mirror"))
+    stats = np.stack([m, contrast, edges])
+    stats /= stats.reshape(3, -1).mean(axis=1)[:, None, None] + 1e-12
+    # A corner shows its surroundings at the scale of features too.
+    ends = ends + PHOTO_TYPICAL_WEIGHT * ((stats - 1.0) ** 2).sum(axis=0)
+    window = PHOTO_END_WINDOW * sigma
+    level = gaussian_filter(grey, window, mode="mirror")
+    seen = np.sqrt(np.clip(gaussian_filter(grey**2, window, mode="mirror") - level**2, 0, None))
+    return corner, Typical(ends, stats, float(seen.mean()))
 
 
-def place_strips(photo: Photo, cs, cost, corner, scale: float, tile_size: int, margin: float,
-                 rng) -> list:
+def place_strips(photo: Photo, cs, cost: Typical, corner, scale: float, tile_size: int,
+                 margin: float, rng) -> list:
     """One strip :class:`Source` per edge type of ``cs``, in its strip frame.
 
     Each strip's rhombus (plus ``margin`` tile pixels) lies in the photo, turned by a multiple
-    of 60 degrees, where ``cost`` at its two ends is low; strips placed earlier push later
-    ones away (less visible repetition). Symmetric types get their seam (module docstring).
+    of 60 degrees, where the photo is typical along its edge and at its two ends (``cost``);
+    strips placed earlier push later ones away (less visible repetition). Symmetric types get
+    their seam (module docstring).
     """
-    h, w = cost.shape
+    h, w = cost.ends.shape
     unit = scale * tile_size
     centres = []
     strips = []
@@ -480,12 +648,14 @@ def place_strips(photo: Photo, cs, cost, corner, scale: float, tile_size: int, m
                 continue
             end = np.round(rel[1]).astype(int)
             ys, xs = np.mgrid[lo[1]:hi[1], lo[0]:hi[0]]
-            total = cost[ys, xs] + cost[ys + end[1], xs + end[0]]
-            mid = np.stack([xs, ys], axis=-1) + rel[1] / 2
+            origins = np.stack([xs, ys], axis=-1)
+            total = (cost.ends[ys, xs] + cost.ends[ys + end[1], xs + end[0]]
+                     + PHOTO_TYPICAL_WEIGHT * cost.line_cost(origins, _offsets(EDGE_LINE, m)))
+            mid = origins + rel[1] / 2
             for c in centres:
                 d2 = ((mid - c) ** 2).sum(axis=-1)
-                total = total + np.median(cost) * np.exp(-d2 / (2 * (0.3 * unit) ** 2))
-            total = total + rng.random(total.shape) * 0.05 * np.median(cost)
+                total = total + np.median(total) * np.exp(-d2 / (2 * (0.3 * unit) ** 2))
+            total = total + rng.random(total.shape) * 0.05 * np.median(total)
             j = np.unravel_index(np.argmin(total), total.shape)
             if best is None or total[j] < best[0]:
                 best = (total[j], m, np.array([xs[j] + 0.5, ys[j] + 0.5]))
@@ -498,10 +668,13 @@ def place_strips(photo: Photo, cs, cost, corner, scale: float, tile_size: int, m
             maps = np.stack([maps[0], turned])
             seam = symmetric_seam(photo, maps, tile_size, margin)
         soft = np.array([PHOTO_SOFT_CORE_PX, PHOTO_SOFT_CORE_PX + PHOTO_SOFT_RAMP_PX])
-        strip = Source(maps, seam, soft=soft / tile_size,
-                       feather=PHOTO_SEAM_FEATHER_PX / tile_size)
+        origin = np.floor(o).astype(np.int64)
         ends = np.array([[0.0, 0.0], [1.0, 0.0]])
-        deltas = corner - strip.colour(photo, ends, PHOTO_CORNER_BUMP)
+        strip = Source(maps, seam, soft=soft / tile_size,
+                       feather=PHOTO_SEAM_FEATHER_PX / tile_size, centre=corner,
+                       gain=cost.gain(origin, _offsets(EDGE_LINE, m)))
+        strip = with_end_gains(strip, photo, cost, ends, STRIP_MIDDLE, tile_size)
+        deltas = corner - end_levels(strip, photo, ends, tile_size)
         strips.append(replace(strip, bumps=ends, deltas=deltas))
     return strips
 
@@ -539,8 +712,13 @@ def symmetric_seam(photo: Photo, maps, tile_size: int, margin: float) -> np.ndar
     return np.column_stack([x, np.concatenate([f, -f[-2::-1]])])
 
 
-def interior_source(photo: Photo, cost, corner, scale: float, tile_size: int, margin: float,
-                    rng) -> Source:
+def _offsets(points, m) -> np.ndarray:
+    """(k, 2) int64 photo pixel offsets of frame points (k, 2) under the linear map ``m``."""
+    return np.round(np.asarray(points) @ m.T).astype(np.int64)
+
+
+def interior_source(photo: Photo, cost: Typical, corner, scale: float, tile_size: int,
+                    margin: float, rng) -> Source:
     """A photo region over the whole tile, turned by a multiple of 60 degrees, pulled to the
     corner colour at the three tile corners.
 
@@ -554,13 +732,62 @@ def interior_source(photo: Photo, cost, corner, scale: float, tile_size: int, ma
     for theta, o in zip(ANGLES[turns], centres, strict=True):
         m = scale * tile_size * _turn(theta)
         px = np.floor((CORNERS - CENTROID) @ m.T + o).astype(np.int64)
-        px = np.clip(px, 0, np.array(cost.shape[::-1]) - 1)
-        score = cost[px[:, 1], px[:, 0]].sum()
+        px = np.clip(px, 0, np.array(cost.ends.shape[::-1]) - 1)
+        inner = np.clip(_offsets(INTERIOR_POINTS - CENTROID, m) + np.floor(o).astype(np.int64),
+                        0, np.array(cost.ends.shape[::-1]) - 1)
+        score = (cost.ends[px[:, 1], px[:, 0]].sum()
+                 + PHOTO_TYPICAL_WEIGHT * cost.line_cost(np.zeros(2, np.int64), inner))
         if best is None or score < best[0]:
-            best = (score, np.hstack([m, (o - m @ CENTROID)[:, None]])[None])
-    source = Source(best[1])
-    deltas = corner - source.colour(photo, CORNERS, PHOTO_CORNER_BUMP)
+            best = (score, np.hstack([m, (o - m @ CENTROID)[:, None]])[None], inner)
+    source = Source(best[1], gain=cost.gain(np.zeros(2, np.int64), best[2]), centre=corner)
+    source = with_end_gains(source, photo, cost, CORNERS, CENTROID[None], tile_size)
+    deltas = corner - end_levels(source, photo, CORNERS, tile_size)
     return replace(source, bumps=CORNERS.copy(), deltas=deltas)
+
+
+def with_end_gains(source: Source, photo: Photo, cost: Typical, ends, middle,
+                   tile_size: int) -> Source:
+    """``source`` with the contrast gains that give its rendered detail (soft bands and
+    smoothing included) the photo's typical local contrast ``cost.contrast``, within
+    ``PHOTO_GAIN_RANGE``: its own gain judged at frame points ``middle`` (m, 2), and gains
+    round its frame points ``ends`` (e, 2), which every tile round a vertex shows."""
+    middle = np.asarray(middle, dtype=np.float64)
+    seen = np.mean([_rendered_contrast(source, photo, q, tile_size) ** 2 for q in middle])
+    gain = float(np.clip(source.gain * cost.contrast / np.sqrt(seen), *PHOTO_GAIN_RANGE))
+    source = replace(source, gain=gain)
+    gains = [np.clip(gain * cost.contrast / _rendered_contrast(source, photo, q, tile_size),
+                     *PHOTO_GAIN_RANGE) for q in np.asarray(ends, dtype=np.float64)]
+    return replace(source, gain_points=np.asarray(ends, dtype=np.float64).copy(),
+                   gains=np.array(gains))
+
+
+def _rendered_contrast(source: Source, photo: Photo, point, tile_size: int) -> float:
+    """Grey standard deviation of ``source`` over :func:`_window` round frame point ``point``
+    (2,)."""
+    grid, weight = _window(tile_size)
+    a, b = source.frame
+    grey = source.colour(photo, (point + grid) @ a.T + b, PHOTO_END_BUMP).mean(axis=1)
+    return float(np.sqrt(max(weight @ grey**2 - (weight @ grey) ** 2, 1e-12)))
+
+
+def end_levels(source: Source, photo: Photo, ends, tile_size: int) -> np.ndarray:
+    """(e, c) float64 local mean colour of ``source`` over :func:`_window` round each frame
+    point of ``ends`` (e, 2): the level a corner bump moves to the corner colour (one pixel's
+    value would shift a whole disk by the photo's pixel noise)."""
+    grid, weight = _window(tile_size)
+    a, b = source.frame
+    return np.array([weight @ source.colour(photo, (end + grid) @ a.T + b, PHOTO_END_BUMP)
+                     for end in np.asarray(ends, dtype=np.float64)])
+
+
+def _window(tile_size: int):
+    """A Gaussian window of ``PHOTO_END_WINDOW`` times the scale of features: (k, 2) float64
+    tile-unit offsets (every other pixel) and (k,) float64 weights summing to 1."""
+    sigma = tile_size / 32.0  # the scale of features
+    u = np.arange(-3.0 * sigma, 3.0 * sigma + 1.0, 2.0)
+    grid = np.stack(np.meshgrid(u, u), axis=-1).reshape(-1, 2)
+    weight = np.exp(-(grid**2).sum(axis=1) / (2.0 * (PHOTO_END_WINDOW * sigma) ** 2))
+    return grid / tile_size, weight / weight.sum()
 
 
 def in_band(points, edge: int, tile_size: int, gutter: int) -> np.ndarray:
@@ -588,7 +815,8 @@ def corner_core(points, tile_size: int) -> np.ndarray:
     distance to the other edge line through ``V`` inside the tile, and to that line's mirror
     image across the edge outside it (as the neighbour on the edge sees it). ``A`` and ``C``
     are 1 up to ``PHOTO_CORNER_CORE_PX`` (so points in both edges' bands show the corner
-    colour) and fall smoothly to 0 over ``PHOTO_CORNER_FADE_PX`` and ``PHOTO_CORNER_SIDE_PX``;
+    colour) and fall smoothly to 0 over ``PHOTO_CORNER_FADE_PX`` and ``PHOTO_CORNER_SIDE_PX``
+    (``A`` of ``max(x sin 60 - y cos 60, -x)``, so that it fades behind the vertex too);
     ``C`` is the steeper, so in an edge's band the largest weight is that edge's own ``A``,
     alike in both tiles on the edge, while the wedge between the bands keeps its detail.
     """
@@ -599,9 +827,60 @@ def corner_core(points, tile_size: int) -> np.ndarray:
         for direction in (EDGE_DIR[c], -EDGE_DIR[(c - 1) % 3]):
             x = rel @ direction * tile_size
             y = np.abs(rel @ np.array([-direction[1], direction[0]])) * tile_size
-            w = _ramp(x * SQRT3_2 - 0.5 * y, PHOTO_CORNER_FADE_PX) * _ramp(y, PHOTO_CORNER_SIDE_PX)
+            # Behind the vertex (x < 0, the apron) the core fades with x: no flat line there.
+            s = np.maximum(x * SQRT3_2 - 0.5 * y, -x)
+            w = _ramp(s, PHOTO_CORNER_FADE_PX) * _ramp(y, PHOTO_CORNER_SIDE_PX)
             out = np.maximum(out, w)
     return out
+
+
+def corner_pull(colour, points, corner, tile_size: int) -> np.ndarray:
+    """(n, c) float64 ``colour`` (n, c) at tile-space points (n, 2) pulled to ``corner`` ((c,)
+    or (n, c)) by :func:`corner_core`, its detail amplified round each corner by
+    :func:`corner_gain` so that the flat core does not lower local contrast."""
+    return corner + corner_keep(points, tile_size)[:, None] * (colour - corner)
+
+
+def corner_keep(points, tile_size: int) -> np.ndarray:
+    """(n,) float64 weight of a source's own detail at tile-space points (n, 2) in
+    :func:`corner_pull` (0 at the corners)."""
+    return (1.0 - corner_core(points, tile_size)) * corner_gain(points, tile_size)
+
+
+def corner_gain(points, tile_size: int) -> np.ndarray:
+    """(n,) float64 gain of detail at tile-space points (n, 2): a function of the distance to
+    the nearest corner only (so alike in every tile round a vertex, and across each edge)."""
+    r = np.min([np.linalg.norm(np.asarray(points, dtype=np.float64) - c, axis=1)
+                for c in CORNERS], axis=0) * tile_size
+    radii, gains = _corner_gain_profile(tile_size)
+    return np.interp(r, radii, gains)
+
+
+@cache
+def _corner_gain_profile(tile_size: int):
+    """(m,) radii (tile px) and gains ``k(r)`` that keep the detail energy seen over the scale
+    of features, ``G * ((1 - w)^2 k^2)`` with ``w`` the corner core (averaged over the corner's
+    angle), at 1 wherever ``1 - w`` is not small, ``k <= PHOTO_CORNER_MAX_GAIN``."""
+    from scipy.ndimage import gaussian_filter
+
+    sigma = tile_size / 32.0
+    step = 0.5
+    reach = PHOTO_CORNER_CORE_PX + PHOTO_CORNER_FADE_PX + 4.0 * sigma
+    radii = np.arange(0.0, reach, step)
+    angles = np.radians(np.linspace(0.5, 59.5, 60))
+    ray = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    pts = (radii[:, None, None] * ray[None]).reshape(-1, 2) / tile_size
+    keep2 = ((1.0 - corner_core(pts, tile_size)) ** 2).reshape(len(radii), -1).mean(axis=1)
+    n = len(radii)
+    yy, xx = np.mgrid[-n + 1:n, -n + 1:n] * step
+    rr = np.hypot(xx, yy)
+    gains = np.ones(n)
+    for _ in range(PHOTO_CORNER_GAIN_ROUNDS):
+        field = np.interp(rr, radii, keep2 * gains**2, right=1.0)
+        seen = gaussian_filter(field, sigma / step)[n - 1, n - 1:]
+        gains = np.clip(gains / np.sqrt(np.maximum(seen, 1e-6)), 1.0, PHOTO_CORNER_MAX_GAIN)
+    gains[-1] = 1.0  # beyond the profile, detail is kept as it is
+    return radii, gains
 
 
 def _ramp(s, width: float) -> np.ndarray:
@@ -652,6 +931,7 @@ class Cutter:
                            np.radians(PHOTO_CORNER_REACH_MAX_DEG)))
         self.reach = np.stack([_cone(pts, i, reach) for i in range(3)])
         self.centre = np.linalg.norm(pts - CENTROID, axis=1) <= PHOTO_CENTRE_DISK
+        self.keep = corner_keep(pts, tile_size)  # what corner_pull keeps of each source
         # Start from the nearest edge's source (it obeys every band and corner rule).
         dist = np.stack([np.abs((pts - CORNERS[i]) @ EDGE_NORMAL[i]) for i in range(3)])
         self.nearest = np.argmin(dist, axis=0)
@@ -670,8 +950,7 @@ class Cutter:
             centre disk are forced regardless).
         """
         n = len(colours)
-        core = corner_core(self.points, self.t)[:, None]
-        colours = np.stack([c + core * (corner - c) for c in colours])
+        colours = np.stack([corner + self.keep[:, None] * (c - corner) for c in colours])
         colours = colours.reshape(n, *self.shape, -1)
         allowed = np.ones((n, len(self.points)), dtype=bool)
         for c in range(3):  # corner c: the third edge's source is not pulled to c there, and
@@ -695,7 +974,7 @@ class Cutter:
             start[self.bands[i]] = i
         labels, _ = expand_labels(colours, allowed.reshape(n, *self.shape),
                                   start.reshape(self.shape), cycles=PHOTO_CUT_CYCLES,
-                                  penalty=PHOTO_SEAM_PENALTY)
+                                  penalty=PHOTO_SEAM_PENALTY, detail=PHOTO_SEAM_DETAIL)
         return labels
 
     def lookup(self, raster, points) -> np.ndarray:
@@ -704,6 +983,10 @@ class Cutter:
         j = np.clip(ij[:, 0], 0, self.shape[1] - 1)
         i = np.clip(ij[:, 1], 0, self.shape[0] - 1)
         lab = raster[i, j].copy()
+        # Beyond the gutter (the apron) each edge's strip goes on: the neighbour's side of it.
+        side = np.stack([(points - CORNERS[e]) @ EDGE_NORMAL[e] for e in range(3)])
+        far = distance_to_tile(points) * self.t > self.g
+        lab[far] = np.argmin(side[:, far], axis=0)
         for e in range(3):
             lab[in_band(points, e, self.t, self.g)] = e
         return lab

@@ -39,16 +39,16 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..tolerances import (
-    PHOTO_CORNER_BUMP,
     PHOTO_MATERIAL_DISK,
     PHOTO_SEAM_FEATHER_PX,
     PHOTO_TRANSITION_REACH,
     PHOTO_TRANSITION_WINDOW,
     TILE_BAND_EXTRA_PX,
 )
-from .atlas import layout_atlas, render_atlas, tile_to_px
+from .atlas import apron_px, layout_atlas, render_atlas, tile_to_px
 from .conditions import ConditionSet, EdgeType
 from .exemplar import (
+    PHOTO_END_BUMP,
     Cutter,
     Photo,
     Source,
@@ -56,8 +56,8 @@ from .exemplar import (
     _scale,
     as_photo_image,
     check_tile_params,
-    corner_core,
     corner_cost,
+    corner_pull,
     interior_source,
     place_strips,
     prepare_photo,
@@ -75,8 +75,8 @@ class MaterialPhoto:
     Attributes
     ----------
     photo : Photo
-    cost : (h, w) float64
-        How bad a strip end each photo pixel would be (:func:`corner_cost`).
+    cost : Typical
+        Where the photo is typical (:func:`corner_cost`).
     corner : (c,) float64
         The material's corner colour.
     scale : float
@@ -102,7 +102,7 @@ class PhotoSource:
 
     def colour(self, photos, points) -> np.ndarray:
         """(n, c) float64 colours at tile-space points (n, 2); ``photos`` per material."""
-        return self.source.colour(photos[self.material].photo, points, PHOTO_CORNER_BUMP)
+        return self.source.colour(photos[self.material].photo, points, PHOTO_END_BUMP)
 
     def materials(self, points) -> np.ndarray:
         """(n,) int64 material shown at tile-space points (n, 2)."""
@@ -238,13 +238,14 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
     for name, img in zip(photos, images, strict=True):
         img = np.repeat(img, channels // img.shape[2], axis=2)
         scale = _scale(img, tile_size, margin)
-        corner, cost = corner_cost(img, scale)
+        corner, cost = corner_cost(img, scale, tile_size)
         mats.append(MaterialPhoto(prepare_photo(img, scale, name), cost, corner, scale))
     strips = material_strips(mats, cs, tile_size, margin, seed)
 
     sigs = np.repeat(cs.signatures(), variants, axis=0)
     corner_mats = np.stack([cs.corner_materials(s) for s in sigs])
-    layout = layout_atlas(len(sigs), tile_size, gutter)
+    outer = apron_px(tile_size, gutter)
+    layout = layout_atlas(len(sigs), tile_size, outer)
     cut = Cutter(tile_size, gutter)
     tiles = []
     for k, sig in enumerate(sigs):
@@ -275,14 +276,14 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
             out[sel] = sources[lbl].colour(mats, pts[sel])
             mat[sel] = sources[lbl].materials(pts[sel])
         corner, _ = corner_field(pts, mats, corner_mats[k])
-        out += corner_core(pts, tile_size)[:, None] * (corner - out)
+        out = corner_pull(out, pts, corner, tile_size)
         px = np.floor(tile_to_px(layout.corners_px[k], pts)).astype(np.int64)
         labels[px[:, 1], px[:, 0]] = lab
         owner[px[:, 1], px[:, 0]] = k
         shown[px[:, 1], px[:, 0]] = mat
         return np.repeat(out, 3 // channels, axis=1)
 
-    atlas = render_atlas(layout, tile_size, gutter, shade)
+    atlas = render_atlas(layout, tile_size, outer, shade)
     generator = {
         "kind": "photo-materials",
         "photos": {n: m.photo.name for n, m in zip(cs.materials, mats, strict=True)},

@@ -24,7 +24,7 @@ from ..tolerances import (
     TILE_SIZE_RANGE,
     WORLEY_DENSITY_RANGE,
 )
-from .atlas import EdgePrefilter, hexagonal_taps, layout_atlas, render_atlas
+from .atlas import EdgePrefilter, apron_px, hexagonal_taps, layout_atlas, render_atlas
 from .conditions import ConditionSet
 from .frames import CORNERS
 from .presets import DEFAULT_PRESET, get_preset, preset_kind
@@ -90,6 +90,30 @@ def generate_tileset(
     ParameterError
         A parameter out of range; the message names it, its value and the range.
     """
+    gutter = _check_params(tile_size, gutter, variants, seed, kind)
+    base = preset or DEFAULT_PRESET[kind or "worley"]
+    overrides = _overrides(density, octaves, frequency, ramp)
+    cs, styles = _materials(conditions, materials, base, kind, overrides)
+    bands = _bands(gutter, tile_size)
+    outer = apron_px(tile_size, gutter)
+    # The field must be defined over the apron and the filter's reach beyond it.
+    reach = (outer + TILE_BAND_EXTRA_PX) / tile_size
+    textures = [_texture(cs, st, bands, seed + 1000003 * (m + 1), tile_size, reach)
+                for m, st in enumerate(styles)]
+    sigs = np.repeat(cs.signatures(), variants, axis=0)
+    mats = np.stack([cs.corner_materials(s) for s in sigs])
+    shaders = [_tile_shader(textures, sig, mats[k], np.random.default_rng([seed, k]))
+               for k, sig in enumerate(sigs)]
+    atlas, layout = _render(shaders, tile_size, outer)
+    preset_names = base if materials is None else {
+        name: _style_name(st) for name, st in zip(cs.materials, styles, strict=True)}
+    generator = {"kind": kind or preset_kind(styles[0]), "preset": preset_names,
+                 "variants": variants, "seed": seed, "styles": [_describe(st) for st in styles]}
+    return TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter, generator)
+
+
+def _check_params(tile_size, gutter, variants, seed, kind) -> int:
+    """Check the common parameters; return the gutter (its default narrowed for small tiles)."""
     check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
     if gutter is None:  # the default, narrowed to what small tiles leave room for
         room = int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX)
@@ -99,9 +123,11 @@ def generate_tileset(
     check_range("seed", seed, 0, 2**63 - 1, integer=True)
     if kind is not None and kind not in DEFAULT_PRESET:
         raise ParameterError(f"parameter 'kind' - value '{kind}' is not one of worley, perlin")
-    base = preset or DEFAULT_PRESET[kind or "worley"]
-    overrides = _overrides(density, octaves, frequency, ramp)
-    cs, styles = _materials(conditions, materials, base, kind, overrides)
+    return gutter
+
+
+def _bands(gutter: int, tile_size: int) -> tuple:
+    """Band half-widths (tile units) along the middle of each edge and near its ends."""
     band = (gutter + TILE_BAND_EXTRA_PX) / tile_size
     if band > TILE_MAX_BAND:
         top = max(int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX), 0)
@@ -109,33 +135,20 @@ def generate_tileset(
             f"parameter 'gutter' - value '{gutter}' is outside the range of "
             f"{TILE_GUTTER_RANGE[0]}-{top} for {tile_size}-pixel tiles; use a larger tile size"
         )
-    bands = (band, TILE_BAND_CORNER_PX / tile_size)
-    textures = [_texture(cs, st, bands, seed + 1000003 * (m + 1), tile_size)
-                for m, st in enumerate(styles)]
+    return band, TILE_BAND_CORNER_PX / tile_size
 
-    sigs = np.repeat(cs.signatures(), variants, axis=0)
-    mats = np.stack([cs.corner_materials(s) for s in sigs])
-    shaders = []
-    for k, sig in enumerate(sigs):
-        rng = np.random.default_rng([seed, k])
-        shaders.append(_tile_shader(textures, sig, mats[k], rng))
-    layout = layout_atlas(len(sigs), tile_size, gutter)
+
+def _render(shaders, tile_size: int, outer: int):
+    """The atlas (h, w, 3) uint8 of every tile shaded out to ``outer`` pixels, and its layout."""
+    layout = layout_atlas(len(shaders), tile_size, outer)
     # Sharp features (cell borders, veins) alias differently in differently turned tiles:
     # prefilter every field alike, and more widely next to the edges, where bilinear lookups
     # on the two tiles' pixel grids must agree.
     taps = hexagonal_taps(TILE_PREFILTER_RADIUS_PX, TILE_PREFILTER_CENTRE)
     edge = EdgePrefilter.gaussian(TILE_PREFILTER_RADIUS_PX, TILE_EDGE_FILTER_SIGMA_PX,
                                   TILE_EDGE_FILTER_FULL_PX, TILE_EDGE_FILTER_FADE_PX)
-    atlas = render_atlas(layout, tile_size, gutter, lambda k, pts: shaders[k](pts), taps, edge)
-    generator = {
-        "kind": kind or preset_kind(styles[0]),
-        "preset": base if materials is None else
-        {name: _style_name(st) for name, st in zip(cs.materials, styles, strict=True)},
-        "variants": variants,
-        "seed": seed,
-        "styles": [_describe(st) for st in styles],
-    }
-    return TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter, generator)
+    atlas = render_atlas(layout, tile_size, outer, lambda k, pts: shaders[k](pts), taps, edge)
+    return atlas, layout
 
 
 def _overrides(density, octaves, frequency, ramp) -> dict:
@@ -198,12 +211,12 @@ def _materials(conditions, materials, base, kind, overrides):
     return cs, styles
 
 
-def _texture(cs, style, band, seed, tile_size):
+def _texture(cs, style, band, seed, tile_size, reach):
     if isinstance(style, WorleyStyle):
         return WorleyTexture(cs, style, band, seed, tile_size)
     from .perlin import PerlinTexture
 
-    return PerlinTexture(cs, style, band, seed, tile_size)
+    return PerlinTexture(cs, style, band, seed, tile_size, reach)
 
 
 def _tile_shader(textures, signature, corner_materials, rng):

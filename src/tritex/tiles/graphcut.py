@@ -22,7 +22,8 @@ _RIGHT = np.array([[0, 0, 0], [0, 0, 1], [0, 0, 0]])
 _DOWN = np.array([[0, 0, 0], [0, 0, 0], [0, 1, 0]])
 
 
-def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float = 0.0):
+def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float = 0.0,
+                  detail: float = 0.0):
     """Minimise the seam energy by alpha-expansion, from a labelling that obeys ``allowed``.
 
     Parameters
@@ -38,6 +39,11 @@ def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float =
         Passes over all labels.
     penalty : float
         Extra cost of every cut edge (shortens seams).
+    detail : float
+        If positive, the colour part of ``V_pq(a, b)`` is scaled by ``detail / (detail + G_a +
+        G_b)``, ``G_l = |C_l(p) - C_l(q)|`` (Kwatra et al.'s gradient weighting): a seam through
+        busy detail costs no more than one through a flat region, so seams do not gather where
+        both sources are flat.
 
     Returns
     -------
@@ -47,10 +53,12 @@ def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float =
 
     Examples
     --------
-    >>> c = np.zeros((2, 1, 4, 1)); c[1, :, 2:] = 1.0    # source 1 differs on the right half
-    >>> ok = np.ones((2, 1, 4), bool); ok[1, :, 0] = False; ok[0, :, 3] = False
-    >>> expand_labels(c, ok, np.array([[0, 1, 1, 1]]))[0].tolist()
-    [[0, 0, 0, 1]]
+    Two sources agree on pixels 2 and 3 only; the seam moves there from pixels 0|1:
+
+    >>> c = np.zeros((2, 1, 5, 1)); c[1, 0, [0, 1, 4]] = 1.0
+    >>> ok = np.ones((2, 1, 5), bool); ok[1, :, 0] = False; ok[0, :, 4] = False
+    >>> expand_labels(c, ok, np.array([[0, 1, 1, 1, 1]]))[0].tolist()
+    [[0, 0, 0, 1, 1]]
     """
     import maxflow
 
@@ -60,7 +68,7 @@ def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float =
     n_labels = colours.shape[0]
     inside = allowed.any(axis=0)
     rows, cols = np.indices(labels.shape)
-    energy = _energy(colours, labels, inside, penalty)
+    energy = _energy(colours, labels, inside, penalty, detail)
     for _ in range(cycles):
         improved = False
         for alpha in range(n_labels):
@@ -73,7 +81,8 @@ def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float =
             graph = maxflow.Graph[float]()
             nodes = graph.add_grid_nodes(labels.shape)
             for axis, structure in ((1, _RIGHT), (0, _DOWN)):
-                e = _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty)
+                e = _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty,
+                                     detail)
                 a_, b_, c_ = e  # E(keep, keep), E(keep, alpha), E(alpha, keep); E(alpha, alpha) = 0
                 p, q = _pair_slices(axis)
                 _add_unary(cost0, cost1, p, c_ - a_)
@@ -88,7 +97,7 @@ def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float =
             if not take.any():
                 continue
             trial = np.where(take, alpha, labels)
-            e_trial = _energy(colours, trial, inside, penalty)
+            e_trial = _energy(colours, trial, inside, penalty, detail)
             if e_trial < energy - 1e-9:
                 labels, energy, improved = trial, e_trial, True
         if not improved:
@@ -119,7 +128,7 @@ def _add_unary(cost0, cost1, where, k) -> None:
     cost0[where] += np.maximum(-k, 0.0)
 
 
-def _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty):
+def _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty, detail):
     """For each neighbour pair along ``axis``: V(l_p, l_q), V(l_p, alpha), V(alpha, l_q)."""
     p, q = _pair_slices(axis)
     lp, lq = labels[p], labels[q]
@@ -132,21 +141,37 @@ def _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty):
     def norm(x):
         return np.sqrt((x * x).sum(axis=-1))
 
-    a = norm(cur[p] - cq_at_p) + norm(cp_at_q - cur[q]) + penalty * (lp != lq)
-    b = norm(cur[p] - new[p]) + norm(cp_at_q - new[q]) + penalty * (lp != alpha)
-    c = norm(new[p] - cq_at_p) + norm(new[q] - cur[q]) + penalty * (lq != alpha)
+    g_p = norm(cur[p] - cp_at_q)  # each label's own step across the pair
+    g_q = norm(cq_at_p - cur[q])
+    g_new = norm(new[p] - new[q])
+    a = (norm(cur[p] - cq_at_p) + norm(cp_at_q - cur[q])) * _weight(detail, g_p, g_q)
+    b = (norm(cur[p] - new[p]) + norm(cp_at_q - new[q])) * _weight(detail, g_p, g_new)
+    c = (norm(new[p] - cq_at_p) + norm(new[q] - cur[q])) * _weight(detail, g_new, g_q)
+    a = a + penalty * (lp != lq)
+    b = b + penalty * (lp != alpha)
+    c = c + penalty * (lq != alpha)
     return a * both, b * both, c * both
 
 
-def _energy(colours, labels, inside, penalty) -> float:
+def _weight(detail: float, g_a, g_b):
+    """Gradient weighting of a seam's colour cost (1 when ``detail`` is 0)."""
+    if detail <= 0:
+        return 1.0
+    return detail / (detail + g_a + g_b)
+
+
+def _energy(colours, labels, inside, penalty, detail) -> float:
     rows, cols = np.indices(labels.shape)
     total = 0.0
+
+    def norm(x):
+        return np.sqrt((x * x).sum(axis=-1))
+
     for axis in (0, 1):
         p, q = _pair_slices(axis)
         lp, lq = labels[p], labels[q]
-        diff = (np.sqrt(((colours[lp, rows[p], cols[p]] - colours[lq, rows[p], cols[p]]) ** 2)
-                        .sum(-1))
-                + np.sqrt(((colours[lp, rows[q], cols[q]] - colours[lq, rows[q], cols[q]]) ** 2)
-                          .sum(-1)))
+        pp, pq = colours[lp, rows[p], cols[p]], colours[lp, rows[q], cols[q]]
+        qp, qq = colours[lq, rows[p], cols[p]], colours[lq, rows[q], cols[q]]
+        diff = (norm(pp - qp) + norm(pq - qq)) * _weight(detail, norm(pp - pq), norm(qp - qq))
         total += float(((diff + penalty * (lp != lq)) * (inside[p] & inside[q])).sum())
     return total

@@ -179,11 +179,10 @@ def keep_out(points, band, reach, margin: float) -> np.ndarray:
     hit = np.zeros(len(points), dtype=bool)
     if not len(points) or not len(band):
         return hit
-    tree = cKDTree(band)
     big = float(np.max(reach, initial=0.0)) + margin
-    for j, near in enumerate(tree.query_ball_point(points, big)):
-        if near:
-            near = np.asarray(near)
-            d = np.linalg.norm(band[near] - points[j], axis=1)
-            hit[j] = bool(np.any(d < reach[near] + margin))
+    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(band), big, output_type="ndarray")
+    close = pairs["v"] < reach[pairs["j"]] + margin
+    hit[pairs["i"][close]] = True
+    # The sparse matrix leaves out zero distances: a point on a sample is inside its reach.
+    hit |= cKDTree(band).query(points, k=1)[0] == 0.0
     return hit

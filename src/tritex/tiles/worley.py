@@ -1,15 +1,14 @@
 """Worley (cellular) fields on triangular tiles that meet their boundary conditions exactly
 (paper section 4.2).
 
-Feature points come in three kinds. A **corner configuration** per material: a point on the
-corner and six *anchors*, one on each of the six edges that may leave a vertex, all at the same
-distance from it: invariant under turns by 60 degrees, so it glues at any valence, and as
-small as a configuration can be while it fixes the nearest and second-nearest points around
-the corner. Anchor positions are shared, but an anchor's value (a cell's shade) comes from the
-strip of the edge it lies on, so the cells around a vertex do not repeat each other. A
-**strip** per edge type, in its own frame (shared/DESIGN.md section 2): blue noise straddling
-the edge, turned 180 degrees on a ``Ē`` side (a symmetric type's strip is invariant under that
-turn). Each tile's **interior**: blue noise over the rest of the triangle.
+Feature points come from one blue-noise process in three kinds of region. A **corner
+configuration** per material: a point on the corner and Poisson-disk points on a 60-degree
+wedge with their five turned copies (one sample of a disk, so it glues at any valence and each
+tile's wedge is a typical piece of it), the most typical of several draws. A **strip** per edge
+type, in its own frame (shared/DESIGN.md section 2): blue noise straddling the edge, turned 180
+degrees on a ``Ē`` side (a symmetric type's strip is invariant under that turn), also the most
+typical of several draws. Each tile's **interior**: blue noise over the rest of the triangle,
+thrown among the shared points.
 
 The field at a point depends only on its ``order`` nearest points, so a point ``p`` of an
 edge's band (within ``band`` of the edge, gutters included) shows the same value in every tile
@@ -18,8 +17,8 @@ configurations) comes closer to ``p`` than the ``order``-th nearest shared point
 worst-case influence radius (which would need huge corner regions), this is enforced exactly
 on the points drawn: strip points are removed while they intrude on the band of any edge that
 may meet them at a corner (every label, either side, until nothing changes), and interior
-points that intrude on their tile's three bands are dropped. The band is checked on a grid of
-samples with a margin covering the gaps between them.
+candidates that would intrude on their tile's three bands are refused before the throw. The
+band is checked on a grid of samples with a margin covering the gaps between them.
 """
 
 from __future__ import annotations
@@ -31,25 +30,53 @@ import numpy as np
 
 from .._numba import njit
 from ..tolerances import (
+    TILE_BAND_EXTRA_PX,
     TILE_BAND_SAMPLE_REL,
     TILE_BAND_TAPER,
-    WORLEY_ANCHOR_DISTANCE,
-    WORLEY_BISECTOR,
     WORLEY_CANDIDATES_PER_AREA,
     WORLEY_MIN_SOFT_PX,
-    WORLEY_NEIGHBOUR_SPACING,
     WORLEY_PACKING,
     WORLEY_STRIP_REACH,
 )
+from .atlas import apron_px, layout_atlas, render_atlas
 from .frames import (
     CORNERS,
     TILE_AREA,
     band_samples,
+    distance_to_tile,
     rotation,
     segment_transform,
     strip_transform,
 )
 from .points import Features, dart_throw, images, keep_out, kth_distance
+
+# A band point depends on points up to about this many r away (its second-nearest point in
+# blue noise): the corner disk covers every point within this of both edges at a corner.
+CORNER_REACH = 1.2
+# Corner configurations drawn per material; the one whose corner statistics are most typical
+# is kept.
+CORNER_CANDIDATES = 32
+# Strips keep this many r from the strips they may meet at a corner.
+NEIGHBOUR_SPACING = 1.0
+# Typicality: a square window (tile units) around the corner, starting this far out; the zone
+# the homogeneity figure calls the corner (largest barycentric coordinate over 0.9); how many
+# plain blue-noise fills give the reference figures; the window's margin around a strip.
+CORNER_WINDOW = 0.5
+CORNER_PAD = 0.2
+CORNER_ZONE = 0.1
+CORNER_REFERENCE = 4
+EDGE_ZONE = 0.05 * np.sqrt(3.0) / 2.0  # the edge zone: within 0.05 tile heights of the edge
+STRIP_PAD = 0.2
+STRIP_CANDIDATES = 8  # strips drawn per edge type; the most typical is kept
+# Tile sets of at most SCORED_TILES tiles: layouts built on the RANKED_LAYOUTS most typical
+# corner configurations are rendered whole as the atlas is, and the most homogeneous kept.
+RANKED_LAYOUTS = 4
+RANKED_INTERIORS = 2  # interiors drawn for those tiles per layout
+RANKED_LARGE = 2  # layouts ranked for a larger tile set
+SCORED_TILES = 4
+INTERIOR_ZONE = (0.15, 0.7)  # the figure's interior: over 0.15 heights from every edge, under 0.7
+EDGE_HEIGHTS = 0.05
+GREY = np.array([0.299, 0.587, 0.114])  # luma weights, as the homogeneity figure uses
 
 
 @dataclass(frozen=True)
@@ -60,11 +87,9 @@ class WorleyLayout:
     ----------
     corners : tuple of Features
         Per material, the configuration around a corner, relative to it: the corner point,
-        then the anchors on the rays at 0, 60, ..., 300 degrees.
+        then blue noise over a disk, invariant under turns by 60 degrees.
     strips : tuple of Features
         Per edge type, its strip in the strip frame.
-    anchor_values : (types, 2) float64
-        Per edge type, the value of the anchors at its start and end.
     r_min : float
         Poisson-disk distance between feature points, in tile units.
     order : int
@@ -78,7 +103,6 @@ class WorleyLayout:
 
     corners: tuple
     strips: tuple
-    anchor_values: np.ndarray
     r_min: float
     order: int
     band: float
@@ -97,7 +121,7 @@ class WorleyLayout:
 
 
 def worley_layout(conditions, *, density: float, order: int, band: float,
-                  corner_band: float, seed: int):
+                  corner_band: float, seed, typicality=None, corners=None):
     """Corner configurations and strips for every material and edge type of ``conditions``.
 
     Parameters
@@ -114,19 +138,22 @@ def worley_layout(conditions, *, density: float, order: int, band: float,
         Half-width of the band near corners (bilinear reach only): the corner configuration,
         which must repeat itself every 60 degrees, only has to cover this narrower band, so it
         stays small.
-    seed : int
+    seed : int or sequence of int
+    typicality : Typicality, optional
+        Scores corner configurations and strips: the most typical of ``CORNER_CANDIDATES``
+        (``STRIP_CANDIDATES``) draws is kept. Without it, the first draw.
+    corners : tuple of Features, optional
+        Per material, the corner configuration to use instead of drawing one.
 
     Returns
     -------
     WorleyLayout
     """
     rng = np.random.default_rng(seed)
-    r_min = float(np.sqrt(WORLEY_PACKING * TILE_AREA / density))
-    corners = tuple(_corner(rng, r_min) for _ in conditions.materials)
-    anchor_values = rng.random((len(conditions.edge_types), 2))
-    for k, t in enumerate(conditions.edge_types):
-        if t.symmetric:  # its anchors are each other's turned copies
-            anchor_values[k, 1] = anchor_values[k, 0]
+    r_min = feature_spacing(density)
+    if corners is None:
+        corners = tuple(ranked_corners(rng, r_min, corner_band, typicality)[0]
+                        for _ in conditions.materials)
     strips, partners = [], []
     for k, t in enumerate(conditions.edge_types):
         # Keep blue-noise spacing with every strip this one may meet at a corner: the strips
@@ -140,20 +167,25 @@ def worley_layout(conditions, *, density: float, order: int, band: float,
                 copies.append(m)
             elif conditions.label_type[label] < k:
                 seeds.append(images(strips[conditions.label_type[label]].xy, [m])[0])
-        seeds = np.vstack(seeds)
-        # Neighbours that may or may not be there are held to a looser spacing.
-        seed_r = np.full(len(seeds), WORLEY_NEIGHBOUR_SPACING * r_min)
-        seed_r[:n_fixed] = r_min
-        s, partner = _strip(rng, r_min, band, seeds, seed_r, copies, t.symmetric)
+        draws = [_strip(rng, r_min, band, np.vstack(seeds), n_fixed, copies, t.symmetric)
+                 for _ in range(1 if typicality is None else STRIP_CANDIDATES)]
+        ends = (corners[t.ends[0]], corners[t.ends[1]])
+        best = 0 if typicality is None else int(np.argmin(
+            [typicality.strip(d[0], ends, r_min, rng) for d in draws]))
+        s, partner = draws[best]
         strips.append(s)
         partners.append(partner)
-    layout = WorleyLayout(corners, tuple(strips), anchor_values, r_min, order, band,
-                          corner_band)
+    layout = WorleyLayout(corners, tuple(strips), r_min, order, band, corner_band)
     return _settle_strips(layout, conditions, partners)
 
 
-def tile_features(layout: WorleyLayout, conditions, signature, rng) -> Features:
+def tile_features(layout: WorleyLayout, conditions, signature, rng,
+                  apron: float = 0.0) -> Features:
     """Every feature point of one tile, in tile space: corners, strips and a fresh interior.
+
+    The interior is blue noise thrown among the shared points, from candidates that keep out
+    of the reach of the tile's three bands, so that its spacing runs on across them; with an
+    ``apron``, also beyond the tile, so that the field shown there has cells of the same size.
 
     Parameters
     ----------
@@ -163,6 +195,8 @@ def tile_features(layout: WorleyLayout, conditions, signature, rng) -> Features:
         Labels of edges 0, 1, 2.
     rng : numpy.random.Generator
         Draws the interior.
+    apron : float
+        How far beyond the tile (tile units) the field is shown.
 
     Returns
     -------
@@ -171,21 +205,26 @@ def tile_features(layout: WorleyLayout, conditions, signature, rng) -> Features:
     sig = conditions.check_signature(signature)
     shared = [_band_shared(layout, conditions, i, sig[i]) for i in range(3)]
     placed = Features.concat(
-        [_placed_corner(layout, conditions, sig, i) for i in range(3)]
+        [layout.corners[conditions.start_material[sig[i]]].transformed(np.eye(2), CORNERS[i])
+         for i in range(3)]
         + [_placed_strip(layout, conditions, i, sig[i]) for i in range(3)]
     )
     n_cand = int(WORLEY_CANDIDATES_PER_AREA * TILE_AREA / layout.r_min**2)
     cand = _in_triangle(rng, n_cand)
-    ok = dart_throw(cand, placed.xy, layout.r_min)
-    interior = Features(cand[ok], rng.random(int(ok.sum())))
+    if apron > 0.0:  # a full neighbourhood for every point shown
+        cand = np.vstack([cand, _around_triangle(rng, apron + layout.r_min, layout.r_min)])
+        cand = cand[rng.permutation(len(cand))]
+    cand = cand[kth_distance(placed.xy, cand, 1) >= layout.r_min]  # would be refused anyway
     band0, margin = layout.band_points()
-    intrude = np.zeros(len(interior), dtype=bool)
+    intrude = np.zeros(len(cand), dtype=bool)
     for i in range(3):
         a, b = strip_transform(i, False)
         band = band0 @ a.T + b
         reach = kth_distance(shared[i].xy, band, layout.order)
-        intrude |= keep_out(interior.xy, band, reach, margin)
-    return Features.concat([placed, interior.subset(~intrude)])
+        intrude |= keep_out(cand, band, reach, margin)
+    cand = cand[~intrude]
+    ok = dart_throw(cand, placed.xy, layout.r_min)
+    return Features.concat([placed, Features(cand[ok], rng.random(int(ok.sum())))])
 
 
 def worley_distances(features: Features, points, order: int):
@@ -283,52 +322,61 @@ def _worley_kernel(xy, val, q, cell, order):
 # -- layout construction ----------------------------------------------------------------------
 
 
-def _corner(rng, r_min: float) -> Features:
-    """The corner point and six anchors at one distance on the rays every 60 degrees.
+def feature_spacing(density: float) -> float:
+    """Poisson-disk distance between feature points (tile units) for ``density`` per tile."""
+    return float(np.sqrt(WORLEY_PACKING * TILE_AREA / density))
 
-    The anchors tie at the corner, so every tile there agrees on the second-nearest distance
-    whichever strips meet; they keep every band near the corner determined by these seven
-    points and its own strip.
+
+def ranked_corners(rng, r_min: float, corner_band: float, typicality=None) -> list:
+    """Corner configurations (:func:`_corner`): one draw, or with a :class:`Typicality`
+    ``CORNER_CANDIDATES`` draws from the most typical down."""
+    radius = 2.0 * (corner_band + CORNER_REACH * r_min)
+    if typicality is None:
+        return [_corner(rng, r_min, radius)]
+    draws = [_corner(rng, r_min, radius) for _ in range(CORNER_CANDIDATES)]
+    scores = [typicality.corner(c, r_min, rng) for c in draws]
+    return [draws[i] for i in np.argsort(scores, kind="stable")]
+
+
+def _corner(rng, r_min: float, radius: float) -> Features:
+    """A point on the corner and blue noise on the 60-degree wedge within ``radius``, with its
+    five turned copies.
+
+    The wedge with its copies is one Poisson-disk sample of the disk (the copies are held to
+    the full spacing), so at valence 6 the vertex shows the same process as anywhere else,
+    and every tile's own wedge is a typical piece of it.
     """
-    radius = r_min * rng.uniform(*WORLEY_ANCHOR_DISTANCE)
-    angles = np.arange(6) * np.pi / 3
-    ring = radius * np.stack([np.cos(angles), np.sin(angles)], axis=1)
-    fill = WORLEY_BISECTOR * radius * np.stack([np.cos(angles + np.pi / 6),
-                                                 np.sin(angles + np.pi / 6)], axis=1)
-    return Features(np.vstack([[0.0, 0.0], ring, fill]), np.repeat(rng.random(3), [1, 6, 6]))
+    n_cand = int(WORLEY_CANDIDATES_PER_AREA * np.pi * radius**2 / 6.0 / r_min**2)
+    rho = radius * np.sqrt(rng.random(n_cand))
+    phi = rng.random(n_cand) * np.pi / 3
+    cand = np.stack([rho * np.cos(phi), rho * np.sin(phi)], axis=1)
+    turns = [np.hstack([rotation(k * np.pi / 3), np.zeros((2, 1))]) for k in range(1, 6)]
+    ok = dart_throw(cand, np.zeros((1, 2)), r_min, turns)
+    wedge = cand[ok]
+    xy = np.vstack([[[0.0, 0.0]], wedge] + [wedge @ rotation(k * np.pi / 3).T
+                                            for k in range(1, 6)])
+    value = np.concatenate([rng.random(1), np.tile(rng.random(len(wedge)), 6)])
+    return Features(xy, value)
 
 
-def _placed_corner(layout, conditions, sig, corner: int) -> Features:
-    """Corner ``corner``'s configuration in tile space, its two anchors on the tile's own
-    edges taking their values from those edges' strips."""
-    c = layout.corners[conditions.start_material[sig[corner]]]
-    value = c.value.copy()
-    out_label, in_label = sig[corner], sig[(corner + 2) % 3]
-    # Edge `corner` leaves along the ray at 120 * corner degrees: anchor 1 + 2 * corner; it
-    # starts there unless the strip is turned. The previous edge arrives along the next ray.
-    value[1 + 2 * corner] = layout.anchor_values[conditions.label_type[out_label],
-                                                 int(conditions.flipped[out_label])]
-    value[2 + 2 * corner] = layout.anchor_values[conditions.label_type[in_label],
-                                                 1 - int(conditions.flipped[in_label])]
-    return Features(c.xy + CORNERS[corner], value)
-
-
-def _strip(rng, r_min, band, seeds, seed_r, copies, symmetric):
-    """Blue noise over ``0 <= x <= 1``, ``|y| <= reach``, clear of ``seeds`` and of its own
+def _strip(rng, r_min, band, seeds, n_fixed, copies, symmetric):
+    """Blue noise over ``0 <= x <= 1``, ``|y| <= reach``, clear of ``seeds`` (the first
+    ``n_fixed`` held to the full spacing) and of its own
     ``copies`` ((c, 2, 3) affine maps; the first is the 180-degree turn when ``symmetric``).
+
+    Near each end, the strip keeps to within 30 degrees of its edge: beyond is the strip of the
+    edge 60 degrees away, so neighbouring strips never overlap.
 
     Returns the strip and, per point, the index of its turned copy (itself when not symmetric).
     """
     reach = band + WORLEY_STRIP_REACH * r_min
     n_cand = int(WORLEY_CANDIDATES_PER_AREA * 2.0 * reach / r_min**2)
     cand = np.stack([rng.random(n_cand), rng.uniform(-reach, reach, n_cand)], axis=1)
-    copy_r = WORLEY_NEIGHBOUR_SPACING * r_min
-    if symmetric:  # the turned copy is always there: hold it to the full spacing
-        ok = dart_throw(cand, seeds, r_min, copies[:1], seed_radius=seed_r)
-        ok[ok] = dart_throw(cand[ok], seeds, r_min, copies, seed_radius=seed_r,
-                            copy_radius=copy_r)
-    else:
-        ok = dart_throw(cand, seeds, r_min, copies, seed_radius=seed_r, copy_radius=copy_r)
+    cand = cand[np.abs(cand[:, 1]) < np.tan(np.pi / 6) * np.minimum(cand[:, 0], 1 - cand[:, 0])]
+    spacing = NEIGHBOUR_SPACING * r_min
+    seed_r = np.full(len(seeds), spacing)
+    seed_r[:n_fixed] = r_min  # the corner configurations are always there
+    ok = dart_throw(cand, seeds, r_min, copies, seed_radius=seed_r, copy_radius=spacing)
     xy = cand[ok]
     value = rng.random(len(xy))
     idx = np.arange(len(xy))
@@ -408,6 +456,16 @@ def _segment_shared(layout, strips, conditions, label, m) -> Features:
     return Features.concat(corners + [Features(images(strip.xy, [m])[0], strip.value)])
 
 
+def _around_triangle(rng, reach: float, r_min: float) -> np.ndarray:
+    """(k, 2) float64 uniform random points outside the tile within ``reach`` of it, at
+    ``WORLEY_CANDIDATES_PER_AREA`` per ``r_min`` squared."""
+    lo, hi = CORNERS.min(axis=0) - reach, CORNERS.max(axis=0) + reach
+    n = int(WORLEY_CANDIDATES_PER_AREA * np.prod(hi - lo) / r_min**2)
+    p = rng.uniform(lo, hi, (n, 2))
+    d = distance_to_tile(p)
+    return p[(d > 0.0) & (d <= reach)]
+
+
 def _in_triangle(rng, n: int) -> np.ndarray:
     """(n, 2) float64 uniform random points in the tile."""
     u = rng.random((n, 2))
@@ -457,6 +515,11 @@ class WorleyStyle:
 class WorleyTexture:
     """A Worley tile texture for one condition set: its layout, and a shader per tile.
 
+    Layouts are built on each of the most typical corner configurations and ranked by the
+    homogeneity figure of a small tile set rendered into an atlas (:func:`tile_set_departure`):
+    the whole set when it has at most ``SCORED_TILES`` tiles, else that many tiles carrying
+    every label. The ranked tiles keep their interiors (the first tile of each signature).
+
     Parameters
     ----------
     conditions : ConditionSet
@@ -473,26 +536,204 @@ class WorleyTexture:
         self.conditions = conditions
         self.style = style
         self.min_soft = WORLEY_MIN_SOFT_PX / tile_size
-        self.layout = worley_layout(conditions, density=style.density, order=style.order,
-                                    band=band[0], corner_band=band[1], seed=seed)
+        typicality = Typicality(self._shade, tile_size)
+        r_min = feature_spacing(style.density)
+        rng = np.random.default_rng(seed)
+        ranked = [ranked_corners(rng, r_min, band[1], typicality)
+                  for _ in conditions.materials]
+        sigs = conditions.signatures()
+        # A set of few tiles is all there is to the figure: rank whole layouts on it; a larger
+        # set on a few of its tiles that carry every label.
+        few = len(sigs) <= SCORED_TILES
+        choices, draws = (RANKED_LAYOUTS, RANKED_INTERIORS) if few else (RANKED_LARGE, 1)
+        sigs = sigs if few else _covering_signatures(conditions, SCORED_TILES)
+        gutter = max(round(band[0] * tile_size - TILE_BAND_EXTRA_PX), 0)
+        # The atlas shows each tile's field this far out, and its prefilter reads a bit beyond.
+        self.apron = (apron_px(tile_size, gutter) + TILE_BAND_EXTRA_PX) / tile_size
+        best = None
+        for j in range(choices):
+            corners = tuple(r[min(j, len(r) - 1)] for r in ranked)
+            layout = worley_layout(conditions, density=style.density, order=style.order,
+                                   band=band[0], corner_band=band[1], seed=[seed, j],
+                                   typicality=typicality, corners=corners)
+            for _ in range(draws):
+                tiles = [tile_features(layout, conditions, s, rng, self.apron) for s in sigs]
+                score = tile_set_departure(
+                    [lambda p, f=f, s=layout.spacing: self._shade(f, p, s) for f in tiles],
+                    tile_size, gutter)
+                if best is None or score < best[0]:
+                    best = (score, layout, dict(zip(map(_key, sigs), tiles, strict=True)))
+        self.layout, self.kept = best[1], best[2]
 
     def shader(self, signature, rng):
-        """A function mapping tile-space points (k, 2) to colours (k, 3) for one new tile."""
-        feats = tile_features(self.layout, self.conditions, signature, rng)
-        st, s = self.style, self.layout.spacing
+        """A function mapping tile-space points (k, 2) to colours (k, 3) for one new tile: the
+        first of a ranked signature keeps the interior it was ranked with."""
+        feats = self.kept.pop(_key(signature), None)
+        if feats is None:
+            feats = tile_features(self.layout, self.conditions, signature, rng, self.apron)
+        return lambda points: self._shade(feats, points, self.layout.spacing)
 
-        def shade(points):
-            f1, f2, value = worley_distances(feats, points, st.order)
-            q = (f1 / s) ** 2  # the rim darkening saturates smoothly (a clamp would crease)
-            colour = st.ramp(value) * (1.0 - st.dome * q / (0.5 + q))[:, None]
-            if st.order == 1:
-                return colour
-            # F2 - F1 grows about twice as fast as the distance across a border.
-            soft = max(st.edge_soft * s, 2.0 * self.min_soft)
-            t = _smoothstep(st.edge_width * s, st.edge_width * s + soft, f2 - f1)
-            return np.asarray(st.edge_colour) + (colour - np.asarray(st.edge_colour)) * t[:, None]
+    def _shade(self, feats, points, s):
+        st = self.style
+        # The ramp per feature, looked up by the nearest one's index: the same colours, cheaper.
+        index = Features(feats.xy, np.arange(len(feats), dtype=np.float64))
+        f1, f2, nearest = worley_distances(index, points, st.order)
+        q = (f1 / s) ** 2  # the rim darkening saturates smoothly (a clamp would crease)
+        colour = st.ramp(feats.value)[nearest.astype(np.int64)]
+        colour *= (1.0 - st.dome * q / (0.5 + q))[:, None]
+        if st.order == 1:
+            return colour
+        # F2 - F1 grows about twice as fast as the distance across a border.
+        soft = max(st.edge_soft * s, 2.0 * self.min_soft)
+        t = _smoothstep(st.edge_width * s, st.edge_width * s + soft, f2 - f1)
+        return np.asarray(st.edge_colour) + (colour - np.asarray(st.edge_colour)) * t[:, None]
 
-        return shade
+
+class Typicality:
+    """How far a shared piece of the texture looks from the texture itself: the largest
+    relative departure of grey mean, local contrast and edge density (at 1/32 of the tile)
+    next to a corner or along an edge from their means over plain blue noise, as
+    ``shared/tools/check_homogeneity.py`` measures a tile set.
+
+    Parameters
+    ----------
+    shade : callable
+        ``shade(features, points, spacing)`` -> (k, 3) colours.
+    tile_size : int
+        Pixels per tile edge: the scale the figures are taken at.
+    """
+
+    def __init__(self, shade, tile_size: int):
+        self.shade = shade
+        self.tile_size = tile_size
+        self.sigma = tile_size / 32.0
+        self.ref = None
+        # Square window around a corner at (0, 0); the corner zone (largest barycentric
+        # coordinate over 0.9) in it, and the part away from the window's sides.
+        self.c_grid = self._grid(-CORNER_PAD, CORNER_WINDOW - CORNER_PAD,
+                                 -CORNER_PAD, CORNER_WINDOW - CORNER_PAD)
+        p = self.c_grid.reshape(-1, 2)
+        self.c_zone = ((p[:, 0] + p[:, 1] / np.sqrt(3.0) < CORNER_ZONE) & (p[:, 1] >= 0.0)
+                       & (p[:, 0] - p[:, 1] / np.sqrt(3.0) >= 0.0))
+        centre = CORNER_WINDOW / 2 - CORNER_PAD
+        self.c_inner = np.all(np.abs(p - centre) < CORNER_WINDOW / 2 - 3.0 / 32.0, axis=1)
+        # Window around a strip's edge (0, 0)-(1, 0); the zone the figure calls the edge, on
+        # both sides (the two tiles of the edge).
+        self.e_grid = self._grid(-STRIP_PAD, 1.0 + STRIP_PAD, -STRIP_PAD, STRIP_PAD)
+        p = self.e_grid.reshape(-1, 2)
+        y = np.abs(p[:, 1])
+        self.e_zone = (y < EDGE_ZONE) & (p[:, 0] > y / np.sqrt(3.0)) & (
+            p[:, 0] < 1.0 - y / np.sqrt(3.0))
+
+    def _grid(self, x0, x1, y0, y1):
+        xs = np.arange(x0, x1, 1.0 / self.tile_size) + 0.5 / self.tile_size
+        ys = np.arange(y0, y1, 1.0 / self.tile_size) + 0.5 / self.tile_size
+        return np.stack(np.meshgrid(xs, ys, indexing="xy"), axis=-1)
+
+    def _means(self, grid, zone, seeds, r_min, rng):
+        """Mean figures over ``zone`` of ``seeds`` surrounded by fresh blue noise."""
+        pts = grid.reshape(-1, 2)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        n = int(WORLEY_CANDIDATES_PER_AREA * np.prod(hi - lo) / r_min**2)
+        cand = rng.uniform(lo, hi, (n, 2))
+        ok = dart_throw(cand, seeds.xy, r_min)
+        feats = Features.concat([seeds, Features(cand[ok], rng.random(int(ok.sum())))])
+        grey = self.shade(feats, pts, r_min * 1.2) @ GREY
+        maps = local_stats(grey.reshape(grid.shape[:2]), self.sigma)
+        return np.array([m.ravel()[zone].mean() for m in maps])
+
+    def _departure(self, grid, zone, seeds, r_min, rng) -> float:
+        if self.ref is None:  # the texture's own figures, far from anything shared
+            self.ref = np.mean([self._means(self.c_grid, self.c_inner, Features.empty(),
+                                            r_min, rng) for _ in range(CORNER_REFERENCE)],
+                               axis=0)
+        here = self._means(grid, zone, seeds, r_min, rng)
+        return float(np.max(np.abs(here / self.ref - 1.0)))
+
+    def corner(self, corner: Features, r_min: float, rng) -> float:
+        """Departure next to a corner configuration (relative to the corner)."""
+        return self._departure(self.c_grid, self.c_zone, corner, r_min, rng)
+
+    def strip(self, strip: Features, ends, r_min: float, rng) -> float:
+        """Departure along a strip (strip frame) between corner configurations ``ends``."""
+        seeds = Features.concat([strip, ends[0], ends[1].transformed(np.eye(2), [1.0, 0.0])])
+        return self._departure(self.e_grid, self.e_zone, seeds, r_min, rng)
+
+
+def tile_set_departure(shaders, tile_size: int, gutter: int) -> float:
+    """The largest relative departure of edge and corner statistics from the interior's over
+    tiles rendered into an atlas, as ``shared/tools/check_homogeneity.py`` measures a tile set.
+
+    Parameters
+    ----------
+    shaders : list of callable
+        Per tile, tile-space points (k, 2) -> colours (k, 3).
+    tile_size, gutter : int
+        As the atlas (pixels).
+
+    Returns
+    -------
+    float
+        ``max |ratio - 1|`` over grey mean, contrast and edge density, edge and corner zones.
+    """
+    outer = apron_px(tile_size, gutter)
+    atlas = layout_atlas(len(shaders), tile_size, outer)
+    img = render_atlas(atlas, tile_size, outer, lambda k, pts: shaders[k](pts))
+    maps = local_stats(img.astype(np.float64) @ GREY, max(tile_size / 32.0, 1.5))
+    sums = np.zeros((3, 3))  # (zone: edge, corner, interior) x statistic
+    for corners in atlas.corners_px:
+        rows, cols, b = _tile_pixels(corners)
+        low, top = b.min(axis=1), b.max(axis=1)
+        zones = [low < EDGE_HEIGHTS, top > 1.0 - CORNER_ZONE,
+                 (low > INTERIOR_ZONE[0]) & (top < INTERIOR_ZONE[1])]
+        for z, sel in enumerate(zones):
+            sums[z] += [m[rows[sel], cols[sel]].mean() for m in maps]
+    return float(np.max(np.abs(sums[:2] / sums[2] - 1.0)))
+
+
+def _tile_pixels(corners):
+    """Pixels whose centres lie in the triangle ``corners`` (3, 2) px: rows, cols (k,) int and
+    barycentric coordinates (k, 3)."""
+    lo = np.floor(corners.min(axis=0)).astype(int)
+    hi = np.ceil(corners.max(axis=0)).astype(int)
+    xs, ys = np.meshgrid(np.arange(lo[0], hi[0]), np.arange(lo[1], hi[1]))
+    p = np.stack([xs.ravel() + 0.5, ys.ravel() + 0.5], axis=1)
+    lam = np.linalg.solve(np.stack([corners[1] - corners[0], corners[2] - corners[0]], axis=1),
+                          (p - corners[0]).T).T
+    b = np.column_stack([1.0 - lam.sum(axis=1), lam])
+    inside = np.all(b >= 0.0, axis=1)
+    return ys.ravel()[inside], xs.ravel()[inside], b[inside]
+
+
+def _covering_signatures(conditions, count: int) -> np.ndarray:
+    """Up to ``count`` signatures (c, 3) int, greedily covering every label (then in order)."""
+    sigs = conditions.signatures()
+    chosen, seen = [], set()
+    for _ in range(min(count, len(sigs))):
+        gain = [len(set(s.tolist()) - seen) if i not in chosen else -1
+                for i, s in enumerate(sigs)]
+        i = int(np.argmax(gain))
+        chosen.append(i)
+        seen |= set(sigs[i].tolist())
+    return sigs[sorted(chosen)]
+
+
+def _key(signature) -> tuple:
+    return tuple(int(x) for x in signature)
+
+
+def local_stats(grey, sigma: float):
+    """Local grey mean, contrast (standard deviation) and edge density (gradient magnitude)
+    of an image at scale ``sigma`` pixels: three (h, w) float64 maps (as
+    ``shared/tools/check_homogeneity.py`` measures them)."""
+    from scipy import ndimage
+
+    m = ndimage.gaussian_filter(grey, sigma)
+    var = np.maximum(ndimage.gaussian_filter(grey * grey, sigma) - m * m, 0.0)
+    smooth = ndimage.gaussian_filter(grey, 0.8)
+    gx = ndimage.sobel(smooth, 1) / 8.0
+    gy = ndimage.sobel(smooth, 0) / 8.0
+    return m, np.sqrt(var), np.sqrt(ndimage.gaussian_filter(gx * gx + gy * gy, sigma))
 
 
 def _smoothstep(a: float, b: float, x) -> np.ndarray:
