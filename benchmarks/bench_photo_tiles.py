@@ -18,7 +18,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from tritex.tiles.exemplar import exemplar_tiles, photo_figures
+from tritex.metrics.photo_tiles import photo_figures
+from tritex.tiles.exemplar import exemplar_tiles
 from tritex.tiles.sheets import assembled, contact_sheet
 from tritex.tiles.tileset_io import write_png
 

@@ -315,7 +315,7 @@ TEMPLATE_CHECK_T = 0.1  # ... and from this fraction of the edge to 1 minus it
 PHOTO_CORNER_CORE_PX = 2.5
 PHOTO_CORNER_FADE_PX = 7.0
 PHOTO_CORNER_SIDE_PX = 2.0  # ... and away from the edge, into the tile
-# Whole-edge continuity (tiles/continuity.py): parameters within this distance of either end
+# Whole-edge continuity (metrics/tile_continuity.py): parameters within this distance of either end
 # of an edge form its corner zones.
 TILE_CORNER_ZONE = 0.1
 # Procedural tiles: within FULL px of an edge (either side) the prefilter is a Gaussian of

@@ -13,8 +13,9 @@ from tests.conftest import photo_path
 from tests.outside_checkers import check_tileset, outside_check
 from tritex.cli import main
 from tritex.errors import ParameterError, TileSetError
-from tritex.tiles.continuity import edge_figures
-from tritex.tiles.exemplar import exemplar_tiles, in_band, photo_figures, read_photo
+from tritex.metrics.photo_tiles import photo_figures
+from tritex.metrics.tile_continuity import edge_figures
+from tritex.tiles.exemplar import exemplar_tiles, in_band, read_photo
 from tritex.tiles.frames import CORNERS
 from tritex.tiles.graphcut import expand_labels
 

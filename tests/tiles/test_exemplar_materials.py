@@ -14,9 +14,10 @@ from tests.conftest import photo_path
 from tests.outside_checkers import check_tileset
 from tritex.cli import main
 from tritex.errors import ParameterError, TileSetError
+from tritex.metrics.photo_tiles import material_figures
+from tritex.metrics.tile_continuity import edge_figures
 from tritex.tiles import tileset_from_images
-from tritex.tiles.continuity import edge_figures
-from tritex.tiles.exemplar_materials import JoinedStrip, material_figures, material_tiles
+from tritex.tiles.exemplar_materials import JoinedStrip, material_tiles
 from tritex.tolerances import TILE_BAND_EXTRA_PX
 
 

@@ -4,9 +4,9 @@ import pytest
 from tests.outside_checkers import check_tileset, outside_check
 from tests.tiles.conftest import SMALL, small_tileset
 from tritex.errors import ParameterError
+from tritex.metrics.tile_continuity import edge_errors
 from tritex.tiles import PRESETS, generate_tileset
 from tritex.tiles.atlas import apron_px
-from tritex.tiles.continuity import edge_errors
 from tritex.tiles.frames import CORNERS
 from tritex.tiles.generate import material_weights
 

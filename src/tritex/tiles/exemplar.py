@@ -87,7 +87,7 @@ from ..tolerances import (
 from .atlas import apron_px, layout_atlas, render_atlas, tile_to_px
 from .conditions import ConditionSet
 from .frames import CORNERS, EDGE_DIR, EDGE_NORMAL, SQRT3_2, distance_to_tile, strip_transform
-from .graphcut import expand_labels, seam_mask
+from .graphcut import expand_labels
 from .tileset import TileSet
 
 # Photo regions turn by multiples of 60 degrees (the lattice's own directions).
@@ -990,58 +990,3 @@ class Cutter:
         for e in range(3):
             lab[in_band(points, e, self.t, self.g)] = e
         return lab
-
-
-def photo_figures(result: ExemplarResult) -> dict:
-    """The issue's figures for a photo tile set: colour statistics and seam gradients.
-
-    Returns
-    -------
-    dict
-        ``mean_ratio`` and ``std_ratio`` (c,): tiles' per-channel mean and standard deviation
-        over the photo's; ``seam_gradient``: mean gradient magnitude (0-255 per pixel) at
-        seam pixels inside tiles; ``photo_gradient`` and ``tile_gradient``: the same over the
-        whole photo and over every tile pixel; ``seam_pixels``.
-    """
-    ts = result.tileset
-    atlas = ts.atlas.astype(np.float64)
-    photo = result.photo.image * 255.0
-    inner = _inside_tiles(ts)
-    c = photo.shape[2]
-    tiles = atlas[..., :c][inner]
-    inner_labels = np.where(inner, result.labels, -1) + (result.tile_index + 1) * 16
-    seams = seam_mask(inner_labels, inner) & inner
-    grad_atlas = _gradient(atlas[..., :c])
-    return {
-        "mean_ratio": (tiles.mean(axis=0) / photo.reshape(-1, c).mean(axis=0)).tolist(),
-        "std_ratio": (tiles.std(axis=0) / photo.reshape(-1, c).std(axis=0)).tolist(),
-        "seam_gradient": float(grad_atlas[seams].mean()) if seams.any() else 0.0,
-        "photo_gradient": float(_gradient(photo).mean()),
-        "tile_gradient": float(grad_atlas[inner].mean()),
-        "seam_pixels": int(seams.sum()),
-    }
-
-
-def _inside_tiles(ts) -> np.ndarray:
-    """(h, w) bool: atlas pixels whose centres lie inside a tile, one pixel in from its edges."""
-    h, w = ts.atlas.shape[:2]
-    out = np.zeros((h, w), dtype=bool)
-    for corners in ts.corners_px:
-        lo = np.floor(corners.min(axis=0)).astype(int)
-        hi = np.ceil(corners.max(axis=0)).astype(int)
-        ys, xs = np.mgrid[lo[1]:hi[1], lo[0]:hi[0]]
-        px = np.column_stack([xs.ravel() + 0.5, ys.ravel() + 0.5])
-        c = np.asarray(corners)
-        ex = c[1] - c[0]
-        ey = (c[2] - c[0] - 0.5 * ex) / SQRT3_2
-        pts = np.linalg.solve(np.stack([ex, ey]).T, (px - c[0]).T).T
-        margin = 1.5 / ts.tile_size_px
-        keep = np.all([(pts - CORNERS[i]) @ EDGE_NORMAL[i] >= margin for i in range(3)], axis=0)
-        out[ys.ravel()[keep], xs.ravel()[keep]] = True
-    return out
-
-
-def _gradient(img) -> np.ndarray:
-    """(h, w) float64 gradient magnitude (central differences, Euclidean over channels)."""
-    gy, gx = np.gradient(np.asarray(img, dtype=np.float64), axis=(0, 1))
-    return np.sqrt((gx**2 + gy**2).sum(axis=-1))

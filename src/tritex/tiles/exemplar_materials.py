@@ -52,7 +52,6 @@ from .exemplar import (
     Cutter,
     Photo,
     Source,
-    _inside_tiles,
     _scale,
     as_photo_image,
     check_tile_params,
@@ -370,35 +369,3 @@ def corner_field(points, mats, corner_materials):
     colour = np.stack([mats[m].corner for m in cm])[nearest]
     need = np.where(dist.min(axis=1) <= PHOTO_MATERIAL_DISK, cm[nearest], -1)
     return colour, need
-
-
-def material_figures(result: MaterialResult) -> list:
-    """Per tile: its corner materials, the share of its pixels from each material's photo, and
-    for a tile of one material its per-channel mean and standard deviation over that photo's.
-
-    Returns
-    -------
-    list of dict
-        ``materials`` (3,) names; ``share`` {name: fraction}; for one-material tiles also
-        ``mean_ratio`` and ``std_ratio`` (c,).
-    """
-    ts = result.tileset
-    inner = _inside_tiles(ts)
-    atlas = ts.atlas.astype(np.float64)
-    names = ts.conditions.materials
-    out = []
-    for k in range(len(ts)):
-        sel = inner & (result.tile_index == k)
-        shown = result.material[sel]
-        fig = {"materials": [names[m] for m in ts.corner_materials[k]],
-               "share": {n: float((shown == m).mean()) for m, n in enumerate(names)}}
-        mats = np.unique(ts.corner_materials[k])
-        if len(mats) == 1:
-            photo = result.photos[mats[0]].photo.image * 255.0
-            c = photo.shape[2]
-            ref = photo.reshape(-1, c)
-            pix = atlas[..., :c][sel]
-            fig["mean_ratio"] = (pix.mean(axis=0) / ref.mean(axis=0)).tolist()
-            fig["std_ratio"] = (pix.std(axis=0) / ref.std(axis=0)).tolist()
-        out.append(fig)
-    return out

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..tiles.frames import CORNERS, EDGE_DIR, EDGE_NORMAL
 from ..tolerances import TILE_CORNER_ZONE
-from .frames import CORNERS, EDGE_DIR, EDGE_NORMAL
 
 
 def _bilinear(image, px) -> np.ndarray:
