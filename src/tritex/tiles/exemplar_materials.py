@@ -229,16 +229,8 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
         raise ParameterError(f"parameter 'photos' - value '{photos!r}' must map each material "
                              "name to its photo, e.g. {'forest': 'grass.png'}")
     cs = ConditionSet.with_materials(list(photos), conditions)
-    images = [read_photo(p) if isinstance(p, (str, Path)) else as_photo_image(p, name)
-              for name, p in photos.items()]
-    channels = max(img.shape[2] for img in images)
     margin = gutter + TILE_BAND_EXTRA_PX + 2.0  # tile px around the rhombus the sources cover
-    mats = []
-    for name, img in zip(photos, images, strict=True):
-        img = np.repeat(img, channels // img.shape[2], axis=2)
-        scale = _scale(img, tile_size, margin)
-        corner, cost = corner_cost(img, scale, tile_size)
-        mats.append(MaterialPhoto(prepare_photo(img, scale, name), cost, corner, scale))
+    mats, channels = _material_photos(photos, tile_size, margin)
     strips = material_strips(mats, cs, tile_size, margin, seed)
 
     sigs = np.repeat(cs.signatures(), variants, axis=0)
@@ -246,20 +238,8 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
     outer = apron_px(tile_size, gutter)
     layout = layout_atlas(len(sigs), tile_size, outer)
     cut = Cutter(tile_size, gutter)
-    tiles = []
-    for k, sig in enumerate(sigs):
-        trng = np.random.default_rng([seed, 1, k])
-        edges = [strips[cs.label_type[s]].laid(i, bool(cs.flipped[s]))
-                 for i, s in enumerate(sig)]
-        order = [int(np.bincount(corner_mats[k]).argmax()), *np.unique(corner_mats[k])]
-        interiors = [PhotoSource(interior_source(mats[m].photo, mats[m].cost, mats[m].corner,
-                                                 mats[m].scale, tile_size, margin, trng), int(m))
-                     for m in order]
-        sources = edges + interiors
-        corner, need = corner_field(cut.points, mats, corner_mats[k])
-        keep = np.stack([(need < 0) | (s.materials(cut.points) == need) for s in sources])
-        colours = [s.colour(mats, cut.points) for s in sources]
-        tiles.append((sources, cut.compose(colours, corner, keep)))
+    tiles = [_material_tile(mats, cs, sig, corner_mats[k], strips, cut, margin,
+                            np.random.default_rng([seed, 1, k])) for k, sig in enumerate(sigs)]
 
     labels = np.full(layout.shape, -1, dtype=np.int64)
     owner = np.full(layout.shape, -1, dtype=np.int64)
@@ -293,6 +273,38 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
     }
     ts = TileSet(cs, atlas, layout.corners_px, sigs, corner_mats, tile_size, gutter, generator)
     return MaterialResult(ts, labels, owner, shown, tuple(mats))
+
+
+def _material_photos(photos: dict, tile_size: int, margin: float) -> tuple[list, int]:
+    """Each material's prepared photo (:class:`MaterialPhoto`), all with the largest channel
+    count among them, and that count."""
+    images = [read_photo(p) if isinstance(p, (str, Path)) else as_photo_image(p, name)
+              for name, p in photos.items()]
+    channels = max(img.shape[2] for img in images)
+    mats = []
+    for name, img in zip(photos, images, strict=True):
+        img = np.repeat(img, channels // img.shape[2], axis=2)
+        scale = _scale(img, tile_size, margin)
+        corner, cost = corner_cost(img, scale, tile_size)
+        mats.append(MaterialPhoto(prepare_photo(img, scale, name), cost, corner, scale))
+    return mats, channels
+
+
+def _material_tile(mats, cs: ConditionSet, sig, corner_mats, strips, cut: Cutter,
+                   margin: float, rng) -> tuple:
+    """The sources of the tile with signature ``sig`` (3,) and corner materials ``corner_mats``
+    (3,): its edges' strips, then an interior source of its main material and of each of its
+    materials; and its label raster (:meth:`Cutter.compose`)."""
+    edges = [strips[cs.label_type[s]].laid(i, bool(cs.flipped[s])) for i, s in enumerate(sig)]
+    order = [int(np.bincount(corner_mats).argmax()), *np.unique(corner_mats)]
+    interiors = [PhotoSource(interior_source(mats[m].photo, mats[m].cost, mats[m].corner,
+                                             mats[m].scale, cut.t, margin, rng), int(m))
+                 for m in order]
+    sources = edges + interiors
+    corner, need = corner_field(cut.points, mats, corner_mats)
+    keep = np.stack([(need < 0) | (s.materials(cut.points) == need) for s in sources])
+    colours = [s.colour(mats, cut.points) for s in sources]
+    return sources, cut.compose(colours, corner, keep)
 
 
 def material_strips(mats, cs: ConditionSet, tile_size: int, margin: float, seed: int) -> list:

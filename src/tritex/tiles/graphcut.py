@@ -60,8 +60,6 @@ def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float =
     >>> expand_labels(c, ok, np.array([[0, 1, 1, 1, 1]]))[0].tolist()
     [[0, 0, 0, 1, 1]]
     """
-    import maxflow
-
     colours = np.asarray(colours, dtype=np.float64)
     allowed = np.asarray(allowed, dtype=bool)
     labels = np.asarray(labels, dtype=np.int64).copy()
@@ -75,25 +73,8 @@ def expand_labels(colours, allowed, labels, *, cycles: int = 2, penalty: float =
             if not allowed[alpha].any():
                 continue
             cur = colours[labels, rows, cols]  # (h, w, c) current colours
-            new = colours[alpha]
-            cost1 = np.zeros(labels.shape)  # paid when a pixel takes alpha
-            cost0 = np.zeros(labels.shape)  # paid when it keeps its label
-            graph = maxflow.Graph[float]()
-            nodes = graph.add_grid_nodes(labels.shape)
-            for axis, structure in ((1, _RIGHT), (0, _DOWN)):
-                e = _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty,
-                                     detail)
-                a_, b_, c_ = e  # E(keep, keep), E(keep, alpha), E(alpha, keep); E(alpha, alpha) = 0
-                p, q = _pair_slices(axis)
-                _add_unary(cost0, cost1, p, c_ - a_)
-                _add_unary(cost0, cost1, q, -c_)
-                w = np.zeros(labels.shape)
-                w[p] = np.maximum(b_ + c_ - a_, 0.0)  # >= 0: V is a metric
-                graph.add_grid_edges(nodes, weights=w, structure=structure, symmetric=False)
-            cost1[~allowed[alpha]] = GRAPHCUT_INFINITY
-            graph.add_grid_tedges(nodes, cost1, cost0)
-            graph.maxflow()
-            take = graph.get_grid_segments(nodes) & allowed[alpha] & inside
+            take = _expansion(colours, (labels, cur), alpha, allowed[alpha] & inside,
+                              (inside, penalty, detail))
             if not take.any():
                 continue
             trial = np.where(take, alpha, labels)
@@ -158,6 +139,37 @@ def _weight(detail: float, g_a, g_b):
     if detail <= 0:
         return 1.0
     return detail / (detail + g_a + g_b)
+
+
+def _expansion(colours, current, alpha: int, may, seam) -> np.ndarray:
+    """(h, w) bool: the pixels that take ``alpha`` in the minimum cut of one expansion move.
+
+    ``current`` is ``(labels (h, w), their colours (h, w, c))``, ``may`` the pixels allowed
+    ``alpha``, ``seam`` ``(inside, penalty, detail)`` as :func:`expand_labels`'s.
+    """
+    import maxflow
+
+    labels, cur = current
+    inside, penalty, detail = seam
+    new = colours[alpha]
+    cost1 = np.zeros(labels.shape)  # paid when a pixel takes alpha
+    cost0 = np.zeros(labels.shape)  # paid when it keeps its label
+    graph = maxflow.Graph[float]()
+    nodes = graph.add_grid_nodes(labels.shape)
+    for axis, structure in ((1, _RIGHT), (0, _DOWN)):
+        # E(keep, keep), E(keep, alpha), E(alpha, keep); E(alpha, alpha) = 0
+        a_, b_, c_ = _expansion_terms(colours, labels, cur, new, alpha, axis, inside, penalty,
+                                      detail)
+        p, q = _pair_slices(axis)
+        _add_unary(cost0, cost1, p, c_ - a_)
+        _add_unary(cost0, cost1, q, -c_)
+        w = np.zeros(labels.shape)
+        w[p] = np.maximum(b_ + c_ - a_, 0.0)  # >= 0: V is a metric
+        graph.add_grid_edges(nodes, weights=w, structure=structure, symmetric=False)
+    cost1[~may] = GRAPHCUT_INFINITY
+    graph.add_grid_tedges(nodes, cost1, cost0)
+    graph.maxflow()
+    return graph.get_grid_segments(nodes) & may
 
 
 def _energy(colours, labels, inside, penalty, detail) -> float:
