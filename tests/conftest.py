@@ -6,10 +6,16 @@ the repository, never by an absolute path.
 
 from __future__ import annotations
 
+import os
+import tempfile
 from functools import cache
 from pathlib import Path
 
 import pytest
+
+# Generated tile sets are cached per test session (and for the CLI runs the tests start), never
+# in the user's cache folder.
+os.environ["TRITEX_CACHE_DIR"] = tempfile.mkdtemp(prefix="tritex-test-cache-")
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"

@@ -97,6 +97,7 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
         materials, procedural or from one photo each (``tiles`` unused).
     """
     from .tiles import TileSet, generate_tileset, load_tileset
+    from .tiles.cache import cached_tileset
 
     if materials:
         if all(Path(str(v)).is_file() for v in materials.values()):
@@ -104,17 +105,17 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
 
             return tileset_from_images(dict(materials), conditions=conditions,
                                        tile_size=tile_size, seed=seed)
-        return generate_tileset(materials=dict(materials), conditions=conditions,
-                                tile_size=tile_size, seed=seed)
-    check_tiles_name(tiles, materials)
-    if isinstance(tiles, TileSet):
-        return tiles
-    if Path(str(tiles)).is_dir():
-        return load_tileset(tiles)
-    name = str(tiles)
-    if name in ("worley", "perlin"):
-        return generate_tileset(name, conditions=conditions, tile_size=tile_size, seed=seed)
-    return generate_tileset(preset=name, conditions=conditions, tile_size=tile_size, seed=seed)
+        made = {"materials": dict(materials)}
+    else:
+        check_tiles_name(tiles, materials)
+        if isinstance(tiles, TileSet):
+            return tiles
+        if Path(str(tiles)).is_dir():
+            return load_tileset(tiles)
+        name = str(tiles)
+        made = {"kind": name} if name in ("worley", "perlin") else {"preset": name}
+    made.update(conditions=conditions, tile_size=tile_size, seed=seed)
+    return cached_tileset(made, lambda: generate_tileset(**made))
 
 
 def check_tiles_name(tiles, materials=None) -> None:
