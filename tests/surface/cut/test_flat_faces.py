@@ -4,6 +4,13 @@ import numpy as np
 
 from tritex.mesh import Mesh
 from tritex.surface.cut.flat_faces import split_flat_faces
+from tritex.surface.cut.patch_mesh import PatchMesh
+
+
+def split(v, f, source, patch, is_cut, flat):
+    """``split_flat_faces`` on arrays: ``(vertices, faces, face_source, face_patch)``."""
+    mesh, src = split_flat_faces(PatchMesh(v, f, patch), source, is_cut, flat)
+    return mesh.vertices, mesh.faces, src, mesh.face_patch
 
 
 def test_ear_is_split_at_its_uncut_edge_and_the_face_across_it():
@@ -12,8 +19,8 @@ def test_ear_is_split_at_its_uncut_edge_and_the_face_across_it():
     v = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
     f = np.array([[0, 1, 2], [0, 2, 3]])
     is_cut = np.array([[True, True, False], [False, True, True]])
-    out_v, out_f, src, patch = split_flat_faces(v, f, np.array([7, 8]), np.array([3, 3]), is_cut,
-                                                np.array([True, False]))
+    out_v, out_f, src, patch = split(v, f, np.array([7, 8]), np.array([3, 3]), is_cut,
+                                     np.array([True, False]))
     assert np.array_equal(out_v[4], [0.5, 0.5, 0.0])
     assert len(out_f) == 4 and (out_f == 4).sum() == 4
     assert sorted(src.tolist()) == [7, 7, 8, 8] and (patch == 3).all()
@@ -27,8 +34,7 @@ def test_ear_is_split_at_its_uncut_edge_and_the_face_across_it():
 def test_nothing_flat_changes_nothing():
     v = np.eye(3)
     f = np.array([[0, 1, 2]])
-    out = split_flat_faces(v, f, np.array([0]), np.array([0]), np.zeros((1, 3), bool),
-                           np.array([False]))
+    out = split(v, f, np.array([0]), np.array([0]), np.zeros((1, 3), bool), np.array([False]))
     assert np.array_equal(out[0], v) and np.array_equal(out[1], f)
 
 
@@ -39,8 +45,8 @@ def test_two_flat_faces_across_an_edge_choosing_different_edges_still_split():
     v = np.array([[0, 0, 0], [1, -0.3, 0], [2, 0, 0], [2, 2.5, 0], [3, 1, 0]], float)
     f = np.array([[0, 1, 2], [0, 2, 3], [2, 4, 3]])
     is_cut = np.array([[False, False, False], [False, False, True], [False, False, False]])
-    out_v, out_f, _, _ = split_flat_faces(v, f, np.arange(3), np.zeros(3, np.int64), is_cut,
-                                          np.array([True, True, False]))
+    out_v, out_f, _, _ = split(v, f, np.arange(3), np.zeros(3, np.int64), is_cut,
+                               np.array([True, True, False]))
     assert np.array_equal(out_v[5], [1.0, 0.0, 0.0])  # the midpoint of 0-2
     assert len(out_f) == 5
     m = Mesh(out_v, out_f)

@@ -13,21 +13,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from .patch_mesh import PatchMesh
 
-def split_flat_faces(vertices: np.ndarray, faces: np.ndarray, face_source: np.ndarray,
-                     face_patch: np.ndarray, is_cut: np.ndarray, flat: np.ndarray):
+
+def split_flat_faces(mesh: PatchMesh, face_source: np.ndarray, is_cut: np.ndarray,
+                     flat: np.ndarray) -> tuple[PatchMesh, np.ndarray]:
     """Split the uncut longest edge of each flat face (and the face across it) at its midpoint.
 
     Parameters
     ----------
-    vertices : (v, 3) float64
-        Output vertices.
-    faces : (f, 3) int64
-        Output faces, counter-clockwise.
+    mesh : PatchMesh
+        The cut surface, ``f`` faces.
     face_source : (f,) int64
         Input face each output face lies in.
-    face_patch : (f,) int64
-        Patch of each face.
     is_cut : (f, 3) bool
         Whether side ``j`` of each face (corner j to j+1) lies on a patch side.
     flat : (f,) bool
@@ -35,13 +33,13 @@ def split_flat_faces(vertices: np.ndarray, faces: np.ndarray, face_source: np.nd
 
     Returns
     -------
-    vertices : (v + s, 3) float64
-        With one midpoint appended per split edge.
-    faces : (f + h, 3) int64
-        Each split face (h in all) replaced in place by its first half, second halves appended.
-    face_source, face_patch : (f + h,) int64
+    mesh : PatchMesh
+        One midpoint appended per split edge; each split face (h in all) replaced in place by
+        its first half, second halves appended, with their patches.
+    face_source : (f + h,) int64
         Of the new face list.
     """
+    vertices, faces, face_patch = mesh.vertices, mesh.faces, mesh.face_patch
     nv = len(vertices)
     nxt = faces[:, [1, 2, 0]]
     edge_len = np.linalg.norm(vertices[nxt] - vertices[faces], axis=2)
@@ -66,9 +64,6 @@ def split_flat_faces(vertices: np.ndarray, faces: np.ndarray, face_source: np.nd
     out = faces.copy()
     out[f] = np.c_[u, mid, x]
     mids = 0.5 * (vertices[chosen // nv] + vertices[chosen % nv])
-    return (
-        np.concatenate([vertices, mids]),
-        np.concatenate([out, np.c_[mid, w, x]]),
-        np.r_[face_source, face_source[f]],
-        np.r_[face_patch, face_patch[f]],
-    )
+    split = PatchMesh(np.concatenate([vertices, mids]), np.concatenate([out, np.c_[mid, w, x]]),
+                      np.r_[face_patch, face_patch[f]])
+    return split, np.r_[face_source, face_source[f]]

@@ -353,11 +353,11 @@ def _cut(mesh, tm: TextureMesh, timings, before=None) -> _Cut:
 
 def _open_flat_faces(ov, face_patch, sides, tm):
     """The cut mesh with every face whose corners all lie on one patch side split open
-    (:mod:`~tritex.surface.cut.flat_faces`); ``(vertices, faces, face_source, face_patch)``."""
-
-    vertices, faces, face_source = ov.vertices, ov.faces, ov.face_source
+    (:mod:`~tritex.surface.cut.flat_faces`); ``(PatchMesh, face_source)``."""
+    mesh, face_source = PatchMesh(ov.vertices, ov.faces, face_patch), ov.face_source
     for _ in range(tol.FLAT_FACE_PASSES):
-        nv = len(vertices)
+        faces, face_patch = mesh.faces, mesh.face_patch
+        nv = len(mesh.vertices)
         boundary = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
         bkey = boundary.key
         on_side = np.zeros(nv, bool)
@@ -379,9 +379,8 @@ def _open_flat_faces(ov, face_patch, sides, tm):
         nxt = faces[:, [1, 2, 0]]
         is_cut = np.isin(np.minimum(faces, nxt) * nv + np.maximum(faces, nxt),
                          cut[:, 0] * nv + cut[:, 1])
-        vertices, faces, face_source, face_patch = split_flat_faces(
-            vertices, faces, face_source, face_patch, is_cut, flat)
-    return vertices, faces, face_source, face_patch
+        mesh, face_source = split_flat_faces(mesh, face_source, is_cut, flat)
+    return mesh, face_source
 
 
 def _uv_map(tm, cut, uv_method):
@@ -396,10 +395,8 @@ def _new_uv_map(tm, cut, uv_method):
 
     ov = cut.overlay
     sides = side_parameters(ov.vertices, cut.paths.ptr, cut.paths.node)
-    vertices, faces, face_source, face_patch = _open_flat_faces(ov, cut.patches.face_patch, sides,
-                                                                tm)
-    mesh = PatchMesh(vertices, faces, face_patch)
-    nv = len(vertices)
+    mesh, face_source = _open_flat_faces(ov, cut.patches.face_patch, sides, tm)
+    nv = len(mesh.vertices)
     is_boundary = np.zeros(nv, bool)
     is_boundary[sides.node] = True
     if uv_method == "harmonic":
