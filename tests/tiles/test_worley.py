@@ -9,13 +9,9 @@ from tests.tiles.conftest import meeting_edges
 from tritex.tiles import ConditionSet, generate_tileset
 from tritex.tiles.atlas import apron_px, layout_atlas, render_atlas
 from tritex.tiles.frames import band_samples, rotation
+from tritex.tiles.homogeneity import tile_set_departure
 from tritex.tiles.points import Features, dart_throw, kth_distance
-from tritex.tiles.worley import (
-    tile_features,
-    tile_set_departure,
-    worley_distances,
-    worley_layout,
-)
+from tritex.tiles.worley import tile_features, worley_distances, worley_layout
 
 BAND, CORNER_BAND = 11 / 256, 5 / 256
 # Largest departure of edge and corner statistics from the interior reached at seed 0, n = 2

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..metrics.distortion import weighted_percentile
+
 # How many surface points are tried as the close-up's centre (a seeded, area-weighted draw).
 CLOSEUP_CANDIDATES = 256
 # The view's region may not be wider than this fraction of the object's bounding radius (a small
@@ -57,7 +59,7 @@ def texel_density(tm) -> float:
     float
     """
     faces = _Faces.of(tm)
-    return _weighted_median(faces.density, faces.area)
+    return weighted_percentile(faces.density, faces.area, 50)
 
 
 @dataclass(frozen=True)
@@ -84,12 +86,6 @@ class _Faces:
                       centroid=p[ok].mean(axis=1), density=np.sqrt(texels[ok] / area[ok]))
 
 
-def _weighted_median(values, weights) -> float:
-    order = np.argsort(values)
-    cum = np.cumsum(weights[order])
-    return float(values[order][np.searchsorted(cum, 0.5 * cum[-1])])
-
-
 def closeup_view(tm, size: int) -> Closeup:
     """The flattest fully covered region of ``tm`` that a ``size``-pixel view shows at one
     atlas texel per pixel.
@@ -109,7 +105,7 @@ def closeup_view(tm, size: int) -> Closeup:
     faces = _Faces.of(tm)
     bound = float(np.linalg.norm(tm.positions - tm.positions.mean(axis=0), axis=1).max())
     widest = CLOSEUP_MAX_RADIUS * bound / np.sqrt(2.0)
-    half = min(0.5 * size / _weighted_median(faces.density, faces.area), widest)
+    half = min(0.5 * size / weighted_percentile(faces.density, faces.area, 50), widest)
     radius = half * np.sqrt(2.0)  # the circle round the square view
     rng = np.random.default_rng(0)
     picks = rng.choice(len(faces.area), size=min(CLOSEUP_CANDIDATES, len(faces.area)),
@@ -126,7 +122,7 @@ def closeup_view(tm, size: int) -> Closeup:
             best = (score, pick, weighted / max(np.linalg.norm(weighted), 1e-300), flat, near)
     _, pick, direction, flat, near = best
     # One texel per pixel where the view looks, not on average over the object.
-    density = _weighted_median(faces.density[near], faces.area[near])
+    density = weighted_percentile(faces.density[near], faces.area[near], 50)
     half = min(0.5 * size / density, widest)
     return Closeup(centre=faces.centroid[pick], normal=direction, half_width=half,
                    texels_per_pixel=2.0 * half * density / size, flatness=flat)

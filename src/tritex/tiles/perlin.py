@@ -43,6 +43,7 @@ from ..tolerances import (
     TILE_PREFILTER_RADIUS_PX,
 )
 from .frames import SQRT3_2, distance_to_tile
+from .homogeneity import CORNER_ZONE, EDGE_HEIGHTS, GREY, INTERIOR_ZONE, local_stats
 
 # Integer lattice maps on (a, b): a turn by 60 degrees, and the tile corners.
 _TURN60 = np.array([[0, -1], [1, 1]], dtype=np.int64)
@@ -255,18 +256,14 @@ def _probe_stats(texture, sig, picks, key: int, free: bool = False):
                          (np.arange(-margin, int(SQRT3_2 * size) + margin) + 0.5) / size)
     pts = np.column_stack([xs.ravel(), ys.ravel()])
     rgb = colour(texture.style, tables, pts)
-    g = (np.clip(rgb, 0.0, 1.0) @ np.array([0.299, 0.587, 0.114]) * 255.0).reshape(xs.shape)
+    g = (np.clip(rgb, 0.0, 1.0) @ GREY * 255.0).reshape(xs.shape)
     g = ndimage.gaussian_filter(g, PERLIN_PROBE_PREFILTER_PX / PERLIN_PROBE_STEP_PX)
-    m = ndimage.gaussian_filter(g, sigma)
-    contrast = np.sqrt(np.maximum(ndimage.gaussian_filter(g * g, sigma) - m * m, 0.0))
-    sm = ndimage.gaussian_filter(g, PERLIN_PROBE_SMOOTH_PX / PERLIN_PROBE_STEP_PX)
-    gx, gy = ndimage.sobel(sm, 1) / 8.0, ndimage.sobel(sm, 0) / 8.0
-    edges = np.sqrt(ndimage.gaussian_filter(gx * gx + gy * gy, sigma))
+    m, contrast, edges = local_stats(g, sigma, PERLIN_PROBE_SMOOTH_PX / PERLIN_PROBE_STEP_PX)
     bary = _barycentric(pts)
     inside = bary.min(axis=1) >= 0
-    corner = inside & (bary.max(axis=1) > 0.9)
-    edge = inside & (bary.min(axis=1) < 0.05)
-    interior = (bary.min(axis=1) > 0.15) & (bary.max(axis=1) < 0.7)
+    corner = inside & (bary.max(axis=1) > 1.0 - CORNER_ZONE)
+    edge = inside & (bary.min(axis=1) < EDGE_HEIGHTS)
+    interior = (bary.min(axis=1) > INTERIOR_ZONE[0]) & (bary.max(axis=1) < INTERIOR_ZONE[1])
     stats = np.array([[mp.ravel()[sel].mean() for mp in (m, contrast, edges)]
                       for sel in (corner, edge, interior, inside)])
     return stats, float(g.ravel()[inside].std())

@@ -38,7 +38,7 @@ from ..tolerances import (
     WORLEY_PACKING,
     WORLEY_STRIP_REACH,
 )
-from .atlas import apron_px, layout_atlas, render_atlas
+from .atlas import apron_px
 from .frames import (
     CORNERS,
     TILE_AREA,
@@ -48,6 +48,7 @@ from .frames import (
     segment_transform,
     strip_transform,
 )
+from .homogeneity import CORNER_ZONE, GREY, local_stats, tile_set_departure
 from .points import Features, dart_throw, images, keep_out, kth_distance
 
 # A band point depends on points up to about this many r away (its second-nearest point in
@@ -63,7 +64,6 @@ NEIGHBOUR_SPACING = 1.0
 # plain blue-noise fills give the reference figures; the window's margin around a strip.
 CORNER_WINDOW = 0.5
 CORNER_PAD = 0.2
-CORNER_ZONE = 0.1
 CORNER_REFERENCE = 4
 EDGE_ZONE = 0.05 * np.sqrt(3.0) / 2.0  # the edge zone: within 0.05 tile heights of the edge
 STRIP_PAD = 0.2
@@ -74,9 +74,6 @@ RANKED_LAYOUTS = 4
 RANKED_INTERIORS = 2  # interiors drawn for those tiles per layout
 RANKED_LARGE = 2  # layouts ranked for a larger tile set
 SCORED_TILES = 4
-INTERIOR_ZONE = (0.15, 0.7)  # the figure's interior: over 0.15 heights from every edge, under 0.7
-EDGE_HEIGHTS = 0.05
-GREY = np.array([0.299, 0.587, 0.114])  # luma weights, as the homogeneity figure uses
 
 
 @dataclass(frozen=True)
@@ -660,51 +657,6 @@ class Typicality:
         return self._departure(self.e_grid, self.e_zone, seeds, r_min, rng)
 
 
-def tile_set_departure(shaders, tile_size: int, gutter: int) -> float:
-    """The largest relative departure of edge and corner statistics from the interior's over
-    tiles rendered into an atlas, as ``shared/tools/check_homogeneity.py`` measures a tile set.
-
-    Parameters
-    ----------
-    shaders : list of callable
-        Per tile, tile-space points (k, 2) -> colours (k, 3).
-    tile_size, gutter : int
-        As the atlas (pixels).
-
-    Returns
-    -------
-    float
-        ``max |ratio - 1|`` over grey mean, contrast and edge density, edge and corner zones.
-    """
-    outer = apron_px(tile_size, gutter)
-    atlas = layout_atlas(len(shaders), tile_size, outer)
-    img = render_atlas(atlas, tile_size, outer, lambda k, pts: shaders[k](pts))
-    maps = local_stats(img.astype(np.float64) @ GREY, max(tile_size / 32.0, 1.5))
-    sums = np.zeros((3, 3))  # (zone: edge, corner, interior) x statistic
-    for corners in atlas.corners_px:
-        rows, cols, b = _tile_pixels(corners)
-        low, top = b.min(axis=1), b.max(axis=1)
-        zones = [low < EDGE_HEIGHTS, top > 1.0 - CORNER_ZONE,
-                 (low > INTERIOR_ZONE[0]) & (top < INTERIOR_ZONE[1])]
-        for z, sel in enumerate(zones):
-            sums[z] += [m[rows[sel], cols[sel]].mean() for m in maps]
-    return float(np.max(np.abs(sums[:2] / sums[2] - 1.0)))
-
-
-def _tile_pixels(corners):
-    """Pixels whose centres lie in the triangle ``corners`` (3, 2) px: rows, cols (k,) int and
-    barycentric coordinates (k, 3)."""
-    lo = np.floor(corners.min(axis=0)).astype(int)
-    hi = np.ceil(corners.max(axis=0)).astype(int)
-    xs, ys = np.meshgrid(np.arange(lo[0], hi[0]), np.arange(lo[1], hi[1]))
-    p = np.stack([xs.ravel() + 0.5, ys.ravel() + 0.5], axis=1)
-    lam = np.linalg.solve(np.stack([corners[1] - corners[0], corners[2] - corners[0]], axis=1),
-                          (p - corners[0]).T).T
-    b = np.column_stack([1.0 - lam.sum(axis=1), lam])
-    inside = np.all(b >= 0.0, axis=1)
-    return ys.ravel()[inside], xs.ravel()[inside], b[inside]
-
-
 def _covering_signatures(conditions, count: int) -> np.ndarray:
     """Up to ``count`` signatures (c, 3) int, greedily covering every label (then in order)."""
     sigs = conditions.signatures()
@@ -720,20 +672,6 @@ def _covering_signatures(conditions, count: int) -> np.ndarray:
 
 def _key(signature) -> tuple:
     return tuple(int(x) for x in signature)
-
-
-def local_stats(grey, sigma: float):
-    """Local grey mean, contrast (standard deviation) and edge density (gradient magnitude)
-    of an image at scale ``sigma`` pixels: three (h, w) float64 maps (as
-    ``shared/tools/check_homogeneity.py`` measures them)."""
-    from scipy import ndimage
-
-    m = ndimage.gaussian_filter(grey, sigma)
-    var = np.maximum(ndimage.gaussian_filter(grey * grey, sigma) - m * m, 0.0)
-    smooth = ndimage.gaussian_filter(grey, 0.8)
-    gx = ndimage.sobel(smooth, 1) / 8.0
-    gy = ndimage.sobel(smooth, 0) / 8.0
-    return m, np.sqrt(var), np.sqrt(ndimage.gaussian_filter(gx * gx + gy * gy, sigma))
 
 
 def _smoothstep(a: float, b: float, x) -> np.ndarray:
