@@ -36,9 +36,7 @@ class MaterialMap:
     up: str = "y"
 
     def __post_init__(self):
-        if self.mode not in MATERIAL_MODES:
-            raise ParameterError(f"parameter 'material_mode' - value '{self.mode}' is not one "
-                                 f"of {', '.join(MATERIAL_MODES)}")
+        _check_mode(self.mode)
         _axis(self.up)
 
     @staticmethod
@@ -126,15 +124,19 @@ def texture_vertex_materials(tm, probabilities: np.ndarray, mode: str):
         ``random``: uniform (None); ``probability``: the (k, m) probabilities interpolated at
         each texture vertex; ``argmax``: the (k,) most likely material.
     """
-    if mode not in MATERIAL_MODES:
-        raise ParameterError(
-            f"parameter 'material_mode' - value '{mode}' is not one of {', '.join(MATERIAL_MODES)}"
-        )
+    _check_mode(mode)
     if mode == "random":
         return None
     corners = tm.mesh.faces[tm.faces]
     p = np.einsum("kj,kjm->km", tm.bary, probabilities[corners])
     return p if mode == "probability" else np.argmax(p, axis=1)
+
+
+def _check_mode(mode: str) -> None:
+    if mode not in MATERIAL_MODES:
+        raise ParameterError(
+            f"parameter 'material_mode' - value '{mode}' is not one of {', '.join(MATERIAL_MODES)}"
+        )
 
 
 def _axis(up: str) -> int:
