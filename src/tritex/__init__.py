@@ -8,9 +8,12 @@ The public API (shared/DESIGN.md, section 7)::
     tiled = tritex.tiled_surface(mesh, scale=0.03)  # both, drawn again where a draw fails
     result = tritex.texture("bunny.obj", "cells", scale=0.03)   # the whole job
     result.save("bunny.glb"); result.render("bunny.png"); result.report
+    baked = tritex.bake("spot.obj", "cells", size=1024)        # into the mesh's own UVs
+    baked.save("spot-baked.glb")
 """
 
 from ._version import __version__
+from .bake import BakeOptions, BakeResult, bake
 from .errors import MeshError, ParameterError, TileSetError, TilingError, TritexError
 from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
 from .pipeline import Result, texture
@@ -29,9 +32,12 @@ from .tiles import (
 __all__ = [
     "__version__",
     "Assignment",
+    "BakeOptions",
+    "BakeResult",
     "ConditionSet",
     "TileSet",
     "assign",
+    "bake",
     "generate_tileset",
     "load_tileset",
     "save_tileset",

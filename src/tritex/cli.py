@@ -207,8 +207,57 @@ def _cmd_view(args) -> None:
     run_view(args)
 
 
+def _add_bake(sub):
+    from .bake import BakeOptions
+    from .bake.options import UV_MODES
+    from .materials import MaterialMap
+    from .pipeline import texture
+
+    p = sub.add_parser("bake", help="paint the texture into the mesh's own UVs (or an automatic "
+                                    "layout) and write the mesh back untouched")
+    p.add_argument("mesh", help="input mesh with its UVs (.glb, .gltf, .obj)")
+    p.add_argument("-o", "--output", help="output .glb (every glTF node, skin, morph target and "
+                                          "animation kept) or .obj (+ .mtl, .png; OBJ input)")
+    p.add_argument("--image-only", metavar="OUT.png", help="write the baked image (alone, or "
+                                                           "with -o as well)")
+    p.add_argument("--uv", choices=UV_MODES,
+                   help="bake into the mesh's UVs or unwrap it with xatlas (default: existing "
+                        "when the mesh has UVs, else auto)")
+    p.add_argument("--size", type=int,
+                   help=f"image edge in texels (default {BakeOptions.size})")
+    p.add_argument("--padding", type=int,
+                   help=f"texels of padding around every chart (default {BakeOptions.padding})")
+    _add_size_options(p)
+    # The options of `tritex texture` that decide the look.
+    p.add_argument("--tiles", help="worley, perlin, a preset or a tile-set folder (default "
+                                   f"{library_default(texture, 'tiles')})")
+    p.add_argument("--conditions", type=int, help="boundary-condition labels of generated "
+                   f"tiles (default {library_default(texture, 'conditions')})")
+    p.add_argument("--tile-size", type=int, help="generated tile edge in pixels (default "
+                                                 f"{library_default(texture, 'tile_size')})")
+    _add_seed(p, texture)
+    p.add_argument("--materials", metavar="NAME=PRESET,...",
+                   help="node materials, each with its preset, e.g. forest=scales,ground=stone")
+    p.add_argument("--material-map", metavar="colors|FILE.npy|RULE",
+                   help="where materials go (as for `tritex texture`)")
+    p.add_argument("--material-mode", dest="mode", choices=("random", "probability", "argmax"),
+                   help="how a texture vertex draws its material (default "
+                        f"{library_default(MaterialMap, 'mode')})")
+    p.add_argument("--up", choices=("x", "y", "z"),
+                   help=f"up axis for a rule (default {library_default(MaterialMap, 'up')})")
+    p.add_argument("--render", help="also write a PNG contact sheet of the baked mesh")
+    p.add_argument("--report", help="also write the measured report, JSON, with its bake block")
+    p.set_defaults(run=_cmd_bake)
+
+
+def _cmd_bake(args) -> None:
+    from .commands.bake import run_bake
+
+    run_bake(args)
+
+
 # Subcommand registrars, in the order ``tritex --help`` lists them.
-COMMANDS = [_add_texture, _add_texture_mesh, _add_tiles, _add_template, _add_view]
+COMMANDS = [_add_texture, _add_bake, _add_texture_mesh, _add_tiles, _add_template, _add_view]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,75 @@
+"""The bake's knobs, with their defaults, in one place (shared/STYLE.md item 7)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..errors import ParameterError, check_range
+
+UV_MODES = ("existing", "auto")
+
+
+@dataclass(frozen=True)
+class BakeOptions:
+    """How :func:`tritex.bake` fills the user's texture.
+
+    Attributes
+    ----------
+    size : int
+        Edge of the square baked image in texels (``--size``); with ``uv="auto"``, the image
+        the unwrap packs into.
+    padding : int
+        Texels of dilation around every chart (``--padding``), so that bilinear filtering and
+        mipmaps do not bleed the background into the charts.
+    samples : int
+        Supersamples per texel along each axis (``samples**2`` in all), each read from the
+        atlas's mip level for its share of the texel's footprint.
+    rim_px : float
+        Texels whose centre lies outside every UV triangle but within this distance (texels)
+        of one get that triangle's colour, extrapolated in its plane: the chart edge then
+        filters like its interior.
+    max_lod : int
+        Coarsest atlas mip level read. Past level 3 the atlas's 8-pixel gutters are under a
+        texel and neighbouring tiles mix, so a coarser footprint takes more supersamples
+        instead (up to ``max_samples`` per axis).
+    max_samples : int
+        Cap on the supersamples per axis that a coarse footprint asks for.
+    match_rel : float
+        A user face is matched to the tiled copy's face under its centroid when they are this
+        close (fraction of the bounding-box diagonal) and nearly parallel; otherwise each of its
+        texels is located by a closest-point query on the cut mesh.
+    auto_density : float
+        With ``uv="auto"``: texels per tile edge over the tile atlas's pixels per tile edge
+        (1: features as sharp as in the atlas), lowered to what fits in ``size``.
+    chunk : int
+        Texels located and sampled per batch (bounds peak memory).
+    """
+
+    size: int = 2048  # texels per image edge
+    padding: int = 8  # texels of dilation around charts
+    samples: int = 2  # supersamples per axis
+    rim_px: float = 1.5  # texels beyond chart edges evaluated exactly
+    max_lod: int = 3  # coarsest mip level sampled
+    max_samples: int = 8  # supersample cap per axis for coarse footprints
+    match_rel: float = 1e-5  # user face -> tiled face match distance (of the diagonal)
+    auto_density: float = 1.0  # auto unwrap: texel density over the atlas's
+    chunk: int = 1 << 20  # texels per batch
+
+    def __post_init__(self):
+        check_range("size", self.size, 16, 16384, integer=True)
+        check_range("padding", self.padding, 0, 256, integer=True)
+        check_range("samples", self.samples, 1, 16, integer=True)
+        check_range("rim_px", self.rim_px, 0.0, 8.0)
+        check_range("max_lod", self.max_lod, 0, 16, integer=True)
+        check_range("max_samples", self.max_samples, self.samples, 64, integer=True)
+        check_range("match_rel", self.match_rel, 0.0, 0.1)
+        check_range("auto_density", self.auto_density, 0.01, 4.0)
+        check_range("chunk", self.chunk, 1024, 1 << 26, integer=True)
+
+
+def check_uv_mode(uv) -> None:
+    """Refuse a ``uv`` that is not None, ``"existing"`` or ``"auto"``."""
+    if uv is not None and uv not in UV_MODES:
+        raise ParameterError(
+            f"parameter 'uv' - value '{uv}' is not one of {', '.join(UV_MODES)}"
+        )
