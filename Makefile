@@ -11,7 +11,7 @@ NODE_STAMP := viewer/node_modules/.installed-stamp
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -c requirements.lock -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -c requirements.lock -e '.[dev,cluster]'
 	touch $(STAMP)
 
 # The web viewer's npm packages (three.js, the Khronos glTF validator), from the lock file.

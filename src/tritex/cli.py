@@ -256,8 +256,23 @@ def _cmd_bake(args) -> None:
     run_bake(args)
 
 
+def _add_blender_addon(sub):
+    p = sub.add_parser("blender-addon",
+                       help="write the Blender add-on (a .zip to install from Blender's "
+                            "preferences)")
+    p.add_argument("-o", "--output", required=True, help="output .zip")
+    p.set_defaults(run=_cmd_blender_addon)
+
+
+def _cmd_blender_addon(args) -> None:
+    from .commands.blender_addon import run_blender_addon
+
+    run_blender_addon(args)
+
+
 # Subcommand registrars, in the order ``tritex --help`` lists them.
-COMMANDS = [_add_texture, _add_bake, _add_texture_mesh, _add_tiles, _add_template, _add_view]
+COMMANDS = [_add_texture, _add_bake, _add_texture_mesh, _add_tiles, _add_template, _add_view,
+            _add_blender_addon]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -282,7 +297,7 @@ def main(argv=None) -> int:
         args.run(args)
     except TritexError as exc:
         print(f"tritex: {exc}", file=sys.stderr)  # noqa: T201 - the CLI's one error line
-        return 2
+        return getattr(exc, "exit_status", 2)
     except KeyboardInterrupt:
         print("tritex: interrupted", file=sys.stderr)  # noqa: T201
         return 130

@@ -3,12 +3,19 @@
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 import time
 
+#: ``TRITEX_PROGRESS=lines`` makes every stage write a start and an end line on stderr, for
+#: programs that run tritex and show its progress (the Blender add-on): ``tritex: stage start
+#: KEY LABEL`` and ``tritex: stage end KEY SECONDS``.
+PROGRESS_ENV = "TRITEX_PROGRESS"
+
 
 class Stages:
-    """Time named stages; show each on stderr while it runs when stderr is a terminal.
+    """Time named stages; show each on stderr while it runs when stderr is a terminal (or as
+    machine-readable lines under ``TRITEX_PROGRESS=lines``, see :data:`PROGRESS_ENV`).
 
     Attributes
     ----------
@@ -20,6 +27,9 @@ class Stages:
         self.stream = stream or sys.stderr
         self.quiet = quiet
         self.show = not quiet and self.stream.isatty()
+        self.lines = not quiet and os.environ.get(PROGRESS_ENV) == "lines"
+        if self.lines:
+            self.show = False
         self.timings: dict[str, float] = {}
         self._start = time.perf_counter()
 
@@ -29,6 +39,9 @@ class Stages:
         if self.show:
             self.stream.write(f"  {label} ...")
             self.stream.flush()
+        elif self.lines:
+            self.stream.write(f"tritex: stage start {key} {label}\n")
+            self.stream.flush()
         t0 = time.perf_counter()
         try:
             yield
@@ -37,6 +50,9 @@ class Stages:
             self.timings[key] = self.timings.get(key, 0.0) + dt  # a stage run again adds up
             if self.show:
                 self.stream.write(f"\r  {label}: {dt:.2f} s\n")
+                self.stream.flush()
+            elif self.lines:
+                self.stream.write(f"tritex: stage end {key} {dt:.3f}\n")
                 self.stream.flush()
 
     def note(self, message: str) -> None:
