@@ -86,7 +86,8 @@ def bake(mesh, tiles=None, *, uv=None, size=None, padding=None, options=None, sc
     Parameters
     ----------
     mesh : str, os.PathLike or UserMesh
-        A .glb, .gltf or .obj file (or a ``UserMesh`` from ``tritex.bake.user_mesh.arrays_user_mesh``).
+        A .glb, .gltf or .obj file, or a ``UserMesh``
+        (``tritex.bake.user_mesh.arrays_user_mesh`` makes one of arrays).
     tiles, scale, edge_length, patches, conditions, tile_size, seed, materials, material_map :
         The look, as for :func:`tritex.texture` (None: its defaults).
     uv : {"existing", "auto"}, optional

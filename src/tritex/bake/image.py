@@ -73,7 +73,7 @@ def bake_image(result, positions, triangles, uv, options, name: str = "<mesh>") 
         point = origin + e1 * b[:, :1] + e2 * b[:, 1:]
         centre, jac = locate_texels(cut, point, dpdx, dpdy, source[face])
         colour[lo:lo + len(k)] = sample_footprints(pyramid, centre, jac, options.samples,
-                                                   options.max_samples)
+                                                   options.max_samples, options.filter_px)
         foot[lo:lo + len(k)] = np.maximum(np.linalg.norm(jac[:, :, 0], axis=1),
                                           np.linalg.norm(jac[:, :, 1], axis=1))
     finite = np.isfinite(colour).all(axis=1)

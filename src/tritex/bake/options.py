@@ -24,6 +24,10 @@ class BakeOptions:
     samples : int
         Supersamples per texel along each axis (``samples**2`` in all), each read from the
         atlas's mip level for its share of the texel's footprint.
+    filter_px : float
+        Width of the texel's filter in texels: 1 is a box over the texel, wider a tent (the
+        baked image then holds no detail that the texel grids on the two sides of a UV seam
+        reconstruct differently).
     rim_px : float
         Texels whose centre lies outside every UV triangle but within this distance (texels)
         of one get that triangle's colour, extrapolated in its plane: the chart edge then
@@ -47,7 +51,8 @@ class BakeOptions:
 
     size: int = 2048  # texels per image edge
     padding: int = 8  # texels of dilation around charts
-    samples: int = 2  # supersamples per axis
+    samples: int = 3  # supersamples per axis
+    filter_px: float = 2.0  # filter width in texels (tent)
     rim_px: float = 1.5  # texels beyond chart edges evaluated exactly
     max_lod: int = 3  # coarsest mip level sampled
     max_samples: int = 8  # supersample cap per axis for coarse footprints
@@ -59,6 +64,7 @@ class BakeOptions:
         check_range("size", self.size, 16, 16384, integer=True)
         check_range("padding", self.padding, 0, 256, integer=True)
         check_range("samples", self.samples, 1, 16, integer=True)
+        check_range("filter_px", self.filter_px, 0.5, 8.0)
         check_range("rim_px", self.rim_px, 0.0, 8.0)
         check_range("max_lod", self.max_lod, 0, 16, integer=True)
         check_range("max_samples", self.max_samples, self.samples, 64, integer=True)

@@ -83,15 +83,15 @@ def rasterize(uv_px: np.ndarray, shell: np.ndarray, n_shells: int, width: int, h
     bary = np.zeros((width * height, 2), np.float32)
     dist = np.full(width * height, np.inf, np.float32)
     flags = np.zeros(max(n_shells, 1), np.bool_)
-    shared = njit(_raster_kernel)(uv_px, np.asarray(shell, np.int64), width, height,
-                                  float(rim_px), owner, bary, dist, flags)
-    return Raster(owner, bary, (dist == 0) & (owner >= 0), int(shared), flags[:n_shells])
+    shared = np.zeros(width * height, np.bool_)
+    njit(_raster_kernel)(uv_px, np.asarray(shell, np.int64), width, height, float(rim_px),
+                         owner, bary, dist, flags, shared)
+    return Raster(owner, bary, (dist == 0) & (owner >= 0), int(shared.sum()), flags[:n_shells])
 
 
-def _raster_kernel(uv, shell, w, h, rim, owner, bary, dist, flags):
-    """Fill ``owner``, ``bary``, ``dist`` (0 inside) and the shell-overlap ``flags``; returns
-    the number of texels shared by two shells."""
-    shared = 0
+def _raster_kernel(uv, shell, w, h, rim, owner, bary, dist, flags, shared):
+    """Fill ``owner``, ``bary``, ``dist`` (0 inside), the shell-overlap ``flags`` and the
+    texels ``shared`` by two shells."""
     for f in range(uv.shape[0]):
         x0, y0 = uv[f, 0, 0], uv[f, 0, 1]
         ax, ay = uv[f, 1, 0] - x0, uv[f, 1, 1] - y0
@@ -115,7 +115,7 @@ def _raster_kernel(uv, shell, w, h, rim, owner, bary, dist, flags):
                     elif shell[owner[k]] != shell[f]:
                         flags[shell[owner[k]]] = True
                         flags[shell[f]] = True
-                        shared += 1
+                        shared[k] = True
                     continue
                 if rim <= 0.0 or dist[k] == 0.0:
                     continue
@@ -129,5 +129,4 @@ def _raster_kernel(uv, shell, w, h, rim, owner, bary, dist, flags):
                     d = min(d, np.sqrt(ex * ex + ey * ey))
                 if d <= rim and d < dist[k]:
                     owner[k], bary[k, 0], bary[k, 1], dist[k] = f, b1, b2, d
-    return shared
 

@@ -49,7 +49,7 @@ def mip_pyramid(image: np.ndarray, max_lod: int) -> Pyramid:
 
 
 def sample_footprints(pyramid: Pyramid, centre, jacobian, samples: int,
-                      max_samples: int) -> np.ndarray:
+                      max_samples: int, width: float = 1.0) -> np.ndarray:
     """(k, c) float32 mean colour over each texel's footprint in the atlas.
 
     Parameters
@@ -63,19 +63,23 @@ def sample_footprints(pyramid: Pyramid, centre, jacobian, samples: int,
         Supersamples per axis; a footprint wider than the coarsest level's pixel takes more,
         up to ``max_samples``.
     max_samples : int
+    width : float
+        Filter width in texels: 1 is a box over the texel; wider is a tent over ``width``
+        texels (a band limit that bilinear reconstruction on either side of a seam agrees on).
 
     Returns
     -------
     (k, c) float32
-        Each texel the mean of ``n x n`` stratified samples over its square, each read
-        trilinearly at the mip level of its ``1/n`` share of the footprint.
+        Each texel the weighted mean of ``n x n`` stratified samples over ``width`` texels,
+        each read trilinearly at the mip level of its ``width / n`` share of the footprint.
     """
     return njit(_sample_kernel)(
         np.ascontiguousarray(centre, np.float64), np.ascontiguousarray(jacobian, np.float64),
-        int(samples), int(max_samples), pyramid.data, pyramid.levels, pyramid.channels)
+        int(samples), int(max_samples), float(width), pyramid.data, pyramid.levels,
+        pyramid.channels)
 
 
-def _sample_kernel(centre, jac, samples, max_samples, data, levels, ch):
+def _sample_kernel(centre, jac, samples, max_samples, width, data, levels, ch):
     k = centre.shape[0]
     out = np.zeros((k, ch), np.float32)
     top = levels.shape[0] - 1
@@ -83,7 +87,7 @@ def _sample_kernel(centre, jac, samples, max_samples, data, levels, ch):
     for t in range(k):
         fx = np.sqrt(jac[t, 0, 0] ** 2 + jac[t, 1, 0] ** 2)
         fy = np.sqrt(jac[t, 0, 1] ** 2 + jac[t, 1, 1] ** 2)
-        foot = max(fx, fy)
+        foot = max(fx, fy) * width
         n = samples
         if foot / n > 2.0 ** top:
             n = min(max_samples, int(np.ceil(foot / 2.0 ** top)))
@@ -92,13 +96,17 @@ def _sample_kernel(centre, jac, samples, max_samples, data, levels, ch):
         l1 = min(l0 + 1, top)
         frac = lod - l0
         acc[:] = 0.0
+        total = 0.0
         for a in range(n):
-            ox = (a + 0.5) / n - 0.5
+            ox = ((a + 0.5) / n - 0.5) * width
             for b in range(n):
-                oy = (b + 0.5) / n - 0.5
+                oy = ((b + 0.5) / n - 0.5) * width
                 x = centre[t, 0] + jac[t, 0, 0] * ox + jac[t, 0, 1] * oy
                 y = centre[t, 1] + jac[t, 1, 0] * ox + jac[t, 1, 1] * oy
-                w = 1.0 / (n * n)
+                w = 1.0
+                if width > 1.0:  # a tent over the width
+                    w = (1.0 - abs(ox) / (0.5 * width)) * (1.0 - abs(oy) / (0.5 * width))
+                total += w
                 for q in range(2):
                     lvl = l0 if q == 0 else l1
                     weight = w * (1.0 - frac) if q == 0 else w * frac
@@ -120,5 +128,5 @@ def _sample_kernel(centre, jac, samples, max_samples, data, levels, ch):
                         lower = p10 + (p11 - p10) * gx
                         acc[c] += weight * (upper + (lower - upper) * gy)
         for c in range(ch):
-            out[t, c] = acc[c]
+            out[t, c] = acc[c] / total
     return out
