@@ -91,7 +91,7 @@ def _add_seed(p, func):
 
 def _add_tile_set_options(p, func):
     """``--conditions``, ``--variants``, ``--tile-size``, ``--gutter`` of a tile-set maker."""
-    from .tolerances import TILE_GUTTER_DEFAULT
+    from .tiles.limits import TILE_GUTTER_DEFAULT
 
     def default(name):
         return library_default(func, name)

@@ -18,6 +18,7 @@ from tritex.metrics.tile_continuity import edge_figures
 from tritex.tiles.exemplar import exemplar_tiles, in_band, read_photo
 from tritex.tiles.frames import CORNERS
 from tritex.tiles.graphcut import expand_labels
+from tritex.tiles.options import TileOptions
 
 # 128 px tiles keep the suite fast; the benchmark measures 256 px.
 SMALL = {"tile_size": 128, "gutter": 6}
@@ -116,7 +117,7 @@ def test_colour_photo_and_array_input():
 def test_bands_are_exact_and_narrow_at_corners():
     pts = np.array([[0.5, 0.0], [0.5, 10.9 / 256], [0.5, 11.5 / 256], [0.002, 0.0],
                     [0.02, 3.0 / 256], [0.02, 1.0 / 256]])
-    assert in_band(pts, 0, 256, 8).tolist() == [True, True, False, True, False, True]
+    assert in_band(pts, 0, 256, 8, TileOptions()).tolist() == [True, True, False, True, False, True]
 
 
 def test_graphcut_puts_seam_where_sources_agree():

@@ -18,7 +18,7 @@ from tritex.metrics.photo_tiles import material_figures
 from tritex.metrics.tile_continuity import edge_figures
 from tritex.tiles import tileset_from_images
 from tritex.tiles.exemplar_materials import JoinedStrip, material_tiles
-from tritex.tolerances import TILE_BAND_EXTRA_PX
+from tritex.tiles.options import TileOptions
 
 
 @cache
@@ -77,8 +77,9 @@ def test_transition_strip_changes_photo_at_one_seam():
 
     assert any(t.ends == (0, 1) for t in ts.conditions.edge_types)
     # Rebuilt from the same seed: the same strips (computed once per edge type).
+    options = TileOptions()
     strips = material_strips(result.photos, ts.conditions, ts.tile_size_px,
-                             ts.gutter_px + TILE_BAND_EXTRA_PX + 2.0, 0)
+                             ts.gutter_px + options.band.extra_px + 2.0, 0, options)
     joined = [s for s in strips if isinstance(s, JoinedStrip)]
     assert len(joined) == 1
     x = np.linspace(0.0, 1.0, 101)

@@ -9,6 +9,9 @@ from tritex.tiles import PRESETS, generate_tileset
 from tritex.tiles.atlas import apron_px
 from tritex.tiles.frames import CORNERS
 from tritex.tiles.generate import material_weights
+from tritex.tiles.options import MaterialOptions
+
+RADIUS = MaterialOptions().blend_radius
 
 
 @pytest.mark.parametrize("preset", sorted(PRESETS))
@@ -44,12 +47,12 @@ def test_materials_by_preset():
 
 def test_material_weights_keep_corners_and_edges_exact():
     mats = np.array([0, 1, 1])
-    w = material_weights(CORNERS, mats, 2)
+    w = material_weights(CORNERS, mats, 2, RADIUS)
     np.testing.assert_allclose(w, [[1, 0], [0, 1], [0, 1]])
     # On edge 0 (corners 0 and 1) the opposite corner does not count, whatever it holds.
     p = np.column_stack([np.linspace(0, 1, 11), np.full(11, -0.05)])
-    np.testing.assert_allclose(material_weights(p, np.array([0, 1, 0]), 2),
-                               material_weights(p, np.array([0, 1, 1]), 2))
+    np.testing.assert_allclose(material_weights(p, np.array([0, 1, 0]), 2, RADIUS),
+                               material_weights(p, np.array([0, 1, 1]), 2, RADIUS))
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [

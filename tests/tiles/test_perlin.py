@@ -6,7 +6,9 @@ from tests.tiles.conftest import meeting_edges
 from tritex.errors import ParameterError
 from tritex.tiles import ConditionSet, generate_tileset
 from tritex.tiles.frames import band_samples
+from tritex.tiles.options import TileOptions
 from tritex.tiles.perlin import (
+    LatticeKnobs,
     PerlinStyle,
     PerlinTexture,
     lattice_noise,
@@ -14,7 +16,9 @@ from tritex.tiles.perlin import (
     node_table,
 )
 from tritex.tiles.ramps import hex_ramp
-from tritex.tolerances import TILE_BAND_TAPER
+
+OPTIONS = TileOptions()
+KNOBS = LatticeKnobs.of(OPTIONS)
 
 BAND = (11 / 256, 5 / 256)
 # check_homogeneity's worst |ratio - 1| held at seed 0 for n = 2, 3 with turned lattices,
@@ -27,8 +31,9 @@ HOMOGENEITY_WORST = 0.16
 def test_octave_matches_exactly_across_every_edge_pair(n, m):
     cs = ConditionSet.from_count(n)
     sigs = cs.signatures()
-    tables = [node_table(cs, s, m, BAND, np.uint64(9), 100 + k) for k, s in enumerate(sigs)]
-    band = band_samples(BAND[0], 0.003, BAND[1], TILE_BAND_TAPER)
+    tables = [node_table(cs, s, m, BAND, np.uint64(9), 100 + k, KNOBS)
+              for k, s in enumerate(sigs)]
+    band = band_samples(BAND[0], 0.003, BAND[1], OPTIONS.band.taper)
     for a, b, (ma, ta), (mb, tb) in meeting_edges(cs, sigs):
         fa = lattice_noise(tables[a], band @ ma.T + ta)
         fb = lattice_noise(tables[b], band @ mb.T + tb)
@@ -37,7 +42,7 @@ def test_octave_matches_exactly_across_every_edge_pair(n, m):
 
 def test_corner_is_invariant_under_turns_with_zero_gradient_and_a_value():
     cs = ConditionSet.from_count(2)
-    t = node_table(cs, [0, 0, 1], 10, BAND, np.uint64(1), 5)
+    t = node_table(cs, [0, 0, 1], 10, BAND, np.uint64(1), 5, KNOBS)
     eps = 1e-5
     p = np.array([[0.0, 0.0], [1.0, 0.0], [eps, 0.0], [-eps, 0.0], [0.0, eps], [0.0, -eps]])
     v = lattice_noise(t, p)
@@ -66,7 +71,7 @@ def test_draws_are_picked_once_and_deterministically():
     cs = ConditionSet.from_count(2)
     picks = []
     for _ in range(2):
-        tex = PerlinTexture(cs, style, BAND, 3, 128)
+        tex = PerlinTexture(cs, style, BAND, 3, 128, None, OPTIONS)
         tex.shader(cs.signatures()[0], np.random.default_rng(0))
         picks.append([p.copy() for p in tex.picks])
     assert all((p >= 0).all() for p in picks[0])
@@ -75,7 +80,7 @@ def test_draws_are_picked_once_and_deterministically():
 
 def test_noise_is_not_flat():
     cs = ConditionSet.from_count(2)
-    t = node_table(cs, [0, 1, 1], 10, BAND, np.uint64(2), 5)
+    t = node_table(cs, [0, 1, 1], 10, BAND, np.uint64(2), 5, KNOBS)
     rng = np.random.default_rng(0)
     p = rng.random((4000, 2)) * [1.0, 0.85]
     assert 0.5 < lattice_noise(t, p).std() < 2.0
@@ -84,7 +89,7 @@ def test_noise_is_not_flat():
 def test_too_coarse_frequency_is_refused():
     style = PerlinStyle(frequency=2, octaves=1, ramp=hex_ramp("#000000", "#ffffff"))
     with pytest.raises(ParameterError, match="parameter 'frequency'"):
-        PerlinTexture(ConditionSet.from_count(2), style, (0.1, 0.02), 0, 256)
+        PerlinTexture(ConditionSet.from_count(2), style, (0.1, 0.02), 0, 256, None, OPTIONS)
 
 
 def test_unknown_mode_is_refused():

@@ -10,6 +10,7 @@ from tritex.tiles import ConditionSet, generate_tileset
 from tritex.tiles.atlas import apron_px, layout_atlas, render_atlas
 from tritex.tiles.frames import band_samples, rotation
 from tritex.tiles.homogeneity import tile_set_departure
+from tritex.tiles.options import WorleyOptions
 from tritex.tiles.points import Features, dart_throw, kth_distance
 from tritex.tiles.worley import tile_features, worley_distances, worley_layout
 
@@ -21,7 +22,7 @@ WORST = 0.06
 
 def _layout(cs, order=2, density=24, seed=0):
     return worley_layout(cs, density=density, order=order, band=BAND, corner_band=CORNER_BAND,
-                         seed=seed)
+                         taper=0.3, options=WorleyOptions(), seed=seed)
 
 
 @pytest.mark.parametrize(("n", "order"), [(2, 2), (3, 2), (2, 1)])

@@ -12,7 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..tiles.frames import CORNERS, EDGE_DIR, EDGE_NORMAL
-from ..tolerances import TILE_CORNER_ZONE
+
+# Parameters within this distance of either end of an edge form its corner zones.
+TILE_CORNER_ZONE = 0.1
 
 
 def _bilinear(image, px) -> np.ndarray:

@@ -2,6 +2,7 @@
 
     cs = ConditionSet.from_count(2)                 # E and Ē: 4 signatures
     ts = generate_tileset("worley", "cells", conditions=2, variants=2, seed=0)
+    ts = generate_tileset("worley", options=TileOptions(worley=WorleyOptions(packing=0.6)))
     ts.save("cells/")                               # tileset.json + atlas.png
     ts = tileset_from_image("gravel.png", conditions=4, variants=2)   # from a photo
     ts = tileset_from_images({"forest": "grass.png", "ground": "gravel.png"}, conditions=1)
@@ -14,6 +15,7 @@ from .conditions import ConditionSet, EdgeType, canonical
 from .exemplar import tileset_from_image
 from .exemplar_materials import tileset_from_images
 from .generate import generate_tileset
+from .options import TileOptions
 from .presets import PRESETS
 from .ramps import Ramp
 from .tileset import TileSet
@@ -25,6 +27,7 @@ __all__ = [
     "EdgeType",
     "PRESETS",
     "Ramp",
+    "TileOptions",
     "TileSet",
     "assign",
     "canonical",

@@ -1,9 +1,10 @@
 """Generated tile sets kept on disk, so that a run with the same preset, conditions, size and
 seed reads its tiles instead of making them again.
 
-An entry is keyed by the parameters and by a digest of the code that makes tiles, so a changed
-generator never serves an old set. Entries hold the arrays exactly (the atlas, and the corner
-positions unrounded), so a set read back gives the same output bytes as the set it stood for.
+An entry is keyed by the parameters, every knob of the tile options and a digest of the code
+that makes tiles, so a changed generator or option never serves an old set. Entries hold the
+arrays exactly (the atlas, and the corner positions unrounded), so a set read back gives the
+same output bytes as the set it stood for.
 Writes go to a private folder renamed into place: concurrent runs never see half an entry, and
 the first to finish wins. A cache that cannot be written or read is skipped, never an error.
 """
@@ -20,7 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..options_fields import knob_defaults
 from .conditions import ConditionSet
+from .options import TileOptions
 from .tileset import TileSet
 
 # Where entries go: this variable's folder if set ("off" disables the cache), else the user's
@@ -38,16 +41,19 @@ def cache_folder() -> Path | None:
     return Path(base) / "tritex" / "tilesets"
 
 
-def cached_tileset(params: dict, make) -> TileSet:
-    """The tile set ``make()`` returns for ``params`` (JSON-serialisable: everything that
+def cached_tileset(params: dict, make, options: TileOptions | None = None) -> TileSet:
+    """The tile set ``make()`` returns for ``params`` and ``options`` (together everything that
     decides it), read from the cache when an entry exists, else made and stored.
 
     Parameters
     ----------
     params : dict
-        E.g. ``{"preset": "cells", "conditions": 2, "tile_size": 256, "seed": 0}``.
+        JSON-serialisable, e.g. ``{"preset": "cells", "conditions": 2, "tile_size": 256,
+        "seed": 0}``.
     make : callable
-        ``make() -> TileSet``.
+        ``make() -> TileSet``, made with ``options``.
+    options : TileOptions, optional
+        The options ``make`` uses (default ``TileOptions()``): every knob is part of the key.
 
     Returns
     -------
@@ -56,7 +62,7 @@ def cached_tileset(params: dict, make) -> TileSet:
     folder = cache_folder()
     if folder is None:
         return make()
-    entry = folder / _key(params)
+    entry = folder / cache_key(params, options)
     try:
         return _read(entry)
     except (OSError, ValueError, KeyError):  # no entry, or an unreadable one: make it
@@ -69,14 +75,18 @@ def cached_tileset(params: dict, make) -> TileSet:
     return tileset
 
 
-def _key(params: dict) -> str:
-    text = json.dumps({"params": params, "code": _code_digest()}, sort_keys=True)
+def cache_key(params: dict, options: TileOptions | None = None) -> str:
+    """The entry name of ``params`` made with ``options`` (default ``TileOptions()``)."""
+    knobs = knob_defaults(TileOptions() if options is None else options)
+    text = json.dumps({"params": params, "options": knobs, "code": _code_digest()},
+                      sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
 @cache
 def _code_digest() -> str:
-    """SHA-256 of the sources that decide a tile set: this package and the tolerances."""
+    """SHA-256 of the sources that decide a tile set: this package and the tolerances (its
+    graph-cut constant)."""
     here = Path(__file__).resolve().parent
     digest = hashlib.sha256()
     for path in sorted(here.glob("*.py")) + [here.parent / "tolerances.py"]:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError, TileSetError, check_range
-from ..tolerances import TILE_MAX_CONDITIONS, TILE_MAX_MATERIALS
+from .limits import TILE_MAX_CONDITIONS, TILE_MAX_MATERIALS
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,8 @@ instead the *seams* carry the corner::
    the level only, by what the search left over, and keeps the photo's detail (no flat blob).
 3. Near a corner each band narrows to a thin cone (``in_band``), so the bands of two edges
    never overlap; the two edge sources ending there may reach only twice as far from their
-   edges, the third edge's source not at all (``PHOTO_CORNER_DISK``), and the wedge between is
+   edges, the third edge's source not at all (``PhotoOptions.corner_disk``), and the wedge
+   between is
    the tile's own interior source. At a vertex of any valence the picture is ``v`` thin strip
    cones and ``v`` interior wedges (different in every tile), joined by graph-cut seams that all
    end at the vertex, where every source has the colour ``c``.
@@ -55,39 +56,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import ParameterError, TileSetError, check_range
-from ..tolerances import (
-    PHOTO_BAND_SMOOTH_PX,
-    PHOTO_CENTRE_DISK,
-    PHOTO_CORNER_CONE_DEG,
-    PHOTO_CORNER_CORE_PX,
-    PHOTO_CORNER_DISK,
-    PHOTO_CORNER_FADE_PX,
-    PHOTO_CORNER_RAMP,
-    PHOTO_CORNER_REACH_MAX_DEG,
-    PHOTO_CORNER_SIDE_PX,
-    PHOTO_CORNER_SMOOTH_PX,
-    PHOTO_CUT_CYCLES,
-    PHOTO_INTERIOR_CANDIDATES,
-    PHOTO_INTERIOR_SOURCES,
-    PHOTO_MIN_PX,
-    PHOTO_SEAM_FEATHER_PX,
-    PHOTO_SEAM_PENALTY,
-    PHOTO_SMOOTH_PX,
-    PHOTO_SOFT_CORE_PX,
-    PHOTO_SOFT_RAMP_PX,
-    TILE_BAND_CORNER_PX,
-    TILE_BAND_EXTRA_PX,
-    TILE_GUTTER_DEFAULT,
-    TILE_GUTTER_RANGE,
-    TILE_MAX_BAND,
-    TILE_MAX_VARIANTS,
-    TILE_SIZE_RANGE,
-)
+from ..errors import ParameterError, TileSetError
 from .atlas import apron_px, layout_atlas, render_atlas, tile_to_px
 from .conditions import ConditionSet
 from .frames import CORNERS, EDGE_DIR, EDGE_NORMAL, SQRT3_2, distance_to_tile, strip_transform
 from .graphcut import expand_labels
+from .limits import PHOTO_MIN_PX, check_tile_params
+from .options import PhotoOptions, TileOptions
 from .tileset import TileSet
 
 # Photo regions turn by multiples of 60 degrees (the lattice's own directions).
@@ -113,7 +88,8 @@ PHOTO_END_WINDOW = 1.5
 # within this radius (tile units): the corner region and the reach of statistics about it.
 PHOTO_END_GAIN_RADIUS = 0.22
 # The soft band's detail is restored relative to the photo smoothed by this sigma (tile px):
-# frequencies between it and PHOTO_BAND_SMOOTH_PX are amplified, at most by the gain below.
+# frequencies between it and PhotoOptions.band_smooth_px are amplified, at most by the gain
+# below.
 PHOTO_RESTORE_PX = 4.0
 PHOTO_RESTORE_MAX_GAIN = 1.25
 # ... and frequencies between PHOTO_RESTORE_PX and this sigma (tile px, the scale of features
@@ -141,9 +117,10 @@ class Photo:
     ----------
     coeffs : (c, h, w) float64
         Spline coefficients per channel (c = 1 for a grey photo, else 3), smoothed by
-        ``PHOTO_SMOOTH_PX``.
+        ``PhotoOptions.smooth_px``.
     soft : (c, h, w) float64
-        The same, smoothed by ``PHOTO_BAND_SMOOTH_PX``: what edges show close to the edge.
+        The same, smoothed by ``PhotoOptions.band_smooth_px``: what edges show close to the
+        edge.
     image : (h, w, c) float64
         The photo in [0, 1], unsmoothed.
     name : str
@@ -213,8 +190,8 @@ def as_photo_image(image, name: str = "photo") -> np.ndarray:
     return img
 
 
-def prepare_photo(image, scale: float, name: str = "photo") -> Photo:
-    """Smooth ``image`` by ``PHOTO_SMOOTH_PX`` and ``PHOTO_BAND_SMOOTH_PX`` tile pixels
+def prepare_photo(image, scale: float, name: str, options: PhotoOptions) -> Photo:
+    """Smooth ``image`` by ``options.smooth_px`` and ``options.band_smooth_px`` tile pixels
     (``scale`` photo pixels per tile pixel) and compute cubic-spline coefficients of both.
 
     The softer image keeps the sharp one's detail energy: its band of frequencies between the
@@ -228,8 +205,8 @@ def prepare_photo(image, scale: float, name: str = "photo") -> Photo:
     def coeffs(img):
         return np.stack([spline_filter(ch, order=3, mode="mirror") for ch in img])
 
-    sharp = smooth(PHOTO_SMOOTH_PX)
-    soft = restored_soft(sharp, smooth(PHOTO_BAND_SMOOTH_PX), smooth(PHOTO_RESTORE_PX),
+    sharp = smooth(options.smooth_px)
+    soft = restored_soft(sharp, smooth(options.band_smooth_px), smooth(PHOTO_RESTORE_PX),
                          smooth(PHOTO_RESTORE_MID_PX), PHOTO_RESTORE_MID_PX * scale)
     return Photo(coeffs(sharp), coeffs(soft), image, name)
 
@@ -408,24 +385,28 @@ def tileset_from_image(photo, **kwargs) -> TileSet:
 
 
 def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 256,
-                   gutter: int | None = None, seed: int = 0) -> ExemplarResult:
+                   gutter: int | None = None, seed: int = 0,
+                   options: TileOptions | None = None) -> ExemplarResult:
     """Build every signature's tiles from one photo (see the module docstring).
 
     Parameters
     ----------
     photo : str, Path or (h, w[, 3]) float array in [0, 1]
-        The exemplar, at least ``PHOTO_MIN_PX`` pixels on each side, grey or colour.
+        The exemplar, at least ``limits.PHOTO_MIN_PX`` pixels on each side, grey or colour.
     conditions : int or ConditionSet
         Number of labels ``n`` (``n // 2`` oriented edge types, one symmetric if odd), or a
         condition set with one material.
     variants : int
-        Tiles per signature (different interiors, same edges), 1 to ``TILE_MAX_VARIANTS``.
+        Tiles per signature (different interiors, same edges), 1 to
+        ``limits.TILE_MAX_VARIANTS``.
     tile_size : int
         Tile edge in atlas pixels. The photo is used at one photo pixel per tile pixel, or
         magnified where an edge's rhombus would not fit in it.
     gutter : int, optional
         Default 8, narrowed for small tiles as for procedural sets.
     seed : int
+    options : TileOptions, optional
+        Reads ``band`` and ``photo`` (default ``TileOptions()``).
 
     Returns
     -------
@@ -438,29 +419,25 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
     TileSetError
         An unreadable or too small photo.
     """
-    gutter = check_tile_params(tile_size, gutter, variants, seed)
-    cs = conditions if isinstance(conditions, ConditionSet) else ConditionSet.from_count(
-        conditions)
-    if len(cs.materials) > 1:
-        raise ParameterError("parameter 'conditions' - photo tile sets have one material; "
-                             "give a condition set without materials")
-    if isinstance(photo, (str, Path)):
-        name, image = Path(photo).name, read_photo(photo)
-    else:
-        name, image = "array", as_photo_image(photo)
-    margin = gutter + TILE_BAND_EXTRA_PX + 2.0  # tile px around the rhombus the sources cover
+    options = TileOptions() if options is None else options
+    opts = options.photo
+    gutter = check_tile_params(tile_size, gutter, variants, seed, options.band)
+    cs = _one_material(conditions)
+    name, image = _named_image(photo)
+    margin = gutter + options.band.extra_px + 2.0  # tile px round the rhombus the sources cover
     scale = _scale(image, tile_size, margin)
-    prepared = prepare_photo(image, scale, name)
+    prepared = prepare_photo(image, scale, name, opts)
     rng = np.random.default_rng([seed, 0])
-    corner, cost = corner_cost(image, scale, tile_size)
-    strips = place_strips(prepared, cs, cost, corner, scale, tile_size, margin, rng)
+    corner, cost = corner_cost(image, scale, tile_size, opts)
+    strips = place_strips(prepared, cs, cost, corner, scale, tile_size, margin, rng, opts)
 
     sigs = np.repeat(cs.signatures(), variants, axis=0)
     outer = apron_px(tile_size, gutter)
     layout = layout_atlas(len(sigs), tile_size, outer)
-    cut = Cutter(tile_size, gutter)
+    cut = Cutter(tile_size, gutter, options)
     tiles = [compose_tile(prepared, cs, sig, strips, cost, corner, scale, margin, cut,
-                          np.random.default_rng([seed, 1, k])) for k, sig in enumerate(sigs)]
+                          np.random.default_rng([seed, 1, k]), opts)
+             for k, sig in enumerate(sigs)]
     labels = np.full(layout.shape, -1, dtype=np.int64)
     owner = np.full(layout.shape, -1, dtype=np.int64)
 
@@ -471,7 +448,7 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
         for lbl in np.unique(lab):
             sel = lab == lbl
             out[sel] = sources[lbl].colour(prepared, pts[sel], PHOTO_END_BUMP)
-        out = corner_pull(out, pts, corner, tile_size)
+        out = corner_pull(out, pts, corner, tile_size, opts)
         px = np.floor(tile_to_px(layout.corners_px[k], pts)).astype(np.int64)
         labels[px[:, 1], px[:, 0]] = lab
         owner[px[:, 1], px[:, 0]] = k
@@ -486,10 +463,28 @@ def exemplar_tiles(photo, *, conditions=2, variants: int = 1, tile_size: int = 2
     return ExemplarResult(ts, labels, owner, prepared)
 
 
+def _one_material(conditions) -> ConditionSet:
+    """The condition set of ``conditions`` (a count or a set), refused with materials."""
+    cs = conditions if isinstance(conditions, ConditionSet) else ConditionSet.from_count(
+        conditions)
+    if len(cs.materials) > 1:
+        raise ParameterError("parameter 'conditions' - photo tile sets have one material; "
+                             "give a condition set without materials")
+    return cs
+
+
+def _named_image(photo) -> tuple[str, np.ndarray]:
+    """The name and the checked (h, w, c) image of a photo given as a path or an array."""
+    if isinstance(photo, (str, Path)):
+        return Path(photo).name, read_photo(photo)
+    return "array", as_photo_image(photo)
+
+
 def compose_tile(photo: Photo, cs, sig, strips, cost: Typical, corner, scale: float,
-                 margin: float, cut: Cutter, rng) -> tuple:
+                 margin: float, cut: Cutter, rng, options: PhotoOptions) -> tuple:
     """The sources of the tile with signature ``sig`` (3,) (its edges' strips laid, then
-    ``PHOTO_INTERIOR_SOURCES`` interior sources) and its label raster (:meth:`Cutter.compose`).
+    ``options.interior_sources`` interior sources) and its label raster
+    (:meth:`Cutter.compose`).
 
     Returns
     -------
@@ -497,35 +492,11 @@ def compose_tile(photo: Photo, cs, sig, strips, cost: Typical, corner, scale: fl
     raster : (ny, nx) int64
     """
     edges = [strips[cs.label_type[s]].laid(i, bool(cs.flipped[s])) for i, s in enumerate(sig)]
-    interiors = [interior_source(photo, cost, corner, scale, cut.t, margin, rng)
-                 for _ in range(PHOTO_INTERIOR_SOURCES)]
+    interiors = [interior_source(photo, cost, corner, scale, cut.t, margin, rng, options)
+                 for _ in range(options.interior_sources)]
     sources = edges + interiors
     colours = [s.colour(photo, cut.points, PHOTO_END_BUMP) for s in sources]
     return sources, cut.compose(colours, corner)
-
-
-def check_tile_params(tile_size: int, gutter, variants: int, seed: int) -> int:
-    """Check the common parameters of photo and template tile sets; return the gutter (its
-    default narrowed for small tiles as for procedural sets).
-
-    Raises
-    ------
-    ParameterError
-    """
-    check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
-    if gutter is None:
-        room = int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX)
-        gutter = max(TILE_GUTTER_RANGE[0], min(TILE_GUTTER_DEFAULT, room))
-    check_range("gutter", gutter, *TILE_GUTTER_RANGE, integer=True)
-    check_range("variants", variants, 1, TILE_MAX_VARIANTS, integer=True)
-    check_range("seed", seed, 0, 2**63 - 1, integer=True)
-    if (gutter + TILE_BAND_EXTRA_PX) / tile_size > TILE_MAX_BAND:
-        top = max(int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX), 0)
-        raise ParameterError(
-            f"parameter 'gutter' - value '{gutter}' is outside the range of "
-            f"{TILE_GUTTER_RANGE[0]}-{top} for {tile_size}-pixel tiles; use a larger tile size"
-        )
-    return gutter
 
 
 def _scale(image, tile_size: int, margin: float) -> float:
@@ -583,11 +554,11 @@ class Typical:
         return float(np.clip(1.0 / max(level, 1e-6), *PHOTO_GAIN_RANGE))
 
 
-def corner_cost(image, scale: float, tile_size: int):
+def corner_cost(image, scale: float, tile_size: int, options: PhotoOptions):
     """The common corner colour (the photo's mean) and where the photo is typical.
 
     A good strip end is *typical*: close to the corner colour and with the photo's
-    root-mean-square local detail over ``PHOTO_CORNER_SMOOTH_PX`` (a calm end would show a
+    root-mean-square local detail over ``options.corner_smooth_px`` (a calm end would show a
     flat disk at every vertex, a busy one a star of seams); a good strip or interior is typical
     at the scale of features (1/32 of the tile edge) along its edge or over the tile.
 
@@ -598,7 +569,7 @@ def corner_cost(image, scale: float, tile_size: int):
     """
     from scipy.ndimage import gaussian_filter, sobel
 
-    r = PHOTO_CORNER_SMOOTH_PX * scale
+    r = options.corner_smooth_px * scale
     mean = np.stack([gaussian_filter(image[..., c], r, mode="mirror")
                      for c in range(image.shape[2])], axis=-1)
     sq = np.stack([gaussian_filter(image[..., c] ** 2, r, mode="mirror")
@@ -625,7 +596,7 @@ def corner_cost(image, scale: float, tile_size: int):
 
 
 def place_strips(photo: Photo, cs, cost: Typical, corner, scale: float, tile_size: int,
-                 margin: float, rng) -> list:
+                 margin: float, rng, options: PhotoOptions) -> list:
     """One strip :class:`Source` per edge type of ``cs``, in its strip frame.
 
     Each strip's rhombus (plus ``margin`` tile pixels) lies in the photo, turned by a multiple
@@ -667,11 +638,11 @@ def place_strips(photo: Photo, cs, cost: Typical, corner, scale: float, tile_siz
             turned = np.hstack([-m, (o + m @ [1.0, 0.0])[:, None]])
             maps = np.stack([maps[0], turned])
             seam = symmetric_seam(photo, maps, tile_size, margin)
-        soft = np.array([PHOTO_SOFT_CORE_PX, PHOTO_SOFT_CORE_PX + PHOTO_SOFT_RAMP_PX])
+        soft = np.array([options.soft_core_px, options.soft_core_px + options.soft_ramp_px])
         origin = np.floor(o).astype(np.int64)
         ends = np.array([[0.0, 0.0], [1.0, 0.0]])
         strip = Source(maps, seam, soft=soft / tile_size,
-                       feather=PHOTO_SEAM_FEATHER_PX / tile_size, centre=corner,
+                       feather=options.seam_feather_px / tile_size, centre=corner,
                        gain=cost.gain(origin, _offsets(EDGE_LINE, m)))
         strip = with_end_gains(strip, photo, cost, ends, STRIP_MIDDLE, tile_size)
         deltas = corner - end_levels(strip, photo, ends, tile_size)
@@ -718,14 +689,14 @@ def _offsets(points, m) -> np.ndarray:
 
 
 def interior_source(photo: Photo, cost: Typical, corner, scale: float, tile_size: int,
-                    margin: float, rng) -> Source:
+                    margin: float, rng, options: PhotoOptions) -> Source:
     """A photo region over the whole tile, turned by a multiple of 60 degrees, pulled to the
     corner colour at the three tile corners.
 
-    The best of ``PHOTO_INTERIOR_CANDIDATES`` random placements by ``cost`` at the corners.
+    The best of ``options.interior_candidates`` random placements by ``cost`` at the corners.
     """
     reach = scale * (tile_size / np.sqrt(3.0) + margin) + 2.0
-    n = PHOTO_INTERIOR_CANDIDATES
+    n = options.interior_candidates
     turns = rng.integers(len(ANGLES), size=n)
     centres = reach + rng.random((n, 2)) * np.maximum(photo.size - 2 * reach, 0.0)
     best = None
@@ -790,32 +761,34 @@ def _window(tile_size: int):
     return grid / tile_size, weight / weight.sum()
 
 
-def in_band(points, edge: int, tile_size: int, gutter: int) -> np.ndarray:
+def in_band(points, edge: int, tile_size: int, gutter: int,
+            options: TileOptions) -> np.ndarray:
     """(n,) bool: tile-space points (n, 2) in edge ``edge``'s band, either side of the edge.
 
-    The band is ``gutter + TILE_BAND_EXTRA_PX`` pixels wide, narrowed near the corners to a
-    wedge from the corner: ``TILE_BAND_CORNER_PX`` wide at ``PHOTO_CORNER_RAMP`` from it, and
-    never wider than a cone of half-angle ``PHOTO_CORNER_CONE_DEG``, but never narrower than
-    ``PHOTO_CORNER_CORE_PX`` (what lookups next to the edge read; where the bands of a corner
-    overlap, :func:`corner_core` makes every source the corner colour).
+    The band is ``gutter + band.extra_px`` pixels wide, narrowed near the corners to a wedge
+    from the corner: ``band.corner_px`` wide at ``photo.corner_ramp`` from it, and never wider
+    than a cone of half-angle ``photo.corner_cone_deg``, but never narrower than
+    ``photo.corner_core_px`` (what lookups next to the edge read; where the bands of a corner
+    overlap, :func:`corner_core` makes every source the corner colour) (``options``' stages).
     """
     rel = np.asarray(points, dtype=np.float64) - CORNERS[edge]
     x, y = rel @ EDGE_DIR[edge], rel @ EDGE_NORMAL[edge]
     d = np.minimum(x, 1.0 - x) * tile_size
-    width = np.maximum(np.minimum(gutter + TILE_BAND_EXTRA_PX, band_slope(tile_size) * d),
-                       PHOTO_CORNER_CORE_PX)
+    width = np.maximum(np.minimum(gutter + options.band.extra_px,
+                                  band_slope(tile_size, options) * d),
+                       options.photo.corner_core_px)
     return (d > 0) & (np.abs(y) * tile_size <= width)
 
 
-def corner_core(points, tile_size: int) -> np.ndarray:
+def corner_core(points, tile_size: int, options: PhotoOptions) -> np.ndarray:
     """(n,) float64 weight in [0, 1] of the corner colour at tile-space points (n, 2).
 
     For each edge ending at a corner ``V``, a point at ``x`` along the edge from ``V`` and
     ``y`` from its line weighs ``A(x sin 60 - y cos 60) * C(y)``: the first argument is its
     distance to the other edge line through ``V`` inside the tile, and to that line's mirror
     image across the edge outside it (as the neighbour on the edge sees it). ``A`` and ``C``
-    are 1 up to ``PHOTO_CORNER_CORE_PX`` (so points in both edges' bands show the corner
-    colour) and fall smoothly to 0 over ``PHOTO_CORNER_FADE_PX`` and ``PHOTO_CORNER_SIDE_PX``
+    are 1 up to ``options.corner_core_px`` (so points in both edges' bands show the corner
+    colour) and fall smoothly to 0 over ``options.corner_fade_px`` and ``corner_side_px``
     (``A`` of ``max(x sin 60 - y cos 60, -x)``, so that it fades behind the vertex too);
     ``C`` is the steeper, so in an edge's band the largest weight is that edge's own ``A``,
     alike in both tiles on the edge, while the wedge between the bands keeps its detail.
@@ -829,35 +802,37 @@ def corner_core(points, tile_size: int) -> np.ndarray:
             y = np.abs(rel @ np.array([-direction[1], direction[0]])) * tile_size
             # Behind the vertex (x < 0, the apron) the core fades with x: no flat line there.
             s = np.maximum(x * SQRT3_2 - 0.5 * y, -x)
-            w = _ramp(s, PHOTO_CORNER_FADE_PX) * _ramp(y, PHOTO_CORNER_SIDE_PX)
+            w = (_ramp(s, options.corner_core_px, options.corner_fade_px)
+                 * _ramp(y, options.corner_core_px, options.corner_side_px))
             out = np.maximum(out, w)
     return out
 
 
-def corner_pull(colour, points, corner, tile_size: int) -> np.ndarray:
+def corner_pull(colour, points, corner, tile_size: int, options: PhotoOptions) -> np.ndarray:
     """(n, c) float64 ``colour`` (n, c) at tile-space points (n, 2) pulled to ``corner`` ((c,)
     or (n, c)) by :func:`corner_core`, its detail amplified round each corner by
     :func:`corner_gain` so that the flat core does not lower local contrast."""
-    return corner + corner_keep(points, tile_size)[:, None] * (colour - corner)
+    return corner + corner_keep(points, tile_size, options)[:, None] * (colour - corner)
 
 
-def corner_keep(points, tile_size: int) -> np.ndarray:
+def corner_keep(points, tile_size: int, options: PhotoOptions) -> np.ndarray:
     """(n,) float64 weight of a source's own detail at tile-space points (n, 2) in
     :func:`corner_pull` (0 at the corners)."""
-    return (1.0 - corner_core(points, tile_size)) * corner_gain(points, tile_size)
+    return (1.0 - corner_core(points, tile_size, options)) * corner_gain(points, tile_size,
+                                                                         options)
 
 
-def corner_gain(points, tile_size: int) -> np.ndarray:
+def corner_gain(points, tile_size: int, options: PhotoOptions) -> np.ndarray:
     """(n,) float64 gain of detail at tile-space points (n, 2): a function of the distance to
     the nearest corner only (so alike in every tile round a vertex, and across each edge)."""
     r = np.min([np.linalg.norm(np.asarray(points, dtype=np.float64) - c, axis=1)
                 for c in CORNERS], axis=0) * tile_size
-    radii, gains = _corner_gain_profile(tile_size)
+    radii, gains = _corner_gain_profile(tile_size, options)
     return np.interp(r, radii, gains)
 
 
 @cache
-def _corner_gain_profile(tile_size: int):
+def _corner_gain_profile(tile_size: int, options: PhotoOptions):
     """(m,) radii (tile px) and gains ``k(r)`` that keep the detail energy seen over the scale
     of features, ``G * ((1 - w)^2 k^2)`` with ``w`` the corner core (averaged over the corner's
     angle), at 1 wherever ``1 - w`` is not small, ``k <= PHOTO_CORNER_MAX_GAIN``."""
@@ -865,12 +840,12 @@ def _corner_gain_profile(tile_size: int):
 
     sigma = tile_size / 32.0
     step = 0.5
-    reach = PHOTO_CORNER_CORE_PX + PHOTO_CORNER_FADE_PX + 4.0 * sigma
+    reach = options.corner_core_px + options.corner_fade_px + 4.0 * sigma
     radii = np.arange(0.0, reach, step)
     angles = np.radians(np.linspace(0.5, 59.5, 60))
     ray = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
     pts = (radii[:, None, None] * ray[None]).reshape(-1, 2) / tile_size
-    keep2 = ((1.0 - corner_core(pts, tile_size)) ** 2).reshape(len(radii), -1).mean(axis=1)
+    keep2 = ((1.0 - corner_core(pts, tile_size, options)) ** 2).reshape(len(radii), -1).mean(axis=1)
     n = len(radii)
     yy, xx = np.mgrid[-n + 1:n, -n + 1:n] * step
     rr = np.hypot(xx, yy)
@@ -883,16 +858,17 @@ def _corner_gain_profile(tile_size: int):
     return radii, gains
 
 
-def _ramp(s, width: float) -> np.ndarray:
-    """1 for ``s <= PHOTO_CORNER_CORE_PX``, smoothly down to 0 at ``width`` more."""
-    u = np.clip((s - PHOTO_CORNER_CORE_PX) / width, 0.0, 1.0)
+def _ramp(s, core: float, width: float) -> np.ndarray:
+    """1 for ``s <= core``, smoothly down to 0 at ``width`` more."""
+    u = np.clip((s - core) / width, 0.0, 1.0)
     return 1.0 - u * u * (3.0 - 2.0 * u)
 
 
-def band_slope(tile_size: int) -> float:
-    """Half-width over distance from the corner of a band near its ends."""
-    return min(np.tan(np.radians(PHOTO_CORNER_CONE_DEG)),
-               TILE_BAND_CORNER_PX / (PHOTO_CORNER_RAMP * tile_size))
+def band_slope(tile_size: int, options: TileOptions) -> float:
+    """Half-width over distance from the corner of a band near its ends (``band.corner_px``
+    at ``photo.corner_ramp``, within ``photo.corner_cone_deg``)."""
+    return min(np.tan(np.radians(options.photo.corner_cone_deg)),
+               options.band.corner_px / (options.photo.corner_ramp * tile_size))
 
 
 def _cone(points, edge: int, slope: float) -> np.ndarray:
@@ -906,14 +882,22 @@ def _cone(points, edge: int, slope: float) -> np.ndarray:
 class Cutter:
     """Composes tiles on a raster of tile space (one pixel per tile pixel) by graph cuts.
 
+    Parameters
+    ----------
+    tile_size, gutter : int
+    options : TileOptions
+        The band's shape (``band``, ``photo``), the corner rules and the cut (``photo``).
+
     Attributes
     ----------
     points : (p, 2) float64
         Tile-space centres of the raster's pixels, row by row (``shape`` rows).
     """
 
-    def __init__(self, tile_size: int, gutter: int):
+    def __init__(self, tile_size: int, gutter: int, options: TileOptions):
         self.t, self.g = tile_size, gutter
+        self.options = options
+        opts = options.photo
         m = gutter + 2
         self.origin = np.array([-m, -m], dtype=np.float64) / tile_size
         nx, ny = tile_size + 2 * m, int(np.ceil(tile_size * SQRT3_2)) + 2 * m
@@ -924,14 +908,14 @@ class Cutter:
         inside = distance_to_tile(self.points) * tile_size <= gutter + 1.5
         self.inside = inside.reshape(self.shape)
         pts = self.points
-        self.bands = np.stack([in_band(pts, i, tile_size, gutter) for i in range(3)])
+        self.bands = np.stack([in_band(pts, i, tile_size, gutter, options) for i in range(3)])
         self.corner_disks = np.stack(
-            [np.linalg.norm(pts - CORNERS[c], axis=1) <= PHOTO_CORNER_DISK for c in range(3)])
-        reach = np.tan(min(2.0 * np.arctan(band_slope(tile_size)),
-                           np.radians(PHOTO_CORNER_REACH_MAX_DEG)))
+            [np.linalg.norm(pts - CORNERS[c], axis=1) <= opts.corner_disk for c in range(3)])
+        reach = np.tan(min(2.0 * np.arctan(band_slope(tile_size, options)),
+                           np.radians(opts.corner_reach_max_deg)))
         self.reach = np.stack([_cone(pts, i, reach) for i in range(3)])
-        self.centre = np.linalg.norm(pts - CENTROID, axis=1) <= PHOTO_CENTRE_DISK
-        self.keep = corner_keep(pts, tile_size)  # what corner_pull keeps of each source
+        self.centre = np.linalg.norm(pts - CENTROID, axis=1) <= opts.centre_disk
+        self.keep = corner_keep(pts, tile_size, opts)  # what corner_pull keeps of each source
         # Start from the nearest edge's source (it obeys every band and corner rule).
         dist = np.stack([np.abs((pts - CORNERS[i]) @ EDGE_NORMAL[i]) for i in range(3)])
         self.nearest = np.argmin(dist, axis=0)
@@ -973,8 +957,9 @@ class Cutter:
         for i in range(3):
             start[self.bands[i]] = i
         labels, _ = expand_labels(colours, allowed.reshape(n, *self.shape),
-                                  start.reshape(self.shape), cycles=PHOTO_CUT_CYCLES,
-                                  penalty=PHOTO_SEAM_PENALTY, detail=PHOTO_SEAM_DETAIL)
+                                  start.reshape(self.shape), cycles=self.options.photo.cut_cycles,
+                                  penalty=self.options.photo.seam_penalty,
+                                  detail=PHOTO_SEAM_DETAIL)
         return labels
 
     def lookup(self, raster, points) -> np.ndarray:
@@ -988,5 +973,5 @@ class Cutter:
         far = distance_to_tile(points) * self.t > self.g
         lab[far] = np.argmin(side[:, far], axis=0)
         for e in range(3):
-            lab[in_band(points, e, self.t, self.g)] = e
+            lab[in_band(points, e, self.t, self.g, self.options)] = e
         return lab

@@ -9,8 +9,8 @@ stand for:
 * **Edges.** An edge type between two nodes of material ``m`` takes its strip from photo
   ``m``, placed and (if symmetric) seamed as in a single-photo set. An edge type from material
   ``a`` to ``b`` joins a strip of photo ``a`` (its start) and a strip of photo ``b`` (its end)
-  along a seam across the strip, ``x = g(y)`` within ``PHOTO_TRANSITION_WINDOW`` of the
-  midpoint: the minimum-error cut (dynamic programming, as the symmetric seam) between the two.
+  along a seam across the strip, ``x = g(y)`` within ``MaterialOptions.transition_window`` of
+  the midpoint: the minimum-error cut (dynamic programming, as the symmetric seam) between the two.
   It is computed once per edge type, in the strip frame, so both tiles on the edge show the
   same strip::
 
@@ -24,8 +24,8 @@ stand for:
   vertex glues at any valence whatever tiles meet there.
 * **Interiors.** Each tile has a centre source from the photo of its majority corner material
   and one free source per material among its corners (a transition tile draws from both
-  photos). Within ``PHOTO_MATERIAL_DISK`` of a corner only sources from that corner's photo
-  may show; elsewhere the graph cut puts the seams between the photos where they agree.
+  photos). Within ``MaterialOptions.corner_disk`` of a corner only sources from that corner's
+  photo may show; elsewhere the graph cut puts the seams between the photos where they agree.
 
 See docs/tiles.md ("Photo tiles with materials").
 """
@@ -38,13 +38,6 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError
-from ..tolerances import (
-    PHOTO_MATERIAL_DISK,
-    PHOTO_SEAM_FEATHER_PX,
-    PHOTO_TRANSITION_REACH,
-    PHOTO_TRANSITION_WINDOW,
-    TILE_BAND_EXTRA_PX,
-)
 from .atlas import apron_px, layout_atlas, render_atlas, tile_to_px
 from .conditions import ConditionSet, EdgeType
 from .exemplar import (
@@ -54,7 +47,6 @@ from .exemplar import (
     Source,
     _scale,
     as_photo_image,
-    check_tile_params,
     corner_cost,
     corner_pull,
     interior_source,
@@ -64,6 +56,8 @@ from .exemplar import (
     seam_blend,
 )
 from .frames import CORNERS
+from .limits import check_tile_params
+from .options import MaterialOptions, PhotoOptions, TileOptions
 from .tileset import TileSet
 
 
@@ -194,24 +188,27 @@ def tileset_from_images(photos, **kwargs) -> TileSet:
 
 
 def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size: int = 256,
-                   gutter: int | None = None, seed: int = 0) -> MaterialResult:
+                   gutter: int | None = None, seed: int = 0,
+                   options: TileOptions | None = None) -> MaterialResult:
     """Build every consistent signature's tiles from one photo per material (module docstring).
 
     Parameters
     ----------
     photos : dict of str to (str, Path or (h, w[, 3]) float array in [0, 1])
-        Material name to its photo (at least ``PHOTO_MIN_PX`` on each side), in material
+        Material name to its photo (at least ``limits.PHOTO_MIN_PX`` on each side), in material
         order. Grey photos are used as colour where another photo is colour.
     conditions : int
         Labels per single-material edge (:meth:`ConditionSet.with_materials`); 1 with two
         materials is the paper's forest-and-ground set of 4 tiles.
     variants : int
-        Tiles per signature, 1 to ``TILE_MAX_VARIANTS``.
+        Tiles per signature, 1 to ``limits.TILE_MAX_VARIANTS``.
     tile_size : int
         Tile edge in atlas pixels.
     gutter : int, optional
         Default 8, narrowed for small tiles.
     seed : int
+    options : TileOptions, optional
+        Reads ``band``, ``photo`` and ``materials`` (default ``TileOptions()``).
 
     Returns
     -------
@@ -224,22 +221,24 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
     TileSetError
         An unreadable or too small photo.
     """
-    gutter = check_tile_params(tile_size, gutter, variants, seed)
+    options = TileOptions() if options is None else options
+    gutter = check_tile_params(tile_size, gutter, variants, seed, options.band)
     if not isinstance(photos, dict) or not photos:
         raise ParameterError(f"parameter 'photos' - value '{photos!r}' must map each material "
                              "name to its photo, e.g. {'forest': 'grass.png'}")
     cs = ConditionSet.with_materials(list(photos), conditions)
-    margin = gutter + TILE_BAND_EXTRA_PX + 2.0  # tile px around the rhombus the sources cover
-    mats, channels = _material_photos(photos, tile_size, margin)
-    strips = material_strips(mats, cs, tile_size, margin, seed)
+    margin = gutter + options.band.extra_px + 2.0  # tile px round the rhombus the sources cover
+    mats, channels = _material_photos(photos, tile_size, margin, options.photo)
+    strips = material_strips(mats, cs, tile_size, margin, seed, options)
 
     sigs = np.repeat(cs.signatures(), variants, axis=0)
     corner_mats = np.stack([cs.corner_materials(s) for s in sigs])
     outer = apron_px(tile_size, gutter)
     layout = layout_atlas(len(sigs), tile_size, outer)
-    cut = Cutter(tile_size, gutter)
+    cut = Cutter(tile_size, gutter, options)
     tiles = [_material_tile(mats, cs, sig, corner_mats[k], strips, cut, margin,
-                            np.random.default_rng([seed, 1, k])) for k, sig in enumerate(sigs)]
+                            np.random.default_rng([seed, 1, k]), options)
+             for k, sig in enumerate(sigs)]
 
     labels = np.full(layout.shape, -1, dtype=np.int64)
     owner = np.full(layout.shape, -1, dtype=np.int64)
@@ -254,8 +253,8 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
             sel = lab == lbl
             out[sel] = sources[lbl].colour(mats, pts[sel])
             mat[sel] = sources[lbl].materials(pts[sel])
-        corner, _ = corner_field(pts, mats, corner_mats[k])
-        out = corner_pull(out, pts, corner, tile_size)
+        corner, _ = corner_field(pts, mats, corner_mats[k], options.materials.corner_disk)
+        out = corner_pull(out, pts, corner, tile_size, options.photo)
         px = np.floor(tile_to_px(layout.corners_px[k], pts)).astype(np.int64)
         labels[px[:, 1], px[:, 0]] = lab
         owner[px[:, 1], px[:, 0]] = k
@@ -263,7 +262,14 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
         return np.repeat(out, 3 // channels, axis=1)
 
     atlas = render_atlas(layout, tile_size, outer, shade)
-    generator = {
+    ts = TileSet(cs, atlas, layout.corners_px, sigs, corner_mats, tile_size, gutter,
+                 _generator(cs, mats, variants, seed))
+    return MaterialResult(ts, labels, owner, shown, tuple(mats))
+
+
+def _generator(cs: ConditionSet, mats, variants: int, seed: int) -> dict:
+    """The tile set's ``generator`` record: the photos, their scales and corner colours."""
+    return {
         "kind": "photo-materials",
         "photos": {n: m.photo.name for n, m in zip(cs.materials, mats, strict=True)},
         "scales": [round(float(m.scale), 6) for m in mats],
@@ -271,11 +277,10 @@ def material_tiles(photos, *, conditions: int = 1, variants: int = 1, tile_size:
         "variants": variants,
         "seed": seed,
     }
-    ts = TileSet(cs, atlas, layout.corners_px, sigs, corner_mats, tile_size, gutter, generator)
-    return MaterialResult(ts, labels, owner, shown, tuple(mats))
 
 
-def _material_photos(photos: dict, tile_size: int, margin: float) -> tuple[list, int]:
+def _material_photos(photos: dict, tile_size: int, margin: float,
+                     options: PhotoOptions) -> tuple[list, int]:
     """Each material's prepared photo (:class:`MaterialPhoto`), all with the largest channel
     count among them, and that count."""
     images = [read_photo(p) if isinstance(p, (str, Path)) else as_photo_image(p, name)
@@ -285,31 +290,34 @@ def _material_photos(photos: dict, tile_size: int, margin: float) -> tuple[list,
     for name, img in zip(photos, images, strict=True):
         img = np.repeat(img, channels // img.shape[2], axis=2)
         scale = _scale(img, tile_size, margin)
-        corner, cost = corner_cost(img, scale, tile_size)
-        mats.append(MaterialPhoto(prepare_photo(img, scale, name), cost, corner, scale))
+        corner, cost = corner_cost(img, scale, tile_size, options)
+        mats.append(MaterialPhoto(prepare_photo(img, scale, name, options), cost, corner, scale))
     return mats, channels
 
 
 def _material_tile(mats, cs: ConditionSet, sig, corner_mats, strips, cut: Cutter,
-                   margin: float, rng) -> tuple:
+                   margin: float, rng, options: TileOptions) -> tuple:
     """The sources of the tile with signature ``sig`` (3,) and corner materials ``corner_mats``
     (3,): its edges' strips, then an interior source of its main material and of each of its
     materials; and its label raster (:meth:`Cutter.compose`)."""
     edges = [strips[cs.label_type[s]].laid(i, bool(cs.flipped[s])) for i, s in enumerate(sig)]
     order = [int(np.bincount(corner_mats).argmax()), *np.unique(corner_mats)]
     interiors = [PhotoSource(interior_source(mats[m].photo, mats[m].cost, mats[m].corner,
-                                             mats[m].scale, cut.t, margin, rng), int(m))
+                                             mats[m].scale, cut.t, margin, rng,
+                                             options.photo), int(m))
                  for m in order]
     sources = edges + interiors
-    corner, need = corner_field(cut.points, mats, corner_mats)
+    corner, need = corner_field(cut.points, mats, corner_mats, options.materials.corner_disk)
     keep = np.stack([(need < 0) | (s.materials(cut.points) == need) for s in sources])
     colours = [s.colour(mats, cut.points) for s in sources]
     return sources, cut.compose(colours, corner, keep)
 
 
-def material_strips(mats, cs: ConditionSet, tile_size: int, margin: float, seed: int) -> list:
+def material_strips(mats, cs: ConditionSet, tile_size: int, margin: float, seed: int,
+                    options: TileOptions) -> list:
     """One strip per edge type of ``cs``, in its strip frame: a :class:`PhotoSource` between
-    nodes of one material, a :class:`JoinedStrip` between two.
+    nodes of one material, a :class:`JoinedStrip` between two (``options``: ``photo`` places
+    them, ``materials`` joins them).
 
     Each photo places the strips of every type touching its material in one search
     (:func:`place_strips`, so they avoid each other there).
@@ -322,7 +330,8 @@ def material_strips(mats, cs: ConditionSet, tile_size: int, margin: float, seed:
         # A subsequence of cs's types keeps oriented types first: place_strips keeps its order.
         sub = ConditionSet([EdgeType(cs.edge_types[k].symmetric) for k in idx])
         rng = np.random.default_rng([seed, 0, m])
-        found = place_strips(mp.photo, sub, mp.cost, mp.corner, mp.scale, tile_size, margin, rng)
+        found = place_strips(mp.photo, sub, mp.cost, mp.corner, mp.scale, tile_size, margin, rng,
+                             options.photo)
         placed.update({(k, m): PhotoSource(s, m) for k, s in zip(idx, found, strict=True)})
     strips = []
     for k, t in enumerate(cs.edge_types):
@@ -331,23 +340,23 @@ def material_strips(mats, cs: ConditionSet, tile_size: int, margin: float, seed:
             strips.append(placed[k, a])
         else:
             parts = (placed[k, a], placed[k, b])
-            strips.append(JoinedStrip(parts, transition_seam(mats, parts, tile_size),
-                                      PHOTO_SEAM_FEATHER_PX / tile_size))
+            seam = transition_seam(mats, parts, tile_size, options.materials)
+            strips.append(JoinedStrip(parts, seam, options.photo.seam_feather_px / tile_size))
     return strips
 
 
-def transition_seam(mats, parts, tile_size: int) -> np.ndarray:
+def transition_seam(mats, parts, tile_size: int, options: MaterialOptions) -> np.ndarray:
     """The seam ``x = g(y)`` between the two parts of a strip: the path through the rows
-    ``|y| <= PHOTO_TRANSITION_REACH`` (one pixel each, steps of at most one pixel), within
-    ``PHOTO_TRANSITION_WINDOW`` of the midpoint, where the parts differ least in total.
+    ``|y| <= options.transition_reach`` (one pixel each, steps of at most one pixel), within
+    ``options.transition_window`` of the midpoint, where the parts differ least in total.
 
     Returns
     -------
     (s, 2) float64
         ``(y, x)`` per row, in the strip frame.
     """
-    rows = int(round(PHOTO_TRANSITION_REACH * tile_size))
-    half = int(round(PHOTO_TRANSITION_WINDOW * tile_size))
+    rows = int(round(options.transition_reach * tile_size))
+    half = int(round(options.transition_window * tile_size))
     ys = np.arange(-rows, rows + 1) / tile_size
     xs = 0.5 + np.arange(-half, half + 1) / tile_size
     q = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)  # row by row
@@ -366,9 +375,10 @@ def transition_seam(mats, parts, tile_size: int) -> np.ndarray:
     return np.column_stack([ys, xs[path]])
 
 
-def corner_field(points, mats, corner_materials):
+def corner_field(points, mats, corner_materials, disk: float):
     """Per tile-space point (n, 2): the corner colour of its nearest corner's material, and
-    the material required there (within ``PHOTO_MATERIAL_DISK`` of a corner, else -1).
+    the material required there (within ``disk``, :attr:`MaterialOptions.corner_disk
+    <tritex.tiles.options.MaterialOptions>`, of a corner, else -1).
 
     Returns
     -------
@@ -379,5 +389,5 @@ def corner_field(points, mats, corner_materials):
     nearest = np.argmin(dist, axis=1)
     cm = np.asarray(corner_materials, dtype=np.int64)
     colour = np.stack([mats[m].corner for m in cm])[nearest]
-    need = np.where(dist.min(axis=1) <= PHOTO_MATERIAL_DISK, cm[nearest], -1)
+    need = np.where(dist.min(axis=1) <= disk, cm[nearest], -1)
     return colour, need

@@ -8,25 +8,16 @@ import dataclasses
 import numpy as np
 
 from ..errors import ParameterError, check_range
-from ..tolerances import (
-    MATERIAL_BLEND_RADIUS,
-    TILE_BAND_CORNER_PX,
-    TILE_BAND_EXTRA_PX,
-    TILE_EDGE_FILTER_FADE_PX,
-    TILE_EDGE_FILTER_FULL_PX,
-    TILE_EDGE_FILTER_SIGMA_PX,
-    TILE_GUTTER_DEFAULT,
-    TILE_GUTTER_RANGE,
-    TILE_MAX_BAND,
-    TILE_MAX_VARIANTS,
-    TILE_PREFILTER_CENTRE,
-    TILE_PREFILTER_RADIUS_PX,
-    TILE_SIZE_RANGE,
-    WORLEY_DENSITY_RANGE,
-)
 from .atlas import EdgePrefilter, apron_px, hexagonal_taps, layout_atlas, render_atlas
 from .conditions import ConditionSet
 from .frames import CORNERS
+from .limits import (
+    PERLIN_FREQUENCY_RANGE,
+    PERLIN_OCTAVES_RANGE,
+    WORLEY_DENSITY_RANGE,
+    check_tile_params,
+)
+from .options import BandOptions, PrefilterOptions, TileOptions
 from .presets import DEFAULT_PRESET, get_preset, preset_kind
 from .ramps import Ramp
 from .tileset import TileSet
@@ -43,10 +34,8 @@ def generate_tileset(
     tile_size: int = 256,
     gutter: int | None = None,
     seed: int = 0,
-    density: float | None = None,
-    octaves: int | None = None,
-    frequency: int | None = None,
-    ramp=None,
+    options: TileOptions | None = None,
+    **style,
 ) -> TileSet:
     """Generate a complete procedural tile set.
 
@@ -65,21 +54,21 @@ def generate_tileset(
         (likewise), or ``{name: preset}``. Tiles whose corners differ blend between the
         materials' fields inside the tile while every edge band and corner stays exact.
     variants : int
-        Tiles per signature, 1 to ``TILE_MAX_VARIANTS`` (the assignment picks among them).
+        Tiles per signature, 1 to ``limits.TILE_MAX_VARIANTS`` (the assignment picks among
+        them).
     tile_size : int
         Tile edge length in pixels.
     gutter : int, optional
         Pixels around each tile holding the continuation of its content (default 8, fewer
         for tiles too small to leave room for 8).
     seed : int
-    density : float, optional
-        Worley cells per tile (overrides the preset).
-    octaves : int, optional
-        Perlin octaves (overrides the preset).
-    frequency : int, optional
-        Perlin lattice subdivisions per tile edge at the first octave (overrides the preset).
-    ramp : Ramp or str, optional
-        Colour ramp (overrides the preset's); a string as for :meth:`Ramp.parse`.
+    options : TileOptions, optional
+        The knobs of every stage (default ``TileOptions()``).
+    **style
+        Overrides of the preset, each optional: ``density`` (float, Worley cells per tile),
+        ``octaves`` (int, Perlin octaves), ``frequency`` (int, Perlin lattice subdivisions per
+        tile edge at the first octave), ``ramp`` (Ramp, or a string as for
+        :meth:`Ramp.parse`).
 
     Returns
     -------
@@ -90,21 +79,25 @@ def generate_tileset(
     ParameterError
         A parameter out of range; the message names it, its value and the range.
     """
-    gutter = _check_params(tile_size, gutter, variants, seed, kind)
+    options = TileOptions() if options is None else options
+    gutter = check_tile_params(tile_size, gutter, variants, seed, options.band)
+    if kind is not None and kind not in DEFAULT_PRESET:
+        raise ParameterError(f"parameter 'kind' - value '{kind}' is not one of worley, perlin")
     base = preset or DEFAULT_PRESET[kind or "worley"]
-    overrides = _overrides(density, octaves, frequency, ramp)
+    overrides = _overrides(**style)
     cs, styles = _materials(conditions, materials, base, kind, overrides)
-    bands = _bands(gutter, tile_size)
+    bands = _bands(gutter, tile_size, options.band)
     outer = apron_px(tile_size, gutter)
     # The field must be defined over the apron and the filter's reach beyond it.
-    reach = (outer + TILE_BAND_EXTRA_PX) / tile_size
-    textures = [_texture(cs, st, bands, seed + 1000003 * (m + 1), tile_size, reach)
+    reach = (outer + options.band.extra_px) / tile_size
+    textures = [_texture(cs, st, bands, seed + 1000003 * (m + 1), tile_size, reach, options)
                 for m, st in enumerate(styles)]
     sigs = np.repeat(cs.signatures(), variants, axis=0)
     mats = np.stack([cs.corner_materials(s) for s in sigs])
-    shaders = [_tile_shader(textures, sig, mats[k], np.random.default_rng([seed, k]))
+    shaders = [_tile_shader(textures, sig, mats[k], np.random.default_rng([seed, k]),
+                            options.materials.blend_radius)
                for k, sig in enumerate(sigs)]
-    atlas, layout = _render(shaders, tile_size, outer)
+    atlas, layout = _render(shaders, tile_size, outer, options.prefilter)
     preset_names = base if materials is None else {
         name: _style_name(st) for name, st in zip(cs.materials, styles, strict=True)}
     generator = {"kind": kind or preset_kind(styles[0]), "preset": preset_names,
@@ -112,56 +105,33 @@ def generate_tileset(
     return TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter, generator)
 
 
-def _check_params(tile_size, gutter, variants, seed, kind) -> int:
-    """Check the common parameters; return the gutter (its default narrowed for small tiles)."""
-    check_range("tile_size", tile_size, *TILE_SIZE_RANGE, integer=True)
-    if gutter is None:  # the default, narrowed to what small tiles leave room for
-        room = int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX)
-        gutter = max(TILE_GUTTER_RANGE[0], min(TILE_GUTTER_DEFAULT, room))
-    check_range("gutter", gutter, *TILE_GUTTER_RANGE, integer=True)
-    check_range("variants", variants, 1, TILE_MAX_VARIANTS, integer=True)
-    check_range("seed", seed, 0, 2**63 - 1, integer=True)
-    if kind is not None and kind not in DEFAULT_PRESET:
-        raise ParameterError(f"parameter 'kind' - value '{kind}' is not one of worley, perlin")
-    return gutter
+def _bands(gutter: int, tile_size: int, band: BandOptions) -> tuple:
+    """Band half-widths (tile units) along the middle of each edge and near its ends (the
+    gutter is checked against ``band.max_band`` by :func:`check_tile_params`)."""
+    return (gutter + band.extra_px) / tile_size, band.corner_px / tile_size
 
 
-def _bands(gutter: int, tile_size: int) -> tuple:
-    """Band half-widths (tile units) along the middle of each edge and near its ends."""
-    band = (gutter + TILE_BAND_EXTRA_PX) / tile_size
-    if band > TILE_MAX_BAND:
-        top = max(int(TILE_MAX_BAND * tile_size - TILE_BAND_EXTRA_PX), 0)
-        raise ParameterError(
-            f"parameter 'gutter' - value '{gutter}' is outside the range of "
-            f"{TILE_GUTTER_RANGE[0]}-{top} for {tile_size}-pixel tiles; use a larger tile size"
-        )
-    return band, TILE_BAND_CORNER_PX / tile_size
-
-
-def _render(shaders, tile_size: int, outer: int):
+def _render(shaders, tile_size: int, outer: int, prefilter: PrefilterOptions):
     """The atlas (h, w, 3) uint8 of every tile shaded out to ``outer`` pixels, and its layout."""
     layout = layout_atlas(len(shaders), tile_size, outer)
     # Sharp features (cell borders, veins) alias differently in differently turned tiles:
     # prefilter every field alike, and more widely next to the edges, where bilinear lookups
     # on the two tiles' pixel grids must agree.
-    taps = hexagonal_taps(TILE_PREFILTER_RADIUS_PX, TILE_PREFILTER_CENTRE)
-    edge = EdgePrefilter.gaussian(TILE_PREFILTER_RADIUS_PX, TILE_EDGE_FILTER_SIGMA_PX,
-                                  TILE_EDGE_FILTER_FULL_PX, TILE_EDGE_FILTER_FADE_PX)
+    taps = hexagonal_taps(prefilter.radius_px, prefilter.centre)
+    edge = EdgePrefilter.gaussian(prefilter.radius_px, prefilter.edge_sigma_px,
+                                  prefilter.edge_full_px, prefilter.edge_fade_px)
     atlas = render_atlas(layout, tile_size, outer, lambda k, pts: shaders[k](pts), taps, edge)
     return atlas, layout
 
 
-def _overrides(density, octaves, frequency, ramp) -> dict:
+def _overrides(density=None, octaves=None, frequency=None, ramp=None) -> dict:
+    """The preset overrides given (not None), checked."""
     out = {}
     if density is not None:
         out["density"] = float(check_range("density", density, *WORLEY_DENSITY_RANGE))
     if octaves is not None:
-        from ..tolerances import PERLIN_OCTAVES_RANGE
-
         out["octaves"] = check_range("octaves", octaves, *PERLIN_OCTAVES_RANGE, integer=True)
     if frequency is not None:
-        from ..tolerances import PERLIN_FREQUENCY_RANGE
-
         out["frequency"] = check_range("frequency", frequency, *PERLIN_FREQUENCY_RANGE,
                                        integer=True)
     if ramp is not None:
@@ -211,15 +181,15 @@ def _materials(conditions, materials, base, kind, overrides):
     return cs, styles
 
 
-def _texture(cs, style, band, seed, tile_size, reach):
+def _texture(cs, style, band, seed, tile_size, reach, options: TileOptions):
     if isinstance(style, WorleyStyle):
-        return WorleyTexture(cs, style, band, seed, tile_size)
+        return WorleyTexture(cs, style, band, seed, tile_size, options)
     from .perlin import PerlinTexture
 
-    return PerlinTexture(cs, style, band, seed, tile_size, reach)
+    return PerlinTexture(cs, style, band, seed, tile_size, reach, options)
 
 
-def _tile_shader(textures, signature, corner_materials, rng):
+def _tile_shader(textures, signature, corner_materials, rng, blend_radius: float):
     """One tile's shader: its material's, or a blend where its corners' materials differ."""
     present = sorted(set(corner_materials.tolist()))
     shaders = {m: textures[m].shader(signature, rng) for m in present}
@@ -227,7 +197,7 @@ def _tile_shader(textures, signature, corner_materials, rng):
         return shaders[present[0]]
 
     def shade(points):
-        w = material_weights(points, corner_materials, len(textures))
+        w = material_weights(points, corner_materials, len(textures), blend_radius)
         out = np.zeros((len(points), 3))
         for m in present:
             out += w[:, m:m + 1] * shaders[m](points)
@@ -236,7 +206,8 @@ def _tile_shader(textures, signature, corner_materials, rng):
     return shade
 
 
-def material_weights(points, corner_materials, n_materials: int) -> np.ndarray:
+def material_weights(points, corner_materials, n_materials: int,
+                     blend_radius: float) -> np.ndarray:
     """Blend weights of each material at tile-space points.
 
     Each corner weighs ``(1 - (d / R)^2)^2`` at distance ``d < R`` from it, with ``R`` below
@@ -249,6 +220,8 @@ def material_weights(points, corner_materials, n_materials: int) -> np.ndarray:
     points : (k, 2) float
     corner_materials : (3,) int
     n_materials : int
+    blend_radius : float
+        ``R``, :attr:`MaterialOptions.blend_radius <tritex.tiles.options.MaterialOptions>`.
 
     Returns
     -------
@@ -256,7 +229,7 @@ def material_weights(points, corner_materials, n_materials: int) -> np.ndarray:
         Rows sum to 1.
     """
     d = np.linalg.norm(np.asarray(points)[:, None, :] - CORNERS[None], axis=2)
-    w = np.clip(1.0 - (d / MATERIAL_BLEND_RADIUS) ** 2, 0.0, None) ** 2
+    w = np.clip(1.0 - (d / blend_radius) ** 2, 0.0, None) ** 2
     out = np.zeros((len(d), n_materials))
     for c in range(3):
         out[:, corner_materials[c]] += w[:, c]

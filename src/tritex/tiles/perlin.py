@@ -32,18 +32,9 @@ import numpy as np
 
 from .._numba import njit
 from ..errors import ParameterError
-from ..tolerances import (
-    PERLIN_ABS_SOFTNESS,
-    PERLIN_KERNEL,
-    PERLIN_MIN_SPACING_PX,
-    PERLIN_RIDGE_LEVEL,
-    PERLIN_SCALE,
-    TILE_BAND_TAPER,
-    TILE_PREFILTER_CENTRE,
-    TILE_PREFILTER_RADIUS_PX,
-)
 from .frames import SQRT3_2, distance_to_tile
 from .homogeneity import CORNER_ZONE, EDGE_HEIGHTS, GREY, INTERIOR_ZONE, local_stats
+from .options import PerlinOptions, PrefilterOptions, TileOptions
 
 # Integer lattice maps on (a, b): a turn by 60 degrees, and the tile corners.
 _TURN60 = np.array([[0, -1], [1, 1]], dtype=np.int64)
@@ -76,9 +67,33 @@ PERLIN_PROBE_FREE_TILES = 6
 # pixels (statistics at 8 pixels change little, the cost falls with its square).
 PERLIN_PROBE_SMOOTH_PX = 0.8
 PERLIN_PROBE_STEP_PX = 4.0
-# The atlas's 7-tap prefilter as a Gaussian of the same variance (pixels) on the probe grid.
-PERLIN_PROBE_PREFILTER_PX = float(np.sqrt((1.0 - TILE_PREFILTER_CENTRE) / 2.0)
-                                  * TILE_PREFILTER_RADIUS_PX)
+
+
+@dataclass(frozen=True)
+class LatticeKnobs:
+    """What the lattice classification and the noise read of the options.
+
+    Attributes
+    ----------
+    kernel, scale : float
+        :class:`~tritex.tiles.options.PerlinOptions` ``kernel`` and ``scale``.
+    taper : float
+        :attr:`BandOptions.taper <tritex.tiles.options.BandOptions>`: the band is ``band[1]``
+        wide within it of each corner.
+    """
+
+    kernel: float
+    scale: float
+    taper: float
+
+    @classmethod
+    def of(cls, options: TileOptions) -> LatticeKnobs:
+        return cls(options.perlin.kernel, options.perlin.scale, options.band.taper)
+
+
+def probe_prefilter_px(prefilter: PrefilterOptions) -> float:
+    """The atlas's 7-tap prefilter as a Gaussian of the same variance (pixels)."""
+    return float(np.sqrt((1.0 - prefilter.centre) / 2.0) * prefilter.radius_px)
 
 
 @dataclass(frozen=True)
@@ -133,25 +148,31 @@ class PerlinTexture:
     seed : int
     tile_size : int
         Tile edge in pixels: octaves whose lattice would be finer than
-        ``PERLIN_MIN_SPACING_PX`` are dropped (they would only alias).
-    reach : float, optional
+        ``perlin.min_spacing_px`` are dropped (they would only alias).
+    reach : float or None
         How far from the tile (tile units) the field is shaded: the atlas's apron and its
-        filter (default ``band[0]``); beyond the band it is the tile's own.
+        filter (None: ``band[0]``); beyond the band it is the tile's own.
+    options : TileOptions
+        Reads ``perlin``, ``band.taper`` and ``prefilter`` (which the probes imitate).
     """
 
     def __init__(self, conditions, style: PerlinStyle, band, seed: int, tile_size: int,
-                 reach: float | None = None):
+                 reach: float | None, options: TileOptions):
         self.conditions = conditions
         self.style = style
         self.band = tuple(band)
         self.reach = self.band[0] if reach is None else max(float(reach), self.band[0])
         self.seed = np.uint64(seed & 0xFFFFFFFFFFFFFFFF)
         self.tile_size = int(tile_size)
+        self.options = options.perlin
+        self.knobs = LatticeKnobs.of(options)
+        self.prefilter_px = probe_prefilter_px(options.prefilter)
         fine = [o for o in range(style.octaves)
-                if tile_size / (style.frequency * 2**o) >= PERLIN_MIN_SPACING_PX]
+                if tile_size / (style.frequency * 2**o) >= self.options.min_spacing_px]
         self.octaves = max(len(fine), 1)
         for o in range(self.octaves):
-            _check_octave(_edge_length(lattice_vector(style.frequency * 2**o)), self.band[0])
+            _check_octave(_edge_length(lattice_vector(style.frequency * 2**o)), self.band[0],
+                          self.knobs.kernel)
         # The draw of each material's corners and each edge type's strips (-1: not yet
         # picked, see pick_draw).
         self.picks = (np.full(len(conditions.materials), -1, dtype=np.int64),
@@ -167,18 +188,20 @@ class PerlinTexture:
                 if self.picks[kind][item] < 0:
                     self.picks[kind][item] = pick_draw(self, kind, item)
         return [node_table(cs, signature, self.style.frequency * 2**o, self.band,
-                           self.seed + np.uint64(o), tile_key, self.reach, self.picks)
+                           self.seed + np.uint64(o), tile_key, self.knobs, self.reach,
+                           self.picks)
                 for o in range(self.octaves)]
 
     def shader(self, signature, rng):
         """A function mapping tile-space points (k, 2) to colours (k, 3) for one new tile."""
         sig = self.conditions.check_signature(signature)
         tables = self.tables(sig, int(rng.integers(0, 2**62)))
-        return lambda points: colour(self.style, tables, points)
+        return lambda points: colour(self.style, tables, points, self.options)
 
 
-def colour(style: PerlinStyle, tables, points) -> np.ndarray:
-    """(k, 3) float64 colours of the octaves ``tables`` (list of NodeTable) at (k, 2) points."""
+def colour(style: PerlinStyle, tables, points, options: PerlinOptions) -> np.ndarray:
+    """(k, 3) float64 colours of the octaves ``tables`` (list of NodeTable) at (k, 2) points
+    (``options``: the ridge modes' level and softness)."""
     octs = np.stack([lattice_noise(t, points) for t in tables])  # (o, k)
     amp = style.gain ** np.arange(len(tables))[:, None]
     n = style.contrast * (amp * octs).sum(axis=0) / amp.sum()
@@ -187,10 +210,10 @@ def colour(style: PerlinStyle, tables, points) -> np.ndarray:
     if style.mode == "fbm":
         v = 0.5 + 0.5 * n
     elif style.mode == "marble":
-        v = 0.5 + 0.5 * np.sin(2 * np.pi * style.veins * (n - PERLIN_RIDGE_LEVEL))
+        v = 0.5 + 0.5 * np.sin(2 * np.pi * style.veins * (n - options.ridge_level))
     else:  # a smoothed absolute value: ridges along a level set of the sum
-        d = n - PERLIN_RIDGE_LEVEL
-        v = np.sqrt(d**2 + PERLIN_ABS_SOFTNESS**2) - PERLIN_ABS_SOFTNESS
+        d = n - options.ridge_level
+        v = np.sqrt(d**2 + options.abs_softness**2) - options.abs_softness
         v = 1.0 - v if style.mode == "lava" else v
     return style.ramp(v)
 
@@ -246,7 +269,8 @@ def _probe_stats(texture, sig, picks, key: int, free: bool = False):
 
     size = texture.tile_size / PERLIN_PROBE_STEP_PX
     tables = [node_table(texture.conditions, sig, texture.style.frequency * 2**o,
-                         texture.band, texture.seed + np.uint64(o), key, texture.reach, picks)
+                         texture.band, texture.seed + np.uint64(o), key, texture.knobs,
+                         texture.reach, picks)
               for o in range(texture.octaves)]
     if free:
         tables = [_freed(t, texture.seed + np.uint64(o), key) for o, t in enumerate(tables)]
@@ -255,9 +279,9 @@ def _probe_stats(texture, sig, picks, key: int, free: bool = False):
     xs, ys = np.meshgrid((np.arange(-margin, int(size) + margin) + 0.5) / size,
                          (np.arange(-margin, int(SQRT3_2 * size) + margin) + 0.5) / size)
     pts = np.column_stack([xs.ravel(), ys.ravel()])
-    rgb = colour(texture.style, tables, pts)
+    rgb = colour(texture.style, tables, pts, texture.options)
     g = (np.clip(rgb, 0.0, 1.0) @ GREY * 255.0).reshape(xs.shape)
-    g = ndimage.gaussian_filter(g, PERLIN_PROBE_PREFILTER_PX / PERLIN_PROBE_STEP_PX)
+    g = ndimage.gaussian_filter(g, texture.prefilter_px / PERLIN_PROBE_STEP_PX)
     m, contrast, edges = local_stats(g, sigma, PERLIN_PROBE_SMOOTH_PX / PERLIN_PROBE_STEP_PX)
     bary = _barycentric(pts)
     inside = bary.min(axis=1) >= 0
@@ -293,6 +317,8 @@ class NodeTable:
     ----------
     m : float
         Lattice spacings per tile edge (the length of the edge vector in lattice units).
+    knobs : LatticeKnobs
+        The kernel radius and scale the noise is summed with.
     origin : (2,) int64
         Lattice coordinates ``(a, b)`` of entry ``[0, 0]``.
     value : (A, B) float64
@@ -310,6 +336,7 @@ class NodeTable:
     """
 
     m: float
+    knobs: LatticeKnobs
     origin: np.ndarray
     value: np.ndarray
     grad: np.ndarray
@@ -340,7 +367,7 @@ def lattice_vector(m: int) -> tuple:
     return choice
 
 
-def node_table(conditions, signature, m: int, band, seed, tile_key: int,
+def node_table(conditions, signature, m: int, band, seed, tile_key: int, knobs: LatticeKnobs,
                reach: float | None = None, picks=None) -> NodeTable:
     """Classify and hash every lattice node that can reach a tile or its gutter.
 
@@ -351,12 +378,13 @@ def node_table(conditions, signature, m: int, band, seed, tile_key: int,
     m : int
         About this many subdivisions per tile edge (see :func:`lattice_vector`).
     band : (float, float)
-        Band half-width along the middle of each edge, and within ``TILE_BAND_TAPER`` of its
+        Band half-width along the middle of each edge, and within ``knobs.taper`` of its
         ends (tile units).
     seed : numpy.uint64
         Per texture and octave.
     tile_key : int
         Identifies the tile's own (interior) nodes.
+    knobs : LatticeKnobs
     reach : float, optional
         Distance from the tile (tile units) out to which the field is needed (default
         ``band[0]``).
@@ -369,7 +397,7 @@ def node_table(conditions, signature, m: int, band, seed, tile_key: int,
     NodeTable
     """
     ev = lattice_vector(int(m))
-    geometry = (ev, tuple(band), float(band[0] if reach is None else reach))
+    geometry = (ev, tuple(band), float(band[0] if reach is None else reach), knobs)
     ab, zone, shape, origin = _classify(*geometry)
     corners_ab = np.array([[0, 0], ev, (-ev[1], ev[0] + ev[1])], dtype=np.int64)
     grad = np.zeros((len(ab), 2))
@@ -392,34 +420,35 @@ def node_table(conditions, signature, m: int, band, seed, tile_key: int,
             mat = int(conditions.start_material[signature[z - 4]])
             pick = 0 if picks is None else int(picks[0][mat])
             value[sel], grad[sel] = _zone_planes(*geometry, z, mat, pick, seed)
-    return NodeTable(_edge_length(ev), origin, value.reshape(shape), grad.reshape(*shape, 2),
+    return NodeTable(_edge_length(ev), knobs, origin, value.reshape(shape), grad.reshape(*shape, 2),
                      zone.reshape(shape), _frame(ev), corners_ab)
 
 
 @lru_cache(maxsize=1024)
-def _zone_planes(ev, band, reach, z: int, item, pick: int, seed):
+def _zone_planes(ev, band, reach, knobs, z: int, item, pick: int, seed):
     """Values (k,) and gradients (k, 2) of the nodes of strip zone ``z`` 1-3 (``item``: edge
     type, flipped, symmetric) or corner zone 4-6 (``item``: material), read-only: the same
     for every tile with that strip or corner (see :func:`_classify`)."""
-    ab, zone, _, _ = _classify(ev, band, reach)
+    ab, zone, _, _ = _classify(ev, band, reach, knobs)
     corners_ab = np.array([[0, 0], ev, (-ev[1], ev[0] + ev[1])], dtype=np.int64)
     sel = zone == z
     if z <= 3:
         value = np.zeros(sel.sum())
         grad = _strip_gradients(*item, z - 1, ab[sel], corners_ab, seed, pick)
     else:
-        value, grad = _corner_planes(item, pick, ab[sel] - corners_ab[z - 4], seed)
+        value, grad = _corner_planes(item, pick, ab[sel] - corners_ab[z - 4], seed,
+                                     knobs.scale)
     value.setflags(write=False)
     grad.setflags(write=False)
     return value, grad
 
 
 @lru_cache(maxsize=128)
-def _classify(ev: tuple, band: tuple, reach: float):
+def _classify(ev: tuple, band: tuple, reach: float, knobs: LatticeKnobs):
     """Lattice nodes (k, 2) int64 round the tile with first edge ``ev`` and their zones (k,)
     (see :class:`NodeTable`), the table's shape and origin; read-only, shared by every tile."""
     m = _edge_length(ev)
-    radius = PERLIN_KERNEL * SQRT3_2 / m + _REACH_MARGIN
+    radius = knobs.kernel * SQRT3_2 / m + _REACH_MARGIN
     reach = max(reach, band[0]) + radius
     pad = int(np.ceil(2 * reach * m)) + 1
     corners_ab = np.array([[0, 0], ev, (-ev[1], ev[0] + ev[1])], dtype=np.int64)
@@ -432,12 +461,13 @@ def _classify(ev: tuple, band: tuple, reach: float):
     corners_xy = lattice_xy(corners_ab, m) @ _frame(ev)
     for i in range(3):
         near = _reaches_band(xy, corners_xy[i], corners_xy[(i + 1) % 3] - corners_xy[i],
-                             band, radius)
+                             band, radius, knobs.taper)
         zone[near & (zone == 0)] = 1 + i
     for c in range(3):
         rays = sum(_reaches_band(xy, corners_xy[c], np.array([np.cos(k * np.pi / 3),
                                                               np.sin(k * np.pi / 3)]),
-                                 band, radius).astype(np.int64) for k in range(6))
+                                 band, radius, knobs.taper).astype(np.int64)
+                   for k in range(6))
         hit = rays >= 2
         if np.any(hit & (zone >= 4)):
             raise ParameterError(
@@ -475,7 +505,7 @@ def lattice_noise(table: NodeTable, points) -> np.ndarray:
     """
     q = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
     return njit(_noise_kernel)(q, table.frame, table.m, table.origin[0], table.origin[1],
-                               table.value, table.grad, PERLIN_KERNEL, PERLIN_SCALE)
+                               table.value, table.grad, table.knobs.kernel, table.knobs.scale)
 
 
 def lattice_xy(ab, m: int) -> np.ndarray:
@@ -525,9 +555,9 @@ def _noise_kernel(q, frame, m, a0, b0, value, grad, kernel, scale):
 # -- node classification -----------------------------------------------------------------------
 
 
-def _check_octave(m: float, band: float) -> None:
+def _check_octave(m: float, band: float, kernel: float) -> None:
     """Refuse an octave whose corner configurations would meet (see :func:`node_table`)."""
-    reach = band + PERLIN_KERNEL * SQRT3_2 / m + _REACH_MARGIN
+    reach = band + kernel * SQRT3_2 / m + _REACH_MARGIN
     # The nodes nearest the middle of an edge must belong to neither corner: the corner zone
     # reaches about reach / sin(60 degrees) along the edge from each end.
     if 2 * reach / SQRT3_2 + 1.0 / m >= 1.0:
@@ -538,10 +568,10 @@ def _check_octave(m: float, band: float) -> None:
         )
 
 
-def _reaches_band(p, start, direction, band, radius: float) -> np.ndarray:
+def _reaches_band(p, start, direction, band, radius: float, taper: float) -> np.ndarray:
     """(k,) bool: which points (k, 2) lie within ``radius`` of the band of the unit segment
     ``start -> start + direction``: ``band[0]`` wide along its middle, ``band[1]`` within
-    ``TILE_BAND_TAPER`` of either end."""
+    ``taper`` of either end."""
     rel = p - start
     along = rel @ direction
     off = np.abs(rel[:, 0] * direction[1] - rel[:, 1] * direction[0])
@@ -551,7 +581,7 @@ def _reaches_band(p, start, direction, band, radius: float) -> np.ndarray:
         return np.hypot(along - t, off)
 
     narrow = to_segment(0.0, 1.0) < band[1] + radius
-    wide = to_segment(TILE_BAND_TAPER, 1.0 - TILE_BAND_TAPER) < band[0] + radius
+    wide = to_segment(taper, 1.0 - taper) < band[0] + radius
     return narrow | wide
 
 
@@ -584,10 +614,11 @@ def _strip_gradients(etype: int, flipped: bool, symmetric: bool, edge: int, ab, 
     return sign * grad @ _turn_matrix(2 * edge).T
 
 
-def _corner_planes(material, pick: int, offset, seed):
+def _corner_planes(material, pick: int, offset, seed, scale: float):
     """Values (k,) and gradients (k, 2) of corner nodes: keyed by material, its draw and the
     offset turned into one sector; the corner node itself has a zero gradient and a value
-    uniform in ``[-1, 1] * PERLIN_CORNER_VALUE`` octave deviations (zero mean over draws)."""
+    uniform in ``[-1, 1] * PERLIN_CORNER_VALUE`` octave deviations (zero mean over draws; the
+    noise is multiplied by ``scale``)."""
     off = offset.copy()
     steps = np.zeros(len(off), dtype=np.int64)
     inv = np.linalg.matrix_power(_TURN60, 5)  # a turn by -60 degrees
@@ -601,7 +632,7 @@ def _corner_planes(material, pick: int, offset, seed):
     centre = (offset == 0).all(axis=1)
     grad[centre] = 0.0
     value = np.zeros(len(off))
-    value[centre] = (PERLIN_CORNER_VALUE / PERLIN_SCALE
+    value[centre] = (PERLIN_CORNER_VALUE / scale
                      * (2.0 * _unit(_mix(_hash(seed, _KIND_CORNER, keys[centre]) ^ np.uint64(5)))
                         - 1.0))
     out = np.zeros_like(grad)

@@ -13,8 +13,8 @@ does). Repairing it computes each edge type's *shared strip*, the mean of what t
 inside every tile on that strip (a symmetric type also averages each copy turned 180 degrees),
 pulls every strip's ends to one corner colour with the additive bumps of
 :mod:`tritex.tiles.exemplar`, and writes it into every band, blending back to the painting over
-``TEMPLATE_BLEND_PX`` inside the tile. Gutter pixels outside every band continue the tile's own
-painting.
+``TemplateOptions.blend_px`` inside the tile. Gutter pixels outside every band continue the
+tile's own painting.
 """
 
 from __future__ import annotations
@@ -25,27 +25,19 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import TileSetError
-from ..tolerances import (
-    PHOTO_BAND_SMOOTH_PX,
-    PHOTO_CORNER_BUMP,
-    TEMPLATE_BLEND_PX,
-    TEMPLATE_CHECK_PX,
-    TEMPLATE_CHECK_T,
-    TEMPLATE_GREY,
-    TEMPLATE_MAX_ERROR,
-    TEMPLATE_MEAN_ERROR,
-    TILE_BAND_EXTRA_PX,
-)
 from .atlas import gutter_pixels, layout_atlas
 from .conditions import ConditionSet
-from .exemplar import band_slope, check_tile_params, exemplar_tiles, in_band
+from .exemplar import band_slope, exemplar_tiles, in_band
 from .frames import CORNERS, EDGE_NORMAL, distance_to_tile, strip_transform
+from .limits import check_tile_params
+from .options import TileOptions
 from .sheets import bilinear
 from .tileset import TileSet
 
 
 def make_template(conditions=2, *, tile_size: int = 256, gutter: int | None = None,
-                  photo=None, variants: int = 1, seed: int = 0):
+                  photo=None, variants: int = 1, seed: int = 0,
+                  options: TileOptions | None = None):
     """A paintable tile set and its guide overlay.
 
     Parameters
@@ -55,6 +47,8 @@ def make_template(conditions=2, *, tile_size: int = 256, gutter: int | None = No
         As for :func:`tritex.tiles.exemplar.exemplar_tiles`.
     photo : str, Path or array, optional
         Pre-fill from this photo's tile set; default neutral grey.
+    options : TileOptions, optional
+        Default ``TileOptions()``.
 
     Returns
     -------
@@ -63,28 +57,32 @@ def make_template(conditions=2, *, tile_size: int = 256, gutter: int | None = No
     guide : (h, w, 4) uint8
         RGBA overlay of the atlas.
     """
+    options = TileOptions() if options is None else options
     if photo is not None:
         ts = exemplar_tiles(photo, conditions=conditions, variants=variants,
-                            tile_size=tile_size, gutter=gutter, seed=seed).tileset
+                            tile_size=tile_size, gutter=gutter, seed=seed,
+                            options=options).tileset
         filled = ts.generator["photo"]
     else:
-        gutter = check_tile_params(tile_size, gutter, variants, seed)
+        gutter = check_tile_params(tile_size, gutter, variants, seed, options.band)
         cs = conditions if isinstance(conditions, ConditionSet) else ConditionSet.from_count(
             conditions)
         sigs = np.repeat(cs.signatures(), variants, axis=0)
         layout = layout_atlas(len(sigs), tile_size, gutter)
-        atlas = np.full((*layout.shape, 3), TEMPLATE_GREY, dtype=np.uint8)
+        atlas = np.full((*layout.shape, 3), options.template.grey, dtype=np.uint8)
         mats = np.stack([cs.corner_materials(s) for s in sigs])
         ts = TileSet(cs, atlas, layout.corners_px, sigs, mats, tile_size, gutter)
         filled = "grey"
     ts = replace(ts, generator={"kind": "template", "filled_from": filled,
                                 "variants": variants, "seed": seed})
-    return ts, guide_overlay(ts)
+    return ts, guide_overlay(ts, options)
 
 
-def guide_overlay(ts: TileSet) -> np.ndarray:
-    """(h, w, 4) uint8: each band in its edge type's hue (light ``E``, dark ``Ē``), tile
-    outlines black, everything else transparent."""
+def guide_overlay(ts: TileSet, options: TileOptions | None = None) -> np.ndarray:
+    """(h, w, 4) uint8: each band (its shape from ``options``, default ``TileOptions()``) in
+    its edge type's hue (light ``E``, dark ``Ē``), tile outlines black, everything else
+    transparent."""
+    options = TileOptions() if options is None else options
     import colorsys
 
     h, w = ts.atlas.shape[:2]
@@ -94,7 +92,7 @@ def guide_overlay(ts: TileSet) -> np.ndarray:
     for k in range(len(ts)):
         rows, cols, pts = gutter_pixels(ts.corners_px[k], ts.tile_size_px, ts.gutter_px, (h, w))
         for i, label in enumerate(ts.signatures[k]):
-            band = in_band(pts, i, ts.tile_size_px, ts.gutter_px)
+            band = in_band(pts, i, ts.tile_size_px, ts.gutter_px, options)
             hue = cs.label_type[label] / max(n_types, 1)
             value = 0.55 if cs.flipped[label] else 1.0
             rgb = np.array(colorsys.hsv_to_rgb(hue, 0.9, value)) * 255
@@ -118,7 +116,7 @@ class PaintingReport:
     pairs : list of dict
         Per edge pair that may meet: ``tile_a, edge_a, tile_b, edge_b, mean, max`` (0-255).
     ok : bool
-        Every pair within ``TEMPLATE_MEAN_ERROR`` (mean) and ``TEMPLATE_MAX_ERROR`` (max).
+        Every pair within ``TemplateOptions.mean_error`` (mean) and ``max_error`` (max).
     """
 
     pairs: list
@@ -129,7 +127,7 @@ class PaintingReport:
         return sorted(self.pairs, key=lambda p: -p["max"])[:count]
 
 
-def check_painting(ts: TileSet, painted) -> PaintingReport:
+def check_painting(ts: TileSet, painted, options: TileOptions | None = None) -> PaintingReport:
     """Compare the painted bands of every pair of tile edges that may meet.
 
     Parameters
@@ -138,13 +136,16 @@ def check_painting(ts: TileSet, painted) -> PaintingReport:
         The template (its layout and signatures).
     painted : (h, w, 3) uint8
         The painted atlas.
+    options : TileOptions, optional
+        The band's shape and ``template``'s limits (default ``TileOptions()``).
 
     Returns
     -------
     PaintingReport
     """
+    options = TileOptions() if options is None else options
     img = np.asarray(painted, dtype=np.float64)
-    q = _band_raster(ts.tile_size_px, ts.gutter_px)
+    q = _band_raster(ts.tile_size_px, ts.gutter_px, options)
     cs = ts.conditions
     reads = {}
     for k, sig in enumerate(ts.signatures):
@@ -161,37 +162,46 @@ def check_painting(ts: TileSet, painted) -> PaintingReport:
             pairs.append({"tile_a": ka, "edge_a": ia, "tile_b": kb, "edge_b": ib,
                           "mean": round(float(err.mean()), 3),
                           "max": round(float(err.max()), 3)})
-    ok = all(p["mean"] <= TEMPLATE_MEAN_ERROR and p["max"] <= TEMPLATE_MAX_ERROR for p in pairs)
+    limits = options.template
+    ok = all(p["mean"] <= limits.mean_error and p["max"] <= limits.max_error for p in pairs)
     return PaintingReport(pairs, ok)
 
 
-def _band_raster(tile_size: int, gutter: int) -> np.ndarray:
-    """(m, 2) strip-frame points of the band, one per pixel, within ``TEMPLATE_CHECK_PX`` of
-    the edge and ``TEMPLATE_CHECK_T`` of its ends (what the outside checker reads), where
+def _band_raster(tile_size: int, gutter: int, options: TileOptions) -> np.ndarray:
+    """(m, 2) strip-frame points of the band, one per pixel, within ``template.check_px`` of
+    the edge and ``template.check_t`` of its ends (what the outside checker reads), where
     bilinear lookups stay in the band."""
-    reach = min(TEMPLATE_CHECK_PX, gutter - 1)
+    reach = min(options.template.check_px, gutter - 1)
     xs = (np.arange(tile_size) + 0.5) / tile_size
-    xs = xs[(xs >= TEMPLATE_CHECK_T) & (xs <= 1.0 - TEMPLATE_CHECK_T)]
+    check_t = options.template.check_t
+    xs = xs[(xs >= check_t) & (xs <= 1.0 - check_t)]
     ys = np.arange(-reach, reach + 1) / tile_size
     g = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
     # Bilinear lookups read pixels up to 1.5 px away: keep that far inside the band.
     d = np.minimum(g[:, 0], 1.0 - g[:, 0]) * tile_size
-    width = np.minimum(gutter + TILE_BAND_EXTRA_PX, band_slope(tile_size) * d)
-    return g[np.abs(g[:, 1]) * tile_size + 1.5 <= width]
+    return g[np.abs(g[:, 1]) * tile_size + 1.5 <= _band_width(d, gutter, tile_size, options)]
 
 
-def fix_painting(ts: TileSet, painted) -> TileSet:
-    """Make every band the shared strip of its edge type (module docstring).
+def _band_width(d, gutter: int, tile_size: int, options: TileOptions) -> np.ndarray:
+    """(n,) float64 half-width (pixels) of the band at distances ``d`` (n,) (pixels) from the
+    nearer end of its edge."""
+    return np.minimum(gutter + options.band.extra_px, band_slope(tile_size, options) * d)
+
+
+def fix_painting(ts: TileSet, painted, options: TileOptions | None = None) -> TileSet:
+    """Make every band the shared strip of its edge type (module docstring), with the band's
+    shape and the blends of ``options`` (default ``TileOptions()``).
 
     Returns
     -------
     TileSet
         The template's layout with the repaired atlas.
     """
+    options = TileOptions() if options is None else options
     img = np.asarray(painted, dtype=np.float64)
     t, g = ts.tile_size_px, ts.gutter_px
     cs = ts.conditions
-    shared = _shared_strips(ts, img)
+    shared = _shared_strips(ts, img, options)
     out = img.copy()
     h, w = img.shape[:2]
     for k, sig in enumerate(ts.signatures):
@@ -204,7 +214,7 @@ def fix_painting(ts: TileSet, painted) -> TileSet:
         for i, label in enumerate(sig):
             a, b = strip_transform(i, bool(cs.flipped[label]))
             q = (pts - b) @ a
-            weight = _band_weight(q, t, g)
+            weight = _band_weight(q, t, g, options)
             sel = weight > 0
             strip = shared[cs.label_type[label]](q[sel])
             value[sel] += weight[sel, None] * (strip - value[sel])
@@ -214,13 +224,13 @@ def fix_painting(ts: TileSet, painted) -> TileSet:
                    generator=generator)
 
 
-def _band_weight(q, tile_size: int, gutter: int) -> np.ndarray:
-    """(n,) float64: 1 in the band (strip frame points q), down to 0 over ``TEMPLATE_BLEND_PX``
-    beyond it on the tile's side."""
+def _band_weight(q, tile_size: int, gutter: int, options: TileOptions) -> np.ndarray:
+    """(n,) float64: 1 in the band (strip frame points q), down to 0 over
+    ``template.blend_px`` beyond it on the tile's side."""
     d = np.minimum(q[:, 0], 1.0 - q[:, 0]) * tile_size
-    width = np.minimum(gutter + TILE_BAND_EXTRA_PX, band_slope(tile_size) * d)
+    width = _band_width(d, gutter, tile_size, options)
     y = np.abs(q[:, 1]) * tile_size
-    w = np.clip(1.0 - (y - width) / TEMPLATE_BLEND_PX, 0.0, 1.0)
+    w = np.clip(1.0 - (y - width) / options.template.blend_px, 0.0, 1.0)
     return np.where(d > 0, w, 0.0)
 
 
@@ -234,13 +244,13 @@ def _clamp_inside(pts, inset: float) -> np.ndarray:
     return p
 
 
-def _shared_strips(ts: TileSet, img) -> list:
+def _shared_strips(ts: TileSet, img, options: TileOptions) -> list:
     """Per edge type, a function from strip-frame points (n, 2) to the shared strip (n, 3)."""
     from scipy.ndimage import gaussian_filter, map_coordinates
 
     t, g = ts.tile_size_px, ts.gutter_px
     cs = ts.conditions
-    reach = int(np.ceil(g + TILE_BAND_EXTRA_PX + TEMPLATE_BLEND_PX)) + 1
+    reach = int(np.ceil(g + options.band.extra_px + options.template.blend_px)) + 1
     xs = np.arange(-2, t + 3) / t
     ys = np.arange(-reach, reach + 1) / t
     grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
@@ -267,8 +277,9 @@ def _shared_strips(ts: TileSet, img) -> list:
             strips[typ] = strips[typ].reshape(len(xs), len(ys), 3)[ii, jj].reshape(-1, 3)
     # Smoothed like photo strips near edges: hard painted edges would alias differently on
     # the differently turned pixel grids of the tiles sharing the strip.
+    smooth = options.photo.band_smooth_px
     strips = gaussian_filter(strips.reshape(len(cs.edge_types), len(xs), len(ys), 3),
-                             (0, PHOTO_BAND_SMOOTH_PX, PHOTO_BAND_SMOOTH_PX, 0), mode="nearest")
+                             (0, smooth, smooth, 0), mode="nearest")
     ends = np.array([[0.0, 0.0], [1.0, 0.0]])
 
     def lookup(typ, q):
@@ -278,6 +289,7 @@ def _shared_strips(ts: TileSet, img) -> list:
                          for c in range(3)], axis=1)
 
     corner = np.mean([lookup(typ, ends) for typ in range(len(cs.edge_types))], axis=(0, 1))
+    bump = options.template.corner_bump
 
     def make(typ):
         deltas = corner - lookup(typ, ends)
@@ -285,7 +297,7 @@ def _shared_strips(ts: TileSet, img) -> list:
         def strip(q):
             out = lookup(typ, q)
             for centre, delta in zip(ends, deltas, strict=True):
-                r2 = ((q - centre) ** 2).sum(axis=1) / PHOTO_CORNER_BUMP**2
+                r2 = ((q - centre) ** 2).sum(axis=1) / bump**2
                 out += (np.clip(1.0 - r2, 0.0, None) ** 2)[:, None] * delta
             return out
 

@@ -29,15 +29,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._numba import njit
-from ..tolerances import (
-    TILE_BAND_EXTRA_PX,
-    TILE_BAND_SAMPLE_REL,
-    TILE_BAND_TAPER,
-    WORLEY_CANDIDATES_PER_AREA,
-    WORLEY_MIN_SOFT_PX,
-    WORLEY_PACKING,
-    WORLEY_STRIP_REACH,
-)
 from .atlas import apron_px
 from .frames import (
     CORNERS,
@@ -49,6 +40,7 @@ from .frames import (
     strip_transform,
 )
 from .homogeneity import CORNER_ZONE, GREY, local_stats, tile_set_departure
+from .options import TileOptions, WorleyOptions
 from .points import Features, dart_throw, images, keep_out, kth_distance
 
 # A band point depends on points up to about this many r away (its second-nearest point in
@@ -94,8 +86,12 @@ class WorleyLayout:
     band : float
         Half-width of each edge's band, in tile units.
     corner_band : float
-        Narrower half-width of the band within ``TILE_BAND_TAPER`` of the corners: only
-        there may the gutter differ from the neighbour's pixels, beyond this distance.
+        Narrower half-width of the band within ``taper`` of the corners: only there may the
+        gutter differ from the neighbour's pixels, beyond this distance.
+    taper : float
+        :attr:`BandOptions.taper <tritex.tiles.options.BandOptions>`.
+    options : WorleyOptions
+        The knobs the layout was drawn with (its interiors are thrown with them too).
     """
 
     corners: tuple
@@ -104,11 +100,13 @@ class WorleyLayout:
     order: int
     band: float
     corner_band: float
+    taper: float
+    options: WorleyOptions
 
     def band_points(self) -> tuple:
         """Samples of the band in the strip frame (k, 2) and the margin covering their gaps."""
-        spacing = TILE_BAND_SAMPLE_REL * self.r_min
-        pts = band_samples(self.band, spacing, self.corner_band, TILE_BAND_TAPER)
+        spacing = self.options.band_sample_rel * self.r_min
+        pts = band_samples(self.band, spacing, self.corner_band, self.taper)
         return pts, np.sqrt(2.0) * spacing
 
     @property
@@ -118,7 +116,8 @@ class WorleyLayout:
 
 
 def worley_layout(conditions, *, density: float, order: int, band: float,
-                  corner_band: float, seed, typicality=None, corners=None):
+                  corner_band: float, taper: float, options: WorleyOptions, seed,
+                  typicality=None, corners=None):
     """Corner configurations and strips for every material and edge type of ``conditions``.
 
     Parameters
@@ -135,6 +134,9 @@ def worley_layout(conditions, *, density: float, order: int, band: float,
         Half-width of the band near corners (bilinear reach only): the corner configuration,
         which must repeat itself every 60 degrees, only has to cover this narrower band, so it
         stays small.
+    taper : float
+        Distance (tile units) from each corner within which the band is ``corner_band`` wide.
+    options : WorleyOptions
     seed : int or sequence of int
     typicality : Typicality, optional
         Scores corner configurations and strips: the most typical of ``CORNER_CANDIDATES``
@@ -147,9 +149,9 @@ def worley_layout(conditions, *, density: float, order: int, band: float,
     WorleyLayout
     """
     rng = np.random.default_rng(seed)
-    r_min = feature_spacing(density)
+    r_min = feature_spacing(density, options.packing)
     if corners is None:
-        corners = tuple(ranked_corners(rng, r_min, corner_band, typicality)[0]
+        corners = tuple(ranked_corners(rng, r_min, corner_band, options, typicality)[0]
                         for _ in conditions.materials)
     strips, partners = [], []
     for k, t in enumerate(conditions.edge_types):
@@ -164,7 +166,8 @@ def worley_layout(conditions, *, density: float, order: int, band: float,
                 copies.append(m)
             elif conditions.label_type[label] < k:
                 seeds.append(images(strips[conditions.label_type[label]].xy, [m])[0])
-        draws = [_strip(rng, r_min, band, np.vstack(seeds), n_fixed, copies, t.symmetric)
+        draws = [_strip(rng, r_min, band, np.vstack(seeds), n_fixed, copies, t.symmetric,
+                        options)
                  for _ in range(1 if typicality is None else STRIP_CANDIDATES)]
         ends = (corners[t.ends[0]], corners[t.ends[1]])
         best = 0 if typicality is None else int(np.argmin(
@@ -172,7 +175,8 @@ def worley_layout(conditions, *, density: float, order: int, band: float,
         s, partner = draws[best]
         strips.append(s)
         partners.append(partner)
-    layout = WorleyLayout(corners, tuple(strips), r_min, order, band, corner_band)
+    layout = WorleyLayout(corners, tuple(strips), r_min, order, band, corner_band, taper,
+                          options)
     return _settle_strips(layout, conditions, partners)
 
 
@@ -206,10 +210,12 @@ def tile_features(layout: WorleyLayout, conditions, signature, rng,
          for i in range(3)]
         + [_placed_strip(layout, conditions, i, sig[i]) for i in range(3)]
     )
-    n_cand = int(WORLEY_CANDIDATES_PER_AREA * TILE_AREA / layout.r_min**2)
+    per_area = layout.options.candidates_per_area
+    n_cand = int(per_area * TILE_AREA / layout.r_min**2)
     cand = _in_triangle(rng, n_cand)
     if apron > 0.0:  # a full neighbourhood for every point shown
-        cand = np.vstack([cand, _around_triangle(rng, apron + layout.r_min, layout.r_min)])
+        cand = np.vstack([cand, _around_triangle(rng, apron + layout.r_min, layout.r_min,
+                                                 per_area)])
         cand = cand[rng.permutation(len(cand))]
     cand = cand[kth_distance(placed.xy, cand, 1) >= layout.r_min]  # would be refused anyway
     band0, margin = layout.band_points()
@@ -319,31 +325,35 @@ def _worley_kernel(xy, val, q, cell, order):
 # -- layout construction ----------------------------------------------------------------------
 
 
-def feature_spacing(density: float) -> float:
-    """Poisson-disk distance between feature points (tile units) for ``density`` per tile."""
-    return float(np.sqrt(WORLEY_PACKING * TILE_AREA / density))
+def feature_spacing(density: float, packing: float) -> float:
+    """Poisson-disk distance between feature points (tile units) for ``density`` per tile
+    (``packing``: :attr:`WorleyOptions.packing <tritex.tiles.options.WorleyOptions>`)."""
+    return float(np.sqrt(packing * TILE_AREA / density))
 
 
-def ranked_corners(rng, r_min: float, corner_band: float, typicality=None) -> list:
+def ranked_corners(rng, r_min: float, corner_band: float, options: WorleyOptions,
+                   typicality=None) -> list:
     """Corner configurations (:func:`_corner`): one draw, or with a :class:`Typicality`
     ``CORNER_CANDIDATES`` draws from the most typical down."""
     radius = 2.0 * (corner_band + CORNER_REACH * r_min)
+    per_area = options.candidates_per_area
     if typicality is None:
-        return [_corner(rng, r_min, radius)]
-    draws = [_corner(rng, r_min, radius) for _ in range(CORNER_CANDIDATES)]
+        return [_corner(rng, r_min, radius, per_area)]
+    draws = [_corner(rng, r_min, radius, per_area) for _ in range(CORNER_CANDIDATES)]
     scores = [typicality.corner(c, r_min, rng) for c in draws]
     return [draws[i] for i in np.argsort(scores, kind="stable")]
 
 
-def _corner(rng, r_min: float, radius: float) -> Features:
+def _corner(rng, r_min: float, radius: float, per_area: int) -> Features:
     """A point on the corner and blue noise on the 60-degree wedge within ``radius``, with its
     five turned copies.
 
     The wedge with its copies is one Poisson-disk sample of the disk (the copies are held to
     the full spacing), so at valence 6 the vertex shows the same process as anywhere else,
-    and every tile's own wedge is a typical piece of it.
+    and every tile's own wedge is a typical piece of it (``per_area`` candidates per
+    ``r_min`` squared).
     """
-    n_cand = int(WORLEY_CANDIDATES_PER_AREA * np.pi * radius**2 / 6.0 / r_min**2)
+    n_cand = int(per_area * np.pi * radius**2 / 6.0 / r_min**2)
     rho = radius * np.sqrt(rng.random(n_cand))
     phi = rng.random(n_cand) * np.pi / 3
     cand = np.stack([rho * np.cos(phi), rho * np.sin(phi)], axis=1)
@@ -356,7 +366,7 @@ def _corner(rng, r_min: float, radius: float) -> Features:
     return Features(xy, value)
 
 
-def _strip(rng, r_min, band, seeds, n_fixed, copies, symmetric):
+def _strip(rng, r_min, band, seeds, n_fixed, copies, symmetric, options: WorleyOptions):
     """Blue noise over ``0 <= x <= 1``, ``|y| <= reach``, clear of ``seeds`` (the first
     ``n_fixed`` held to the full spacing) and of its own
     ``copies`` ((c, 2, 3) affine maps; the first is the 180-degree turn when ``symmetric``).
@@ -366,8 +376,8 @@ def _strip(rng, r_min, band, seeds, n_fixed, copies, symmetric):
 
     Returns the strip and, per point, the index of its turned copy (itself when not symmetric).
     """
-    reach = band + WORLEY_STRIP_REACH * r_min
-    n_cand = int(WORLEY_CANDIDATES_PER_AREA * 2.0 * reach / r_min**2)
+    reach = band + options.strip_reach * r_min
+    n_cand = int(options.candidates_per_area * 2.0 * reach / r_min**2)
     cand = np.stack([rng.random(n_cand), rng.uniform(-reach, reach, n_cand)], axis=1)
     cand = cand[np.abs(cand[:, 1]) < np.tan(np.pi / 6) * np.minimum(cand[:, 0], 1 - cand[:, 0])]
     spacing = NEIGHBOUR_SPACING * r_min
@@ -453,11 +463,11 @@ def _segment_shared(layout, strips, conditions, label, m) -> Features:
     return Features.concat(corners + [Features(images(strip.xy, [m])[0], strip.value)])
 
 
-def _around_triangle(rng, reach: float, r_min: float) -> np.ndarray:
+def _around_triangle(rng, reach: float, r_min: float, per_area: int) -> np.ndarray:
     """(k, 2) float64 uniform random points outside the tile within ``reach`` of it, at
-    ``WORLEY_CANDIDATES_PER_AREA`` per ``r_min`` squared."""
+    ``per_area`` per ``r_min`` squared."""
     lo, hi = CORNERS.min(axis=0) - reach, CORNERS.max(axis=0) + reach
-    n = int(WORLEY_CANDIDATES_PER_AREA * np.prod(hi - lo) / r_min**2)
+    n = int(per_area * np.prod(hi - lo) / r_min**2)
     p = rng.uniform(lo, hi, (n, 2))
     d = distance_to_tile(p)
     return p[(d > 0.0) & (d <= reach)]
@@ -525,18 +535,22 @@ class WorleyTexture:
         Band half-width in tile units (gutter plus filter reach), and near the corners.
     seed : int
     tile_size : int
-        Tile edge in pixels: borders never fade over less than ``WORLEY_MIN_SOFT_PX`` (they
+        Tile edge in pixels: borders never fade over less than ``worley.min_soft_px`` (they
         would alias, differently in differently turned tiles).
+    options : TileOptions
+        Reads ``worley`` and ``band``.
     """
 
-    def __init__(self, conditions, style: WorleyStyle, band, seed: int, tile_size: int):
+    def __init__(self, conditions, style: WorleyStyle, band, seed: int, tile_size: int,
+                 options: TileOptions):
         self.conditions = conditions
         self.style = style
-        self.min_soft = WORLEY_MIN_SOFT_PX / tile_size
-        typicality = Typicality(self._shade, tile_size)
-        r_min = feature_spacing(style.density)
+        worley = options.worley
+        self.min_soft = worley.min_soft_px / tile_size
+        typicality = Typicality(self._shade, tile_size, worley.candidates_per_area)
+        r_min = feature_spacing(style.density, worley.packing)
         rng = np.random.default_rng(seed)
-        ranked = [ranked_corners(rng, r_min, band[1], typicality)
+        ranked = [ranked_corners(rng, r_min, band[1], worley, typicality)
                   for _ in conditions.materials]
         sigs = conditions.signatures()
         # A set of few tiles is all there is to the figure: rank whole layouts on it; a larger
@@ -544,14 +558,16 @@ class WorleyTexture:
         few = len(sigs) <= SCORED_TILES
         choices, draws = (RANKED_LAYOUTS, RANKED_INTERIORS) if few else (RANKED_LARGE, 1)
         sigs = sigs if few else _covering_signatures(conditions, SCORED_TILES)
-        gutter = max(round(band[0] * tile_size - TILE_BAND_EXTRA_PX), 0)
+        extra = options.band.extra_px
+        gutter = max(round(band[0] * tile_size - extra), 0)
         # The atlas shows each tile's field this far out, and its prefilter reads a bit beyond.
-        self.apron = (apron_px(tile_size, gutter) + TILE_BAND_EXTRA_PX) / tile_size
+        self.apron = (apron_px(tile_size, gutter) + extra) / tile_size
         best = None
         for j in range(choices):
             corners = tuple(r[min(j, len(r) - 1)] for r in ranked)
             layout = worley_layout(conditions, density=style.density, order=style.order,
-                                   band=band[0], corner_band=band[1], seed=[seed, j],
+                                   band=band[0], corner_band=band[1],
+                                   taper=options.band.taper, options=worley, seed=[seed, j],
                                    typicality=typicality, corners=corners)
             for _ in range(draws):
                 tiles = [tile_features(layout, conditions, s, rng, self.apron) for s in sigs]
@@ -598,11 +614,14 @@ class Typicality:
         ``shade(features, points, spacing)`` -> (k, 3) colours.
     tile_size : int
         Pixels per tile edge: the scale the figures are taken at.
+    per_area : int
+        Dart-throwing candidates per ``r_min`` squared of the blue noise around the pieces.
     """
 
-    def __init__(self, shade, tile_size: int):
+    def __init__(self, shade, tile_size: int, per_area: int):
         self.shade = shade
         self.tile_size = tile_size
+        self.per_area = per_area
         self.sigma = tile_size / 32.0
         self.ref = None
         # Square window around a corner at (0, 0); the corner zone (largest barycentric
@@ -631,7 +650,7 @@ class Typicality:
         """Mean figures over ``zone`` of ``seeds`` surrounded by fresh blue noise."""
         pts = grid.reshape(-1, 2)
         lo, hi = pts.min(axis=0), pts.max(axis=0)
-        n = int(WORLEY_CANDIDATES_PER_AREA * np.prod(hi - lo) / r_min**2)
+        n = int(self.per_area * np.prod(hi - lo) / r_min**2)
         cand = rng.uniform(lo, hi, (n, 2))
         ok = dart_throw(cand, seeds.xy, r_min)
         feats = Features.concat([seeds, Features(cand[ok], rng.random(int(ok.sum())))])
