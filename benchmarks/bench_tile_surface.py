@@ -52,7 +52,8 @@ def run(name: str, scale: float) -> str:
 
 def _timed(mesh, tm, method):
     t0 = time.perf_counter()
-    t = tritex.tile_surface(mesh, tm, uv_method=method)
+    t = tritex.tile_surface(mesh, tm, options=tritex.SurfaceOptions(
+        uv=tritex.UVOptions(method=method)))
     return t, time.perf_counter() - t0
 
 
@@ -78,7 +79,8 @@ def main():
 def _warm():
     mesh = tritex.load_mesh(SHARED_MESHES / "spot.obj")
     tm = tritex.texture_mesh(mesh, scale=0.05)
-    tritex.tile_surface(mesh, tm, uv_method="geodesic")
+    tritex.tile_surface(mesh, tm, options=tritex.SurfaceOptions(
+        uv=tritex.UVOptions(method="geodesic")))
     return mesh, tm
 
 

@@ -16,9 +16,14 @@ from ._version import __version__
 from .bake import BakeOptions, BakeResult, bake
 from .errors import MeshError, ParameterError, TileSetError, TilingError, TritexError
 from .mesh import Mesh, SurfacePoint, load_mesh, mesh_from_arrays
+from .options import Options
 from .pipeline import Result, texture
 from .surface import TextureMesh, Tiling, texture_mesh, tile_surface
+from .surface.cut.options import CutOptions, GeodesicOptions
+from .surface.texture_mesh.options import TextureMeshOptions
 from .surface.tiling.draws import TiledSurface, tiled_surface
+from .surface.tiling.options import SurfaceOptions, TilingOptions
+from .surface.uv.options import MipsOptions, UVOptions
 from .tiles import (
     Assignment,
     ConditionSet,
@@ -35,6 +40,14 @@ __all__ = [
     "BakeOptions",
     "BakeResult",
     "ConditionSet",
+    "CutOptions",
+    "GeodesicOptions",
+    "MipsOptions",
+    "Options",
+    "SurfaceOptions",
+    "TextureMeshOptions",
+    "TilingOptions",
+    "UVOptions",
     "TileSet",
     "assign",
     "bake",

@@ -29,12 +29,14 @@ def _add_texture_mesh(sub):
                    help="also tile the surface and write a picture of the patches (each in its "
                    "own colour, geodesic edges dark, two opposite views)")
     _add_seed(p, texture_mesh)
+    _add_option_flag(p)
     p.set_defaults(run=_cmd_texture_mesh)
 
 
 def _add_texture(sub):
     from .materials import MaterialMap
     from .pipeline import texture
+    from .surface.uv.options import UV_METHODS, UVOptions
 
     def default(name):
         return library_default(texture, name)
@@ -44,6 +46,12 @@ def _add_texture(sub):
                    help="input mesh (OBJ, PLY, STL, OFF, glTF/GLB); several, or a folder, "
                         "texture each into the folder -o names")
     p.add_argument("--jobs", type=int, help="processes for several meshes (default: all cores)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="send one task per mesh to this Dask scheduler instead (pip install "
+                        "'tritex[cluster]'); see docs/cluster.md")
+    p.add_argument("--gather", action="store_true",
+                   help="with --scheduler: workers send the files back for this machine to "
+                        "write (default: they write to -o, a folder they all see)")
     _add_size_options(p)
     p.add_argument("-o", "--output", required=True,
                    help="output .glb (or .obj); a folder for several meshes")
@@ -53,8 +61,10 @@ def _add_texture(sub):
     p.add_argument("--conditions", type=int,
                    help=f"boundary-condition labels of generated tiles (default "
                         f"{default('conditions')})")
-    p.add_argument("--uv", choices=("harmonic", "geodesic"),
-                   help=f"interior parameterisation of each patch (default {default('uv')})")
+    p.add_argument("--uv", choices=UV_METHODS,
+                   help="interior parameterisation of each patch (default "
+                        f"{UVOptions().method}; the same as --option uv.method=...)")
+    _add_option_flag(p)
     p.add_argument("--tile-size", type=int,
                    help=f"generated tile edge in pixels (default {default('tile_size')})")
     _add_seed(p, texture)
@@ -84,6 +94,26 @@ def _cmd_texture(args) -> None:
     run_texture(args)
 
 
+def _add_option_flag(p):
+    p.add_argument("--option", action="append", metavar="KEY=VALUE",
+                   help="set a stage knob by its dotted name, e.g. uv.mips.sweeps=80 (repeat "
+                        "for several; `tritex options` lists them with their defaults)")
+
+
+def _add_options(sub):
+    p = sub.add_parser("options", help="list every stage knob that --option can set, with its "
+                                       "default")
+    p.add_argument("prefix", nargs="?", help="only the knobs whose names start with this, "
+                                             "e.g. uv.mips")
+    p.set_defaults(run=_cmd_options)
+
+
+def _cmd_options(args) -> None:
+    from .commands.options import run_options
+
+    run_options(args)
+
+
 def _add_seed(p, func):
     p.add_argument("--seed", type=int,
                    help=f"random seed (default {library_default(func, 'seed')})")
@@ -107,6 +137,7 @@ def _add_tile_set_options(p, func):
                    help="gutter width in pixels (default "
                         f"{TILE_GUTTER_DEFAULT}, narrower for small tiles)")
     _add_seed(p, func)
+    _add_option_flag(p)
 
 
 def _add_size_options(p):
@@ -207,6 +238,20 @@ def _cmd_view(args) -> None:
     run_view(args)
 
 
+def _add_blender_addon(sub):
+    p = sub.add_parser("blender-addon",
+                       help="write the Blender add-on (a .zip to install from Blender's "
+                            "preferences)")
+    p.add_argument("-o", "--output", required=True, help="output .zip")
+    p.set_defaults(run=_cmd_blender_addon)
+
+
+def _cmd_blender_addon(args) -> None:
+    from .commands.blender_addon import run_blender_addon
+
+    run_blender_addon(args)
+
+
 def _add_bake(sub):
     from .bake import BakeOptions
     from .bake.options import UV_MODES
@@ -256,23 +301,9 @@ def _cmd_bake(args) -> None:
     run_bake(args)
 
 
-def _add_blender_addon(sub):
-    p = sub.add_parser("blender-addon",
-                       help="write the Blender add-on (a .zip to install from Blender's "
-                            "preferences)")
-    p.add_argument("-o", "--output", required=True, help="output .zip")
-    p.set_defaults(run=_cmd_blender_addon)
-
-
-def _cmd_blender_addon(args) -> None:
-    from .commands.blender_addon import run_blender_addon
-
-    run_blender_addon(args)
-
-
 # Subcommand registrars, in the order ``tritex --help`` lists them.
 COMMANDS = [_add_texture, _add_bake, _add_texture_mesh, _add_tiles, _add_template, _add_view,
-            _add_blender_addon]
+            _add_blender_addon, _add_options]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -16,7 +16,9 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ParameterError, check_range
+from .options import Options
 from .progress import Stages, peak_rss_mb
+from .tiles.options import TileOptions
 
 DEFAULT_SCALE = 0.03
 DEFAULT_TILES = "cells"
@@ -83,7 +85,8 @@ class Result:
         return render_contact_sheet(self.textured, path, size=size, views=views or FOUR_VIEWS)
 
 
-def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materials=None):
+def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materials=None,
+                    options: TileOptions | None = None):
     """A :class:`~tritex.tiles.TileSet` from what the user named.
 
     Parameters
@@ -95,6 +98,8 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
     materials : dict of str to str, optional
         ``{material: preset}`` or ``{material: photo}``: a generated set with these node
         materials, procedural or from one photo each (``tiles`` unused).
+    options : TileOptions, optional
+        The generators' knobs (defaults when not given).
     """
     from .tiles import TileSet, generate_tileset, load_tileset
     from .tiles.cache import cached_tileset
@@ -104,7 +109,7 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
             from .tiles.exemplar_materials import tileset_from_images
 
             return tileset_from_images(dict(materials), conditions=conditions,
-                                       tile_size=tile_size, seed=seed)
+                                       tile_size=tile_size, seed=seed, options=options)
         made = {"materials": dict(materials)}
     else:
         check_tiles_name(tiles, materials)
@@ -115,7 +120,7 @@ def resolve_tileset(tiles, *, conditions: int, tile_size: int, seed: int, materi
         name = str(tiles)
         made = {"kind": name} if name in ("worley", "perlin") else {"preset": name}
     made.update(conditions=conditions, tile_size=tile_size, seed=seed)
-    return cached_tileset(made, lambda: generate_tileset(**made))
+    return cached_tileset(made, lambda: generate_tileset(**made, options=options), options)
 
 
 def check_tiles_name(tiles, materials=None) -> None:
@@ -145,11 +150,11 @@ def texture(
     edge_length=None,
     patches=None,
     conditions: int = DEFAULT_CONDITIONS,
-    uv: str = "harmonic",
     tile_size: int = DEFAULT_TILE_SIZE,
     seed: int = 0,
     materials=None,
     material_map=None,
+    options: Options | None = None,
     stages: Stages | None = None,
 ) -> Result:
     """Texture ``mesh`` with tiles laid on a texture mesh at the chosen scale.
@@ -165,8 +170,6 @@ def texture(
         At most one size control (default ``scale=0.03``); see :func:`tritex.texture_mesh`.
     conditions : int
         Boundary-condition labels of generated tile sets (default 2: E and its complement).
-    uv : {"harmonic", "geodesic"}
-        Interior parameterisation of each patch.
     tile_size : int
         Edge length of generated tiles in atlas pixels.
     seed : int
@@ -180,6 +183,10 @@ def texture(
         Where each material goes (:class:`tritex.materials.MaterialMap`; a bare source such as
         ``"colors"``, a ``.npy`` file or a rule takes its default mode and up axis). Without
         it, materials are drawn uniformly.
+    options : Options, optional
+        Every stage's knobs, by stage (defaults when not given): for example
+        ``Options(uv=UVOptions(method="geodesic"))`` maps each patch's interior by geodesic
+        distances instead of the mean-value map.
     stages : Stages, optional
         Progress display and timings (a silent one by default).
 
@@ -198,9 +205,10 @@ def texture(
         scale = DEFAULT_SCALE
     check_tiles_name(tiles, materials)
     sizes = {"scale": scale, "edge_length": edge_length, "patches": patches}
+    options = options or Options()
     tile_args = {"conditions": conditions, "tile_size": tile_size, "seed": seed,
-                 "materials": materials}
-    mesh, tiled, tileset = _tiled_with_tiles(mesh, sizes, (tiles, tile_args), uv, stages)
+                 "materials": materials, "options": options.tiles}
+    mesh, tiled, tileset = _tiled_with_tiles(mesh, sizes, (tiles, tile_args), options, stages)
     tiling = tiled.tiling
     with stages.stage("assign", "assigning tiles"):
         assignment, probabilities = _assigned(mesh, tiling, tileset, seed, material_map)
@@ -217,7 +225,7 @@ def texture(
                   tuple(tiled.notes()))
 
 
-def _tiled_with_tiles(mesh, sizes: dict, tiles, uv: str, stages: Stages):
+def _tiled_with_tiles(mesh, sizes: dict, tiles, options: Options, stages: Stages):
     """The loaded mesh, its :class:`~tritex.surface.tiling.TiledSurface` and the tile set,
     made on the second core meanwhile (it does not depend on the mesh)."""
     from .mesh import Mesh, load_mesh
@@ -228,7 +236,7 @@ def _tiled_with_tiles(mesh, sizes: dict, tiles, uv: str, stages: Stages):
         pending = pool.submit(_timed, resolve_tileset, name, **tile_args)
         with stages.stage("load", "loading"):
             mesh = mesh if isinstance(mesh, Mesh) else load_mesh(mesh)
-        tiled = tiled_surface(mesh, **sizes, seed=tile_args["seed"], uv_method=uv,
+        tiled = tiled_surface(mesh, **sizes, seed=tile_args["seed"], options=options,
                               stages=stages)
         with stages.stage("tiles_wait", "tile set (made meanwhile)"):
             tileset, stages.timings["tiles"] = pending.result()

@@ -4,8 +4,7 @@ see a flat shape edge on turns towards its surface."""
 import numpy as np
 import pytest
 
-from tritex.render.contact_sheet import VIEWS, _camera
-from tritex.tolerances import EDGE_ON_TILT
+from tritex.render.contact_sheet import EDGE_ON_TILT, VIEWS, _camera
 
 
 def projected_extents(points, view):

@@ -15,9 +15,22 @@ def run_texture(args) -> None:
 
     One mesh writes ``--output`` (a .glb or .obj). Several meshes, or a folder of them, write
     ``OUTDIR/<name>.glb`` each (``--render`` and ``--report`` then name folders too), in
-    parallel over ``--jobs`` processes; a mesh that fails is reported and the others go on.
+    parallel over ``--jobs`` processes, or one task each on the Dask cluster ``--scheduler``
+    names; a mesh that fails is reported and the others go on.
     """
+    from .options import options_from
+
+    options_from(args)  # a bad --option is refused before any mesh is read
     meshes = expand_meshes(args.mesh)
+    scheduler = getattr(args, "scheduler", None)
+    if getattr(args, "gather", False) and not scheduler:
+        raise ParameterError("parameter '--gather' - it needs --scheduler (the workers' files "
+                             "come back to this machine)")
+    if scheduler:
+        from .cluster import run_cluster
+
+        run_cluster(args, meshes)
+        return
     if len(meshes) == 1 and not Path(args.mesh[0]).is_dir():
         out = Path(args.output)
         if out.suffix.lower() not in (".glb", ".obj"):
@@ -34,13 +47,15 @@ def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
     from ..materials import MaterialMap
     from ..pipeline import texture
     from ..render.contact_sheet import RenderUnavailable
+    from .options import options_from
 
     placement = None if args.material_map is None else MaterialMap(
         args.material_map, **given(args, "mode", "up"))
     result = texture(
         mesh, materials=parse_materials(args.materials), material_map=placement,
-        stages=stages, **given(args, "tiles", "scale", "edge_length", "patches", "conditions",
-                               "uv", "tile_size", "seed"),
+        options=options_from(args), stages=stages,
+        **given(args, "tiles", "scale", "edge_length", "patches", "conditions", "tile_size",
+                "seed"),
     )
     for note in result.notes:
         stages.note(f"{mesh}: {note}")
@@ -93,16 +108,7 @@ def run_batch(args, meshes) -> None:
     import os
     import sys
 
-    folder = Path(args.output)
-    if folder.suffix.lower() in (".glb", ".obj"):
-        raise ParameterError(
-            f"parameter '--output' - value '{args.output}' is a file name but {len(meshes)} "
-            "meshes were given; name a folder"
-        )
-    stems = [m.stem for m in meshes]
-    if len(set(stems)) != len(stems):
-        raise ParameterError("parameter 'mesh' - two meshes share a name; outputs would clash")
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = batch_folder(args, meshes)
     jobs = max(1, min(args.jobs or os.cpu_count() or 1, len(meshes)))
     failed = 0
     with cf.ProcessPoolExecutor(max_workers=jobs) as pool:
@@ -119,6 +125,22 @@ def run_batch(args, meshes) -> None:
                 sys.stderr.write(line + "\n")
     if failed:
         raise BatchFailed(f"{failed} of {len(meshes)} meshes failed (see above)")
+
+
+def batch_folder(args, meshes) -> Path:
+    """The folder ``--output`` names for a batch, made; refused if it is a file name or two
+    meshes would write the same ``NAME.glb``."""
+    folder = Path(args.output)
+    if folder.suffix.lower() in (".glb", ".obj"):
+        raise ParameterError(
+            f"parameter '--output' - value '{args.output}' is a file name but {len(meshes)} "
+            "meshes were given; name a folder"
+        )
+    stems = [m.stem for m in meshes]
+    if len(set(stems)) != len(stems):
+        raise ParameterError("parameter 'mesh' - two meshes share a name; outputs would clash")
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
 
 
 class BatchFailed(TritexError):

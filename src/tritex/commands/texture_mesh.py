@@ -12,6 +12,7 @@ from ..pipeline import DEFAULT_SCALE
 from ..progress import Stages, peak_rss_mb
 from ..surface import texture_mesh
 from . import given
+from .options import options_from
 
 MESH_OUTPUTS = (".ply", ".obj")
 
@@ -33,14 +34,17 @@ def run_texture_mesh(args) -> None:
             f"parameter '--patches-render' - value '{png}' is not a .png file; "
             "give a path ending in .png"
         )
+    options = options_from(args)  # before the load, so a bad --option fails at once
     stages = Stages(quiet=args.quiet)
     with stages.stage("load", f"loading {args.mesh}"):
         mesh = load_mesh(args.mesh)
     if png:
-        tm = _tiled_and_rendered(mesh, {**size, **given(args, "seed")}, png, stages)
+        tm = _tiled_and_rendered(mesh, {**size, **given(args, "seed"), "options": options},
+                                 png, stages)
     else:
         with stages.stage("texture_mesh", "texture mesh"):
-            tm = texture_mesh(mesh, **size, **given(args, "seed"))
+            tm = texture_mesh(mesh, **size, **given(args, "seed"),
+                              options=options.texture_mesh)
     for r in tm.refinements:
         stages.note(
             f"component {r.component} was remeshed at edge length {r.edge_length:.4g} "

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import tolerances as tol
 from ..errors import ParameterError, TritexError, check_range
 from .closeup import closeup_camera, closeup_view
 
@@ -22,6 +21,10 @@ VIEWS = {
     "oblique": ((0.6, 0.8, 1.0), (0.0, 1.0, 0.0)),
 }
 FOUR_VIEWS = ("front", "back", "left", "top")
+# A view whose extent along one screen axis is under EDGE_ON of the other sees a flat shape edge
+# on, and turns EDGE_ON_TILT degrees towards it.
+EDGE_ON = 0.05
+EDGE_ON_TILT = 35.0
 
 _VERTEX = """
 #version 330
@@ -190,8 +193,8 @@ def _camera(points, eye_dir, up):
     p = points - centre
     wide, tall = np.ptp(p @ r), np.ptp(p @ u)
     light_side = 0.4
-    if min(wide, tall) < tol.EDGE_ON * max(wide, tall):  # tilt towards the thin screen axis
-        a = np.radians(tol.EDGE_ON_TILT)
+    if min(wide, tall) < EDGE_ON * max(wide, tall):  # tilt towards the thin screen axis
+        a = np.radians(EDGE_ON_TILT)
         f, r, u = _view_frame(-np.cos(a) * f + np.sin(a) * (u if tall < wide else r), up)
         light_side = 0.0  # a headlight: the surface is seen at a slant
     view = np.eye(4)

@@ -12,10 +12,12 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from .. import tolerances as tol
 from ..errors import check_range
 from ..io_atomic import atomic_path
 from ..mesh.topology import csr_row_ids
+
+# The views are as wide as the shape, up to this many view heights.
+MAX_ASPECT = 4.0
 
 
 def patch_colors(n: int) -> np.ndarray:
@@ -63,7 +65,7 @@ def render_patches(tiling, path, *, size: int = 800) -> Path:
     p = v - centre
     # Views as wide as the shape (up to 4 x size), stacked across its long side.
     aspect = np.ptp(p @ right) / max(np.ptp(p @ up), 1e-300)
-    width = int(round(size * min(max(aspect, 1.0), tol.PATCHES_MAX_ASPECT)))
+    width = int(round(size * min(max(aspect, 1.0), MAX_ASPECT)))
     views = [
         _render_view(v, tiling.faces, colors, segments, centre, right, up, forward, size, width),
         _render_view(v, tiling.faces, colors, segments, centre, -right, up, -forward, size,

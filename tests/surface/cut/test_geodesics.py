@@ -4,16 +4,16 @@ import numpy as np
 import pytest
 
 from tests.surface.conftest import grid_square, make_texture_mesh, texture_mesh_on_plane
-from tritex import tolerances as tol
+from tritex import GeodesicOptions
 from tritex.surface.cut.face_triangulation import EDGE
 from tritex.surface.cut.geodesics import TracedBefore, geodesic_paths
 from tritex.surface.cut.insert_points import insert_points
 
 
-def trace(tm):
+def trace(tm, options=GeodesicOptions()):
     ins = insert_points(tm.mesh, tm.faces, tm.bary)
     none = np.zeros(len(tm.edges), bool)
-    return ins, geodesic_paths(tm.mesh, ins, tm.edges, none, none)
+    return ins, geodesic_paths(tm.mesh, ins, tm.edges, none, none, options=options)
 
 
 def node_positions(mesh, paths):
@@ -94,12 +94,11 @@ def test_a_path_ending_across_a_sliver_face_reaches_its_end_vertex():
 
 
 @pytest.mark.parametrize("region", [2.0, 0.3], ids=["local", "rim-reached"])
-def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkeypatch):
+def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region):
     """A repair round keeps the paths of edges whose ends did not move and traces the others on
     the faces around them (falling back to the whole mesh when a path reaches the rim of those
     faces: a region of 0.3 chord lengths is too small for any); on the same texture mesh,
     keeping all of them or retracing those at moved vertices gives the same paths."""
-    monkeypatch.setattr(tol, "GEODESIC_REGION", region)
     tm = make_texture_mesh("spot", 0.05)
     ins, paths = trace(tm)
     none = np.zeros(len(tm.edges), bool)
@@ -107,7 +106,8 @@ def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkey
     moved[::7] = True
     for mask in (np.zeros_like(moved), moved):
         before = TracedBefore(paths, tm.edges, ins.vertex_of_texture, len(ins.nodes.kind), mask)
-        again = geodesic_paths(tm.mesh, ins, tm.edges, none, none, before)
+        again = geodesic_paths(tm.mesh, ins, tm.edges, none, none, before,
+                               GeodesicOptions(region=region))
         assert np.array_equal(again.ptr, paths.ptr)
         assert np.array_equal(again.node, paths.node)
         assert np.array_equal(again.nodes.t, paths.nodes.t)
@@ -115,18 +115,15 @@ def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region, monkey
 
 
 @pytest.mark.parametrize("region, rings", [(2.0, 2), (0.05, 0)], ids=["cells", "rims-reached"])
-def test_paths_traced_region_by_region_in_workers_equal_one_solver(region, rings, monkeypatch):
+def test_paths_traced_region_by_region_in_workers_equal_one_solver(region, rings):
     """A large mesh is traced region by region (the cells of groups of texture vertices) by
     worker processes: the same paths as one solver over all of it, also when paths reach their
     region's rim (no ring of cells round a group) and are traced again around themselves (a
     region of 0.05 chords, too small) and then over the whole mesh."""
     tm = make_texture_mesh("spot", 0.05)
     ins, paths = trace(tm)
-    monkeypatch.setattr(tol, "GEODESIC_CHUNKED_FACES", 0)
-    monkeypatch.setattr(tol, "GEODESIC_CHUNK_FACES", 1500)
-    monkeypatch.setattr(tol, "GEODESIC_REGION", region)
-    monkeypatch.setattr(tol, "GEODESIC_CELL_RINGS", rings)
-    _, boxed = trace(tm)
+    _, boxed = trace(tm, GeodesicOptions(chunked_faces=1000, chunk_faces=1500, region=region,
+                                         cell_rings=rings))
     assert np.array_equal(boxed.ptr, paths.ptr)
     assert np.array_equal(boxed.node, paths.node)
     assert np.array_equal(boxed.length, paths.length)

@@ -5,9 +5,8 @@ search at 0.05 and a settle on a closed mesh."""
 import numpy as np
 import pytest
 
-import tritex.tolerances as tol
 from tests.conftest import shared_mesh
-from tritex import texture_mesh
+from tritex import Options, TextureMeshOptions, texture_mesh
 from tritex.mesh.topology import boundary_loops, edge_topology
 from tritex.metrics.texture_mesh_quality import triangle_angles_deg
 from tritex.surface.texture_mesh import remesh
@@ -18,6 +17,9 @@ from tritex.surface.texture_mesh.edge_spread import (
     edge_cv,
     evened_edge_lengths,
 )
+from tritex.surface.texture_mesh.options import SpreadOptions
+
+DEFAULTS = Options()
 
 
 def test_edge_cv_of_a_right_triangle_by_hand():
@@ -32,7 +34,7 @@ def alligator_before():
     step (the step switched off)."""
     mesh = shared_mesh("alligator")
     off = pytest.MonkeyPatch()
-    off.setattr(remesh, "evened_edge_lengths", lambda draft, length: draft)
+    off.setattr(remesh, "evened_edge_lengths", lambda draft, length, options: draft)
     try:
         return texture_mesh(mesh, scale=0.05, seed=0)
     finally:
@@ -41,7 +43,8 @@ def alligator_before():
 
 def test_objective_gradient_matches_finite_differences(alligator_before):
     tm = alligator_before
-    s = _Search(tm.mesh, tm.positions, tm.faces, tm.triangles, tm.on_boundary, tm.edge_length)
+    s = _Search(tm.mesh, tm.positions, tm.faces, tm.triangles, tm.on_boundary,
+                (tm.edge_length, DEFAULTS.texture_mesh))
     frame = s._frame(np.ones(len(s.x), bool))
     args = s._args(frame)
     rng = np.random.default_rng(0)
@@ -68,7 +71,7 @@ def test_alligator_search_meets_the_cv_figure_and_keeps_the_outline(alligator_be
     angle = triangle_angles_deg(x[g]).min(axis=1)
     assert angle.min() >= 30.0
     count = len(g) / (mesh.area / (np.sqrt(3) / 4 * tm.edge_length**2))
-    assert abs(count - 1) <= tol.DENSITY_COUNT_MARGIN
+    assert abs(count - 1) <= DEFAULTS.texture_mesh.density.count_margin
     assert len(boundary_loops(g)) == 1 and len(x) - len(edge_topology(g)[0]) + len(g) == 1
     # The flat alligator stays covered: no tip cut off by a boundary edge (the tail's is 0.5 L
     # wide and 2 L long), and every boundary vertex on the outline.
@@ -87,14 +90,13 @@ def test_alligator_texture_mesh_at_005_meets_the_figure_over_seeds():
         assert q["frac_angle_below_30"] == 0.0 and abs(q["count_ratio"] - 1) <= 0.06
 
 
-def test_a_closed_component_is_settled_only_and_keeps_its_topology(monkeypatch):
+def test_a_closed_component_is_settled_only_and_keeps_its_topology():
     mesh = shared_mesh("fandisk")
     tm = texture_mesh(mesh, scale=0.05)
     before = edge_cv(tm.positions, tm.triangles)  # 0.121, under the figure: not settled
-    monkeypatch.setattr(tol, "SPREAD_CV", 0.0)
-    monkeypatch.setattr(tol, "SPREAD_MAX_TRIANGLES", 0)  # settle only, no moves
+    settle_only = TextureMeshOptions(spread=SpreadOptions(cv=0.0, max_triangles=0))  # no moves
     evened = evened_edge_lengths(Draft(tm.mesh, tm.faces, tm.bary, tm.triangles,
-                                       tm.on_boundary), tm.edge_length)
+                                       tm.on_boundary), tm.edge_length, settle_only)
     g, on_b = evened.triangles, evened.on_boundary
     assert g is tm.triangles or np.array_equal(g, tm.triangles)
     x = evened.positions

@@ -1,22 +1,23 @@
 """Remeshing very fine components from a decimated copy."""
 
 import numpy as np
-import pytest
 
 from tests.conftest import shared_mesh
 from tests.surface.conftest import hexagon
-from tritex import mesh_from_arrays, texture_mesh
+from tritex import Options, TextureMeshOptions, mesh_from_arrays, texture_mesh
 from tritex import tolerances as tol
 from tritex.mesh.topology import edge_topology
 from tritex.metrics.texture_mesh_quality import facing
+from tritex.surface.texture_mesh.options import ProxyOptions
 from tritex.surface.texture_mesh.proxy import remesh_source, split_long_edges
 from tritex.surface.texture_mesh.thickness import thin_vertices
 
+DEFAULTS = Options()
+TM = DEFAULTS.texture_mesh
 
-@pytest.fixture
-def proxy_for_small_meshes(monkeypatch):
-    """Let the shared meshes (a few thousand faces) count as very fine."""
-    monkeypatch.setattr(tol, "PROXY_MIN_FACES", 0)
+
+# Let the shared meshes (a few thousand faces) count as very fine.
+PROXY_FOR_SMALL_MESHES = TextureMeshOptions(proxy=ProxyOptions(min_faces=0))
 
 
 def euler(v, f):
@@ -33,7 +34,7 @@ def test_open_fine_component_is_decimated_keeping_loops_thin_parts_and_topology(
     bunny = shared_mesh("stanford-bunny")  # 69k faces, 5 holes
     length = 0.02 * bunny.diagonal
     v, f = remesh_source(bunny, length)
-    target = tol.PROXY_FACES_PER_TRIANGLE * bunny.area / (np.sqrt(3) / 4 * length**2)
+    target = TM.proxy.faces_per_triangle * bunny.area / (np.sqrt(3) / 4 * length**2)
     assert len(f) <= 0.5 * len(bunny.faces) and abs(len(f) - target) <= 0.01 * target
     assert euler(v, f) == euler(bunny.vertices, bunny.faces)
     copy = mesh_from_arrays(v, f)
@@ -46,7 +47,7 @@ def test_open_fine_component_is_decimated_keeping_loops_thin_parts_and_topology(
 
     rim = bunny.vertices[np.concatenate(bunny.boundary_loops)]
     near = cKDTree(rim).query(bunny.vertices)[0]
-    kept = (thin_vertices(bunny, length) | (near <= tol.PROXY_OPEN_RIM * length))[bunny.faces]
+    kept = (thin_vertices(bunny, length) | (near <= TM.proxy.open_rim * length))[bunny.faces]
     theirs = {tuple(sorted(map(tuple, t))) for t in bunny.vertices[bunny.faces[kept.any(1)]]}
     ours = {tuple(sorted(map(tuple, t))) for t in v[f]}
     assert theirs <= ours
@@ -67,18 +68,18 @@ def test_a_quadric_fin_is_dropped():
     assert np.array_equal(u, v[:4]) and np.array_equal(g, f[:2])
 
 
-def test_closed_fine_component_is_decimated_keeping_its_topology(proxy_for_small_meshes):
+def test_closed_fine_component_is_decimated_keeping_its_topology():
     spot = shared_mesh("spot")
     length = 0.05 * spot.diagonal
-    v, f = remesh_source(spot, length)
-    target = tol.PROXY_FACES_PER_TRIANGLE * spot.area / (np.sqrt(3) / 4 * length**2)
+    v, f = remesh_source(spot, length, PROXY_FOR_SMALL_MESHES)
+    target = TM.proxy.faces_per_triangle * spot.area / (np.sqrt(3) / 4 * length**2)
     assert abs(len(f) - target) <= 2  # decimation stops within a collapse of the count
     assert euler(v, f) == euler(spot.vertices, spot.faces)
 
 
-def test_texture_mesh_from_a_proxy_lies_on_the_input(proxy_for_small_meshes):
+def test_texture_mesh_from_a_proxy_lies_on_the_input():
     spot = shared_mesh("spot")
-    tm = texture_mesh(spot, scale=0.05)
+    tm = texture_mesh(spot, scale=0.05, options=PROXY_FOR_SMALL_MESHES)
     q = tm.summary()
     d2 = spot.aabb.squared_distance(spot.vertices, spot.faces, tm.positions)[0]
     assert np.sqrt(d2.max()) <= tol.ON_SURFACE_REL * spot.diagonal
@@ -88,8 +89,7 @@ def test_texture_mesh_from_a_proxy_lies_on_the_input(proxy_for_small_meshes):
     assert q["frac_angle_below_30"] <= 0.01
 
 
-def test_a_quadric_copy_that_breaks_the_topology_is_replaced_by_libigls(
-        proxy_for_small_meshes, monkeypatch):
+def test_a_quadric_copy_that_breaks_the_topology_is_replaced_by_libigls(monkeypatch):
     import fast_simplification
 
     spot = shared_mesh("spot")
@@ -101,8 +101,8 @@ def test_a_quadric_copy_that_breaks_the_topology_is_replaced_by_libigls(
         return vertices, f
 
     monkeypatch.setattr(fast_simplification, "simplify", one_face_turned)
-    v, f = remesh_source(spot, length)
-    target = tol.PROXY_FACES_PER_TRIANGLE * spot.area / (np.sqrt(3) / 4 * length**2)
+    v, f = remesh_source(spot, length, PROXY_FOR_SMALL_MESHES)
+    target = TM.proxy.faces_per_triangle * spot.area / (np.sqrt(3) / 4 * length**2)
     assert abs(len(f) - target) <= 2  # libigl's decimation, not the turned copy of spot
     assert euler(v, f) == euler(spot.vertices, spot.faces)
 
@@ -139,7 +139,7 @@ def test_open_part_of_few_long_faces_is_split_for_the_remesher():
     part = hexagon()
     v, f = remesh_source(part, 0.1)
     e = v[f[:, [1, 2, 0]]] - v[f]
-    assert np.linalg.norm(e, axis=2).max() <= tol.SOURCE_MAX_EDGE * 0.1
+    assert np.linalg.norm(e, axis=2).max() <= TM.remesh.source_max_edge * 0.1
     q = texture_mesh(part, edge_length=0.1).summary()
     assert abs(q["count_ratio"] - 1.0) <= 0.10
     assert q["edge_length_cv"] <= 0.15

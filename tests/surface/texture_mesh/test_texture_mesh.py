@@ -6,7 +6,7 @@ import pytest
 from tests.conftest import ALL_MESHES, CLOSED_MESHES, shared_mesh
 from tritex import ParameterError, mesh_from_arrays, texture_mesh
 from tritex.metrics.texture_mesh_quality import facing, triangle_angles_deg
-from tritex.tolerances import SLIDE_EDGE_RANGE
+from tritex.surface.texture_mesh.options import BoundaryOptions, SlideOptions
 
 ON_SURFACE_TOL = 1e-9  # x diagonal
 
@@ -39,9 +39,9 @@ def test_unit_square_hand_computed():
     loops = tm.as_mesh().boundary_loops
     assert len(loops) == 1 and len(loops[0]) in (15, 16)
     # Resampled at chords within [0.9, 1.15] L, then slid along the sides to better triangles
-    # within SLIDE_EDGE_RANGE x L.
+    # within SlideOptions.edge_range x L.
     chords = np.linalg.norm(x[np.roll(loops[0], -1)] - x[loops[0]], axis=1)
-    lo, hi = SLIDE_EDGE_RANGE
+    lo, hi = SlideOptions().edge_range
     assert chords.min() >= lo * 0.25 and chords.max() <= hi * 0.25
     # Euler characteristic of a disk; area / (sqrt(3)/4 L^2) = 36.95 triangles, within 10%.
     assert tm.as_mesh().component_euler().tolist() == [1]
@@ -235,7 +235,7 @@ def test_a_small_wiggly_hole_is_walked_from_the_phase_with_the_longest_short_cho
     loop = min(bunny.boundary_loops, key=len)  # 0.9 L across at scale 0.05, wiggling
     p, normals, length = bunny.vertices[loop], bunny.vertex_normals[loop], 0.05 * bunny.diagonal
     s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
-    drawn = _shortest_chord(p, s, _equal_chords(p, s, length, 0.25, normals))
+    drawn = _shortest_chord(p, s, _equal_chords(p, s, (length, BoundaryOptions()), 0.25, normals))
     assert drawn < 0.45 * length  # measured 0.434 L
     got = _shortest_chord(p, s, equal_chord_parameters(p, s, length, 0.25, normals))
     assert got >= 0.5 * length
@@ -247,7 +247,7 @@ def test_a_fold_or_a_sliver_at_a_small_hole_is_redrawn_not_refined(monkeypatch):
     bunny = shared_mesh("stanford-bunny")
     draws = []
     try_length = remesh._try_length
-    monkeypatch.setattr(remesh, "_try_length", lambda *a: draws.append(a[1]) or try_length(*a))
+    monkeypatch.setattr(remesh, "_try_length", lambda *a: draws.append(a[1][0]) or try_length(*a))
     # Seed 4 at 0.03: the first draw folds a triangle over the hole 4 L round, which no flip
     # mends (it was refined twice, to 8786 triangles); seed 33 at 0.05: its first draw had an
     # angle of 2.5 degrees.
@@ -258,7 +258,7 @@ def test_a_fold_or_a_sliver_at_a_small_hole_is_redrawn_not_refined(monkeypatch):
     tm = texture_mesh(bunny, scale=0.05, seed=33)
     assert len(draws) == 1 and tm.summary()["min_angle_deg"] >= 15  # settled by edge_spread.py
     # Without the edge-spread settle (its CV was over 0.15), the sliver is redrawn away.
-    monkeypatch.setattr(remesh, "evened_edge_lengths", lambda draft, length: draft)
+    monkeypatch.setattr(remesh, "evened_edge_lengths", lambda draft, length, options: draft)
     draws.clear()
     tm = texture_mesh(bunny, scale=0.05, seed=33)
     assert len(draws) >= 2 and tm.summary()["min_angle_deg"] >= 15
@@ -269,6 +269,6 @@ def test_a_sliver_by_a_small_hole_is_collapsed_away(monkeypatch):
 
     bunny = shared_mesh("stanford-bunny")
     assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] >= 15
-    monkeypatch.setattr(remesh, "_without_slivers", lambda draft, length: draft)
+    monkeypatch.setattr(remesh, "_without_slivers", lambda draft, scale: draft)
     # An interior vertex 0.12 L from a vertex of the 1.5 L hole: 7.6 degrees after 3 draws.
     assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] < 15

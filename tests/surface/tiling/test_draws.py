@@ -3,9 +3,11 @@
 import pytest
 
 from tests.conftest import shared_mesh
-from tritex import tolerances as tol
+from tritex import Options
 from tritex.errors import TilingError
 from tritex.surface.tiling import draws as tiled
+
+DEFAULTS = Options()
 
 
 def _failing_until(monkeypatch, tiles):
@@ -13,19 +15,19 @@ def _failing_until(monkeypatch, tiles):
     calls = []
     real = tiled.tile_surface
 
-    def tile_surface(mesh, tm, uv_method):
+    def tile_surface(mesh, tm, options):
         seed = calls_seed[-1]
         calls.append((seed, tm.edge_length))
         if not tiles(seed, tm.edge_length):
             raise TilingError("mesh: 3 geodesic texture edges still cross after 12 repair rounds")
-        return real(mesh, tm, uv_method=uv_method)
+        return real(mesh, tm, options=options)
 
     calls_seed = []
     real_tm = tiled.texture_mesh
 
-    def texture_mesh(mesh, *, edge_length, seed):
+    def texture_mesh(mesh, *, edge_length, seed, options):
         calls_seed.append(seed)
-        return real_tm(mesh, edge_length=edge_length, seed=seed)
+        return real_tm(mesh, edge_length=edge_length, seed=seed, options=options)
 
     monkeypatch.setattr(tiled, "tile_surface", tile_surface)
     monkeypatch.setattr(tiled, "texture_mesh", texture_mesh)
@@ -49,8 +51,8 @@ def test_finer_lengths_after_every_seed_failed(monkeypatch):
     length = 0.05 * mesh.diagonal
     calls = _failing_until(monkeypatch, lambda seed, l: l < length / 1.2)
     result = tiled.tiled_surface(mesh, scale=0.05)
-    assert len(calls) == tol.TILING_SEED_TRIES + 1
-    assert calls[-1] == (0, pytest.approx(length / tol.REFINE_FACTOR))
+    assert len(calls) == DEFAULTS.tiling.seed_tries + 1
+    assert calls[-1] == (0, pytest.approx(length / DEFAULTS.texture_mesh.remesh.refine_factor))
     assert "edge length" in result.notes()[0]
 
 
@@ -58,7 +60,7 @@ def test_no_draw_tiles(monkeypatch):
     calls = _failing_until(monkeypatch, lambda seed, length: False)
     with pytest.raises(TilingError, match="texture meshes were drawn"):
         tiled.tiled_surface(shared_mesh("woody"), scale=0.05)
-    assert len(calls) == tol.TILING_SEED_TRIES * (tol.TILING_FINER_TRIES + 1)
+    assert len(calls) == DEFAULTS.tiling.seed_tries * (DEFAULTS.tiling.finer_tries + 1)
 
 
 def test_a_draw_that_does_not_tile_is_drawn_again():
@@ -75,7 +77,7 @@ def test_a_scale_wider_than_the_surface_is_refined():
     # The alligator is 176 units tall: at scale 0.25 (L = 254) 13.7% of it maps with
     # distortion over 10, for every seed; 1.4 times finer tiles (p95 3.24).
     result = tiled.tiled_surface(shared_mesh("alligator"), scale=0.25)
-    assert len(result.failed) == tol.TILING_SEED_TRIES
+    assert len(result.failed) == DEFAULTS.tiling.seed_tries
     assert result.texture_mesh.edge_length == pytest.approx(0.25 * 1015.37 / 1.4, rel=1e-4)
     assert "distortion above 10" in result.notes()[0]
     assert result.tiling.figures.distortion["conformal_p95"] < 3.5

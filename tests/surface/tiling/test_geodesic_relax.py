@@ -6,7 +6,7 @@ import pytest
 
 from tests.conftest import shared_mesh
 from tests.surface.conftest import make_texture_mesh
-from tritex import tile_surface
+from tritex import Options, SurfaceOptions, TilingOptions, tile_surface
 from tritex import tolerances as tol
 from tritex.surface.texture_mesh.conformal_relax import tangent_frames
 from tritex.surface.tiling.geodesic_relax import (
@@ -17,7 +17,11 @@ from tritex.surface.tiling.geodesic_relax import (
     shape_distortion_p95,
     triangle_shape_distortion,
 )
-from tritex.surface.tiling.loop import _cut
+from tritex.surface.tiling.loop import _cut, _Run
+from tritex.surface.tiling.options import GeodesicRelaxOptions
+
+DEFAULTS = Options()
+RELAX = DEFAULTS.texture_mesh.relax
 
 
 def test_shape_distortion_by_hand():
@@ -47,13 +51,13 @@ def test_star_step_recentres_a_regular_hexagon():
     h = np.stack([np.cos(a), np.sin(a)], axis=1)
     q = np.concatenate([h - off, np.roll(h, -1, axis=0) - off], axis=1)
     start, star = np.array([0, 6, 6]), np.arange(6)
-    step, ok = _star_kernel(q, start, star, np.array([True, True]), tol.RELAX_AREA_FLOOR,
-                            tol.RELAX_NEWTON_STEPS, tol.RELAX_BACKTRACKS)
+    step, ok = _star_kernel(q, start, star, np.array([True, True]), RELAX.area_floor,
+                            RELAX.newton_steps, RELAX.backtracks)
     assert ok.tolist() == [True, False]  # vertex 1 has no star
     assert step[0] == pytest.approx(-off, abs=1e-9)
     q[0, 0] = np.nan  # an unknown log vector: no step
-    assert not _star_kernel(q, start, star, np.array([True, False]), tol.RELAX_AREA_FLOOR,
-                            tol.RELAX_NEWTON_STEPS, tol.RELAX_BACKTRACKS)[1].any()
+    assert not _star_kernel(q, start, star, np.array([True, False]), RELAX.area_floor,
+                            RELAX.newton_steps, RELAX.backtracks)[1].any()
 
 
 def test_tangent_frames_are_right_handed_orthonormal():
@@ -73,12 +77,12 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
     tm = make_texture_mesh("stanford-bunny", 0.03)
     tiling = tile_surface(tm.mesh, tm)
     tm = tiling.texture_mesh
-    cut = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0, "repair": 0.0})
+    cut = _cut(_Run(tm.mesh, SurfaceOptions(), {"geodesics": 0.0, "cut": 0.0}), tm)
     relaxed = relaxed_texture_mesh(tm, cut.paths, move)
     moved = tm.moved_in(relaxed)
     d, _ = triangle_shape_distortion(cut.paths.length[tm.triangle_edges])
     candidates = np.zeros(len(moved), bool)
-    candidates[tm.triangles[d > tol.GEODESIC_RELAX_DISTORTION].ravel()] = True
+    candidates[tm.triangles[d > DEFAULTS.tiling.relax.distortion].ravel()] = True
     assert moved.any() and not (moved & ~candidates).any()
     assert not (moved & tm.on_boundary).any()
     d2, _, _ = igl.point_mesh_squared_distance(relaxed.positions, tm.mesh.vertices,
@@ -95,12 +99,12 @@ def test_a_round_moves_interior_vertices_of_distorted_triangles_only(move):
     ("stanford-bunny", 1.42, 1.31),  # measured 1.425 -> 1.299
     ("armadillo", 1.49, 1.40),  # measured 1.498 -> 1.395 (claw tips refined first)
 ])
-def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
+def test_relaxation_lowers_the_conformal_p95(name, before, after):
     mesh = shared_mesh(name)
     tm = make_texture_mesh(name, 0.03)
     relaxed = tile_surface(mesh, tm)
-    monkeypatch.setattr(tol, "GEODESIC_RELAX_ROUNDS", 0)
-    plain = tile_surface(mesh, tm)
+    plain = tile_surface(mesh, tm, options=SurfaceOptions(
+        tiling=TilingOptions(relax=GeodesicRelaxOptions(rounds=0))))
     assert plain.figures.relax_rounds == 0 and relaxed.figures.relax_rounds >= 1
     assert plain.figures.distortion["conformal_p95"] >= before
     assert relaxed.figures.distortion["conformal_p95"] <= after
@@ -111,6 +115,7 @@ def test_relaxation_lowers_the_conformal_p95(name, before, after, monkeypatch):
 def test_meshes_below_the_bar_are_not_relaxed():
     tm = make_texture_mesh("spot", 0.03)
     tiling = tile_surface(tm.mesh, tm)
-    cut = _cut(tm.mesh, tiling.texture_mesh, {"geodesics": 0.0, "cut": 0.0, "repair": 0.0})
-    assert shape_distortion_p95(tiling.texture_mesh, cut.paths) <= tol.GEODESIC_RELAX_ABOVE_P95
+    cut = _cut(_Run(tm.mesh, SurfaceOptions(), {"geodesics": 0.0, "cut": 0.0}),
+               tiling.texture_mesh)
+    assert shape_distortion_p95(tiling.texture_mesh, cut.paths) <= DEFAULTS.tiling.relax.above_p95
     assert tiling.figures.relax_rounds == 0

@@ -9,6 +9,8 @@ from tests.surface.conftest import make_texture_mesh
 from tritex.surface.cut.patches import left_triangles
 from tritex.surface.uv.boundary import TILE_CORNERS, tile_edge_distance
 
+GEODESIC = tritex.SurfaceOptions(uv=tritex.UVOptions(method="geodesic"))
+
 CASES = [("spot", 0.05), ("spot", 0.03), ("fandisk", 0.03), ("rocker-arm", 0.04),
          ("woody", 0.03), ("alligator", 0.03)]
 
@@ -111,9 +113,8 @@ def test_harmonic_figures(tiling):
 
 
 def test_rejects_bad_uv_method():
-    tm = make_texture_mesh("spot", 0.05)
-    with pytest.raises(tritex.ParameterError, match="uv_method"):
-        tritex.tile_surface(tm.mesh, tm, uv_method="lscm")
+    with pytest.raises(tritex.ParameterError, match="UVOptions.method"):
+        tritex.UVOptions(method="lscm")
 
 
 def test_rejects_texture_mesh_of_another_mesh():
@@ -128,5 +129,5 @@ def test_tiles_an_independent_texture_mesh():
     from tests.surface.conftest import standin_texture_mesh
 
     tm = standin_texture_mesh(shared_mesh("spot"), 0.04)
-    t = tritex.tile_surface(tm.mesh, tm, uv_method="geodesic")
+    t = tritex.tile_surface(tm.mesh, tm, options=GEODESIC)
     assert (t.face_patch >= 0).all() and t.figures.crossing_chords == 0

@@ -8,12 +8,22 @@ from tests.conftest import shared_mesh
 from tests.surface.conftest import make_texture_mesh
 from tritex import tolerances as tol
 from tritex.surface.texture_mesh.triangulation import TextureMesh, apart_from_vertices
+from tritex.surface.tiling.loop import _cut, _Run
+from tritex.surface.tiling.options import RepairOptions
 from tritex.surface.tiling.repair import (
     _corner_angles,
     _flip_non_delaunay,
     _path_point,
     repair_texture_mesh,
 )
+
+MAX_CORNER = RepairOptions().flip_max_corner_deg
+
+
+def cut_of(tm):
+    """The tiling loop's cut of ``tm``, with the default options."""
+    return _cut(_Run(tm.mesh, tritex.SurfaceOptions(), {"geodesics": 0.0, "cut": 0.0}), tm)
+
 
 
 def test_corner_angles_of_an_equilateral_and_a_flat_triangle():
@@ -30,7 +40,7 @@ def test_edge_through_the_opposite_corner_is_flipped():
     length = np.ones(len(tm.edges))
     # The triangle on one side is flat: its two other sides add up to edge e.
     length[e] = 2.0
-    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]))
+    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]), (frozenset(), MAX_CORNER))
     assert flipped.tolist() == [e]
     assert np.array_equal(np.delete(triangles, left, 0), np.delete(tm.triangles, left, 0))
     tris = triangles[left].tolist()
@@ -67,7 +77,8 @@ def test_a_repaired_texture_mesh_keeps_what_it_says_of_its_refinement():
 @pytest.mark.parametrize("method", ["harmonic", "geodesic"])
 def test_repaired_tiling_is_complete(method):
     tm = make_texture_mesh("spot", 0.03)
-    t = tritex.tile_surface(tm.mesh, tm, uv_method=method)
+    t = tritex.tile_surface(tm.mesh, tm, options=tritex.SurfaceOptions(
+        uv=tritex.UVOptions(method=method)))
     assert np.array_equal(np.unique(t.face_patch), np.arange(len(t.texture_mesh.triangles)))
 
 
@@ -76,12 +87,13 @@ def test_flip_never_brings_back_an_edge_flipped_away():
     e = 10
     length = np.ones(len(tm.edges))
     length[e] = 2.0
-    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]))
+    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]), (frozenset(), MAX_CORNER))
     new = {tuple(sorted(x)) for t in triangles.tolist() for x in zip(t, t[1:] + t[:1],
                                                                        strict=True)}
     new -= {tuple(x) for x in tm.edges.tolist()}
     (x, y), = new
-    _, again = _flip_non_delaunay(tm, length, np.array([e]), frozenset({("edge", x, y)}))
+    _, again = _flip_non_delaunay(tm, length, np.array([e]),
+                                  (frozenset({("edge", x, y)}), MAX_CORNER))
     assert flipped.tolist() == [e] and again.tolist() == []
 
 
@@ -89,11 +101,10 @@ def test_hugging_boundary_vertices_slide_to_where_their_geodesic_leaves_the_loop
     """Woody's boundary is a sawtooth: geodesics to some boundary texture vertices run round
     a reflex boundary vertex first. Each such vertex slides onto that boundary vertex, and
     the geodesics no longer share the loop."""
-    from tritex.surface.tiling.loop import _cut
     from tritex.surface.tiling.repair import _boundary_nodes, _boundary_slides
 
     tm = make_texture_mesh("woody", 0.03)
-    cut = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0})
+    cut = cut_of(tm)
     assert len(cut.bad_edges) > 0
     vertex, node = _boundary_slides(tm, cut.paths, cut.bad_edges)
     assert len(vertex) > 0 and tm.on_boundary[vertex].all()
@@ -101,16 +112,15 @@ def test_hugging_boundary_vertices_slide_to_where_their_geodesic_leaves_the_loop
     repaired, visited = repair_texture_mesh(tm, cut.paths, cut.bad_edges)
     assert len(visited) == len(vertex)
     assert np.array_equal(repaired.triangles, tm.triangles)
-    again = _cut(tm.mesh, repaired, {"geodesics": 0.0, "cut": 0.0})
+    again = cut_of(repaired)
     assert len(again.bad_edges) == 0
 
 
 def test_a_slide_asked_back_splits_the_boundary_edge_instead():
-    from tritex.surface.tiling.loop import _cut
     from tritex.surface.tiling.repair import _boundary_slides, _node_surface_points, _place
 
     tm = make_texture_mesh("woody", 0.03)
-    cut = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0})
+    cut = cut_of(tm)
     vertex, node = _boundary_slides(tm, cut.paths, cut.bad_edges)
     faces, bary = _node_surface_points(tm.mesh, cut.paths.nodes, node)
     seen = frozenset({(int(vertex[0]), _place(faces[0], bary[0]))})
@@ -133,11 +143,9 @@ def test_defective_edges_too_short_to_bisect_leave_nothing_to_repair(monkeypatch
     from dataclasses import replace
 
     import tritex.surface.tiling.repair as repair
-    from tritex.surface.tiling.loop import _cut
-
     tm = make_texture_mesh("spot", 0.05)
-    paths = _cut(tm.mesh, tm, {"geodesics": 0.0, "cut": 0.0}).paths
-    monkeypatch.setattr(repair, "refine_thin_parts_near", lambda tm, points: None)
+    paths = cut_of(tm).paths
+    monkeypatch.setattr(repair, "refine_thin_parts_near", lambda tm, points, options: None)
     bad = np.array([10, 20])
     # Every side 0.1 L: equilateral (nothing to flip) and too short to bisect again.
     short = replace(paths, length=np.full(len(paths.length), 0.1 * tm.edge_length))

@@ -10,11 +10,14 @@ from scipy.spatial import cKDTree
 
 import tritex
 from tests.surface.conftest import make_texture_mesh
-from tritex import tolerances as tol
+from tritex import Options
 from tritex.mesh.mesh import Mesh
 from tritex.mesh.surface_point import surface_positions
 from tritex.surface.texture_mesh.remesh import cut_off_tips, refine_cut_off_tips
 from tritex.surface.texture_mesh.triangulation import TextureMesh
+
+DEFAULTS = Options()
+THIN = DEFAULTS.texture_mesh.thin
 
 
 def spiked_sphere_under_a_texture_mesh(height: float):
@@ -49,7 +52,7 @@ def test_the_spike_is_the_only_tip():
     tips = cut_off_tips(tm)
     assert np.array_equal(tips, mesh.vertices[:1])
     # A shorter spike, less than TIP_DISTANCE x L out of the rim's plane, is no tip.
-    _, low = spiked_sphere_under_a_texture_mesh(1.0 + 0.5 * tol.TIP_DISTANCE * 0.3)
+    _, low = spiked_sphere_under_a_texture_mesh(1.0 + 0.5 * THIN.tip_distance * 0.3)
     assert len(cut_off_tips(low)) == 0
 
 
@@ -57,7 +60,7 @@ def test_claws_are_remeshed_finer_near_their_tips_only():
     tm = make_texture_mesh("armadillo", 0.03)
     tips = cut_off_tips(tm)
     assert len(tips) >= 10  # measured 16: claws and fingers
-    assert (cKDTree(tips).query(tips, k=2)[0][:, 1] >= tol.TIP_SPACING * tm.edge_length).all()
+    assert (cKDTree(tips).query(tips, k=2)[0][:, 1] >= THIN.tip_spacing * tm.edge_length).all()
     refined = refine_cut_off_tips(tm)
     assert np.array_equal(refined.refined_near, tips)
     assert len(refined.triangles) > len(tm.triangles)  # measured 1740 -> 2394
@@ -65,7 +68,7 @@ def test_claws_are_remeshed_finer_near_their_tips_only():
     def edge_lengths_near(t, inside):
         x = surface_positions(t.mesh, t.faces, t.bary)
         e = t.triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-        near = (cKDTree(tips).query(x[e[:, 0]])[0] <= tol.TIP_NEAR * t.edge_length) == inside
+        near = (cKDTree(tips).query(x[e[:, 0]])[0] <= THIN.tip_near * t.edge_length) == inside
         return np.linalg.norm(x[e[near, 0]] - x[e[near, 1]], axis=1)
 
     assert np.median(edge_lengths_near(refined, True)) < 0.6 * tm.edge_length
@@ -93,7 +96,7 @@ def test_tips_refined_at_the_coarsest_scale(name, measured):
 
 def test_tips_keep_clear_of_holes():
     tm = make_texture_mesh("stanford-bunny", 0.05)
-    clearance = (tol.TIP_NEAR + 1) * tm.edge_length
+    clearance = (THIN.tip_near + 1) * tm.edge_length
     tips = cut_off_tips(tm, clearance)
     assert len(tips) >= 4  # measured 5, on the ears
     rims = tm.mesh.vertices[np.concatenate(tm.mesh.boundary_loops)]

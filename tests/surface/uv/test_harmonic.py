@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from tests.surface.conftest import patch_grid
-from tritex import tolerances as tol
+from tritex import UVOptions
 from tritex.metrics.distortion import face_distortion
 from tritex.surface.cut.patch_mesh import PatchMesh
 from tritex.surface.uv.boundary import TILE_CORNERS, BoundaryUV
@@ -80,10 +80,9 @@ def test_curved_patch_is_one_to_one_inside_the_tile():
 
 
 @pytest.mark.parametrize("block", [10**9, 1], ids=["one-block", "block-per-patch"])
-def test_patches_solved_together_as_alone(block, monkeypatch):
-    """Patches solved as one system, or one factorisation per patch (UV_BLOCK_UNKNOWNS = 1:
+def test_patches_solved_together_as_alone(block):
+    """Patches solved as one system, or one factorisation per patch (block_unknowns = 1:
     every run of whole patches holds a single one), as if each were alone."""
-    monkeypatch.setattr(tol, "UV_BLOCK_UNKNOWNS", block)
     bary, faces, sides = patch_grid(seed=3)
     a, b = bary @ CORNERS, curved(bary)
     n = len(bary)
@@ -98,6 +97,6 @@ def test_patches_solved_together_as_alone(block, monkeypatch):
     is_boundary[np.concatenate(sides)] = True
     is_boundary[n + np.concatenate(sides)] = True
     joined = harmonic_uv(PatchMesh(vertices, both, face_patch), is_boundary,
-                         BoundaryUV(key, np.vstack([uv0, uv1])))
+                         BoundaryUV(key, np.vstack([uv0, uv1])), UVOptions(block_unknowns=block))
     assert np.allclose(joined[: len(faces)], solve(a, faces, sides), rtol=0, atol=1e-13)
     assert np.allclose(joined[len(faces):], solve(b, faces, sides), rtol=0, atol=1e-13)

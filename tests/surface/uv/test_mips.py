@@ -4,13 +4,14 @@ whose minimum lies beyond the tile, and the whole tiling of the alligator (bound
 slits) refined without a flip, inside the tile, its seams exact."""
 
 import numpy as np
-import pytest
 
 from tests.conftest import shared_mesh
-from tritex import tolerances as tol
+from tritex import MipsOptions, Options
 from tritex.metrics.distortion import face_distortion
 from tritex.surface.uv.boundary import TILE_CORNERS, tile_edge_distance
 from tritex.surface.uv.mips import mips_points
+
+DEFAULTS = Options()
 
 H = np.sqrt(3.0) / 2.0
 CENTRE = TILE_CORNERS.mean(axis=0)
@@ -23,12 +24,8 @@ def mips_energy(positions, corner, points):
     return float(np.sum(d.area * (d.conformal + 1.0 / d.conformal)))
 
 
-@pytest.fixture
-def to_the_end(monkeypatch):
-    """No early stops: every unit moves until Newton's decrease is at rounding level."""
-    monkeypatch.setattr(tol, "MIPS_ACTIVE", 1.0)
-    monkeypatch.setattr(tol, "MIPS_SWEEP_GAIN", 0.0)
-    monkeypatch.setattr(tol, "MIPS_DECREMENT", 1e-15)
+# No early stops: every unit moves until Newton's decrease is at rounding level.
+TO_THE_END = MipsOptions(active=1.0, sweep_gain=0.0, decrement=1e-15)
 
 
 def hexagon_star():
@@ -43,13 +40,13 @@ def hexagon_star():
     return xyz[corner], corner, points
 
 
-def test_a_regular_star_centre_returns_to_its_exact_place(to_the_end):
+def test_a_regular_star_centre_returns_to_its_exact_place():
     positions, corner, points = hexagon_star()
     start = points.copy()
     start[0] += [0.05, -0.03]
     free = np.zeros(7, bool)
     free[0] = True
-    out, shift = mips_points(positions, corner, start, free)
+    out, shift = mips_points(positions, corner, start, free, options=TO_THE_END)
     assert np.abs(out[0] - CENTRE).max() <= 1e-9
     assert np.array_equal(out[1:], start[1:])  # fixed points exactly as given
     assert len(shift) == 0
@@ -64,7 +61,7 @@ def test_a_star_distorted_less_than_the_active_bar_is_left_as_it_is():
     free = np.zeros(7, bool)
     free[0] = True
     d = face_distortion(positions.reshape(-1, 3), np.arange(18).reshape(-1, 3), start[corner], 1)
-    assert 1.0 < d.conformal.max() < tol.MIPS_ACTIVE
+    assert 1.0 < d.conformal.max() < DEFAULTS.uv.mips.active
     out, _ = mips_points(positions, corner, start, free)
     assert np.array_equal(out, start)
     start[0] += [0.04, 0.0]  # past the bar: it moves
@@ -79,7 +76,7 @@ def subdivided(c0, c1, c2):
     return pts, np.array([[0, 3, 5], [3, 1, 4], [5, 4, 2], [3, 4, 5]])
 
 
-def test_two_mirror_patches_glide_their_shared_point_back_to_the_middle(to_the_end):
+def test_two_mirror_patches_glide_their_shared_point_back_to_the_middle():
     # Patch A above the x axis, B its mirror image below: both equilateral, their shared side
     # [0, 1] on the x axis (A reads it from x = 0, B from x = 1, as tile edge 0 both).
     xyz_a, faces = subdivided([0, 0, 0], [1, 0, 0], [0.5, H, 0])
@@ -91,7 +88,7 @@ def test_two_mirror_patches_glide_their_shared_point_back_to_the_middle(to_the_e
     points[3] = [0.6, 0.0]  # A's shared midpoint read at s = 0.6 ...
     points[9] = [0.4, 0.0]  # ... and B's at 1 - s
     glides = (np.array([0, 2]), np.array([3, 9]), np.array([[1.0, 0.0], [-1.0, 0.0]]))
-    out, shift = mips_points(positions, corner, points, np.zeros(12, bool), glides)
+    out, shift = mips_points(positions, corner, points, np.zeros(12, bool), glides, TO_THE_END)
     assert abs(shift[0] + 0.1) <= 1e-9
     assert np.abs(out[3] - [0.5, 0.0]).max() <= 1e-9
     assert np.abs(out[9] - [0.5, 0.0]).max() <= 1e-9

@@ -36,6 +36,7 @@ from ...mesh.topology import (
 )
 from .face_triangulation import EDGE, ExtraNodes, edge_faces
 from .insert_points import Insertion
+from .options import GeodesicOptions
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,7 +99,8 @@ class TracedBefore:
 
 def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
                    boundary_edges: np.ndarray, left_of_edge: np.ndarray,
-                   before: TracedBefore | None = None) -> GeodesicPaths:
+                   before: TracedBefore | None = None,
+                   options: GeodesicOptions = GeodesicOptions()) -> GeodesicPaths:
     """Trace every texture edge on the input.
 
     Parameters
@@ -115,6 +117,8 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
         For boundary edges: whether their triangle lies on the left of ``edges[i, 0] -> [i, 1]``.
     before : TracedBefore, optional
         An earlier round's paths: interior edges with both ends unmoved keep theirs.
+    options : GeodesicOptions
+        How the tracing is split into regions and processes.
 
     Returns
     -------
@@ -126,7 +130,7 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
     reused = _reusable(before, texture_edges, boundary_edges)
     trace = np.flatnonzero(~boundary_edges & (reused < 0))
     traced, kind, elem, s, err = _trace(refined, ends, trace, len(texture_edges),
-                                        repair_round=before is not None)
+                                        (before is not None, options))
     worst = float(err.max()) if len(err) else 0.0
     if worst > tol.PATH_POINT_OFF_REL * refined.diagonal:
         raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
@@ -177,13 +181,13 @@ def _recover_paths(refined: Mesh, traced, ends, trace, n_edges, skip=None):
     return _recover(refined, points, ptr, ends[:, 0], trace if skip is None else trace[~skip])
 
 
-def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
+def _trace(refined: Mesh, ends, trace, n_edges: int, round_of):
     """Geodesic paths of the texture edges ``trace`` on ``refined``, and their recovery.
 
     A large mesh is traced region by region, a repair round on the faces around its few edges,
     a small mesh with one solver over all of it (:func:`_regions`); a path its region cannot
     hold or that reaches the region's rim is traced again around itself, then over the whole
-    mesh.
+    mesh. ``round_of`` is ``(repair_round, GeodesicOptions)``: whether this is a repair round.
 
     Returns
     -------
@@ -194,12 +198,15 @@ def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
     """
     import potpourri3d as pp3d
 
+    repair_round, options = round_of
     pairs = ends[trace]
-    traced = _traced_in_regions(refined, pairs, _regions(refined, pairs, repair_round))
+    traced = _traced_in_regions(refined, pairs,
+                                _regions(refined, pairs, repair_round, options), options.workers)
     missing = np.flatnonzero([p is None for p in traced])
     if not repair_round and 0 < len(missing) < len(traced):  # reached a region's rim
         again = _traced_in_regions(refined, pairs[missing],
-                                   _regions(refined, pairs[missing], repair_round=True))
+                                   _regions(refined, pairs[missing], True, options),
+                                   options.workers)
         for i, path in zip(missing.tolist(), again, strict=True):
             traced[i] = path
         missing = np.flatnonzero([p is None for p in traced])
@@ -213,47 +220,49 @@ def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool):
     return (traced, *_recover_paths(refined, traced, ends, trace, len(ends)))
 
 
-def _traced_in_regions(refined: Mesh, pairs: np.ndarray, regions) -> list:
-    """Path points of each row of ``pairs`` traced in its region; None where there is none, the
-    region was refused or the path reached the region's rim."""
+def _traced_in_regions(refined: Mesh, pairs: np.ndarray, regions, workers: int) -> list:
+    """Path points of each row of ``pairs`` traced in its region (by up to ``workers``
+    processes); None where there is none, the region was refused or the path reached the
+    region's rim."""
     traced = [None] * len(pairs)
-    for (sel, _), paths in zip(regions, _map_regions(refined, regions, pairs), strict=True):
+    for (sel, _), paths in zip(regions, _map_regions(refined, regions, pairs, workers),
+                              strict=True):
         if paths is not None:
             for i, path in zip(sel.tolist(), paths, strict=True):
                 traced[i] = path
     return traced
 
 
-def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool):
+def _regions(refined: Mesh, pairs: np.ndarray, repair_round: bool, options: GeodesicOptions):
     """``(sel, used)`` per region: rows of ``pairs`` traced there and the refined faces it holds.
 
-    In a repair round of at most ``GEODESIC_LOCAL_MAX_EDGES`` edges, one region: the faces
-    with a corner within ``GEODESIC_REGION x |ab|`` of each edge's midpoint (a path of length
+    In a repair round of at most ``local_max_edges`` edges, one region: the faces
+    with a corner within ``region x |ab|`` of each edge's midpoint (a path of length
     ``l`` stays within ``l / 2`` of it, so this holds every path up to twice that long). Else,
-    on a mesh of ``GEODESIC_CHUNKED_FACES`` faces or more, about one region per
-    ``GEODESIC_CHUNK_FACES`` faces (:func:`_cell_regions`). Otherwise none.
+    on a mesh of ``chunked_faces`` faces or more, about one region per
+    ``chunk_faces`` faces (:func:`_cell_regions`). Otherwise none.
     """
     from scipy.spatial import cKDTree
 
     v, f = refined.vertices, refined.faces
     if len(pairs) == 0:
         return []
-    if repair_round and len(pairs) <= tol.GEODESIC_LOCAL_MAX_EDGES:
+    if repair_round and len(pairs) <= options.local_max_edges:
         a, b = v[pairs[:, 0]], v[pairs[:, 1]]
         chord = np.linalg.norm(b - a, axis=1)
         near = np.zeros(len(v), bool)
-        for idx in cKDTree(v).query_ball_point(0.5 * (a + b), tol.GEODESIC_REGION * chord):
+        for idx in cKDTree(v).query_ball_point(0.5 * (a + b), options.region * chord):
             near[idx] = True
         return [(np.arange(len(pairs)), np.flatnonzero(near[f].any(axis=1)))]
-    if len(f) < tol.GEODESIC_CHUNKED_FACES:
+    if len(f) < options.chunked_faces:
         return []
-    return _cell_regions(refined, pairs, -(-len(f) // tol.GEODESIC_CHUNK_FACES))
+    return _cell_regions(refined, pairs, -(-len(f) // options.chunk_faces), options.cell_rings)
 
 
-def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
+def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int, rings: int):
     """``k`` regions of the edges ``pairs`` of a large mesh: the texture vertices split into
     ``k`` groups of nearby ones, each edge traced with its first end's group, on the faces with
-    a corner closer to the group's vertices, or to those ``GEODESIC_CELL_RINGS`` texture edges
+    a corner closer to the group's vertices, or to those ``rings`` texture edges
     from them, than to any other texture vertex (a box round the group would also hold every
     limb passing through it)."""
     from scipy.spatial import cKDTree
@@ -276,7 +285,7 @@ def _cell_regions(refined: Mesh, pairs: np.ndarray, k: int):
         mine[group] = True
         sel = np.flatnonzero(mine[a])
         reach = mine.astype(np.float64)
-        for _ in range(tol.GEODESIC_CELL_RINGS):
+        for _ in range(rings):
             reach = ring @ reach
         used = np.zeros(len(f), bool)
         used[face_of[csr_rows(ptr, np.flatnonzero(reach > 0))]] = True
@@ -388,8 +397,8 @@ def _interior_refined_edges(refined: Mesh, pairs: np.ndarray) -> np.ndarray:
     return (at >= 0) & (refined.edge_face_count[np.maximum(at, 0)] == 2)
 
 
-def _map_regions(refined: Mesh, regions, pairs):
-    """:func:`_region_paths` of each region: in ``GEODESIC_WORKERS`` processes when there are
+def _map_regions(refined: Mesh, regions, pairs, workers: int):
+    """:func:`_region_paths` of each region: in up to ``workers`` processes when there are
     several (the solver holds the GIL), in order, so the result does not depend on them.
 
     The workers are forked: spawned ones would run the caller's main module again, which a
@@ -398,7 +407,7 @@ def _map_regions(refined: Mesh, regions, pairs):
 
     global _SHARED_REFINED
     jobs = [(used, pairs[sel]) for sel, used in regions]
-    workers = min(tol.GEODESIC_WORKERS, os.cpu_count() or 1, len(jobs))
+    workers = min(workers, os.cpu_count() or 1, len(jobs))
     _ = refined.edge_face_count  # with the face edges: computed once, before any fork
     _SHARED_REFINED = refined
     try:

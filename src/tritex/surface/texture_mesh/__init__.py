@@ -3,8 +3,9 @@ resampled and slid, density next to outlines, edge lengths evened, regularisatio
 refinements the tiling asks for (thin parts, cut-off tips)."""
 
 from .build import resolve_edge_length, texture_mesh
+from .options import TextureMeshOptions
 from .remesh import refine_cut_off_tips, refine_thin_parts_near
 from .triangulation import TextureMesh, apart_from_vertices
 
-__all__ = ["TextureMesh", "apart_from_vertices", "refine_cut_off_tips", "refine_thin_parts_near",
-           "resolve_edge_length", "texture_mesh"]
+__all__ = ["TextureMesh", "TextureMeshOptions", "apart_from_vertices", "refine_cut_off_tips",
+           "refine_thin_parts_near", "resolve_edge_length", "texture_mesh"]

@@ -30,11 +30,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ... import tolerances as tol
+from .options import BoundaryOptions
 
 
 def boundary_sample_parameters(p: np.ndarray, s: np.ndarray, normals: np.ndarray,
-                               length: float, phase: float) -> np.ndarray:
+                               length: float, phase: float,
+                               options: BoundaryOptions = BoundaryOptions()) -> np.ndarray:
     """Arc-length parameters of the texture vertices of a loop the surface lies inside.
 
     Parameters
@@ -50,6 +51,7 @@ def boundary_sample_parameters(p: np.ndarray, s: np.ndarray, normals: np.ndarray
     phase : float
         In [0, 1): offset of the candidates and the starting points, as a fraction of their
         spacing (the draw's randomness).
+    options : BoundaryOptions
 
     Returns
     -------
@@ -58,14 +60,14 @@ def boundary_sample_parameters(p: np.ndarray, s: np.ndarray, normals: np.ndarray
         chain keeps its chords within ``BOUNDARY_CHORD_RANGE`` (a loop under about 2 L).
     """
     total = float(s[-1])
-    cand = _candidates(s, tol.BOUNDARY_CANDIDATE_STEP * length, phase)
-    first = (phase + np.arange(tol.BOUNDARY_STARTS)) * length / tol.BOUNDARY_STARTS
+    cand = _candidates(s, options.candidate_step * length, phase)
+    first = (phase + np.arange(options.starts)) * length / options.starts
     ext_p, ext_s = extended_loop(p, s)
     ext = (ext_p, ext_s, extended_loop(normals, s)[0])
     best, best_cost = None, np.inf
     for t0 in np.unique(cand[np.searchsorted(cand, first) % len(cand)]):
         rolled = np.r_[cand[cand >= t0], cand[cand < t0] + total, t0 + total]
-        chain, cost = _cheapest_chain(ext, length, rolled)
+        chain, cost = _cheapest_chain(ext, length, rolled, options)
         if len(chain) >= 3 and cost < best_cost:
             best, best_cost = rolled[chain], cost
     if best is None:
@@ -91,14 +93,13 @@ def extended_loop(p: np.ndarray, s: np.ndarray):
     return np.vstack([p, p, p[:1]]), np.r_[s[:-1], s[:-1] + total, 2 * total]
 
 
-def _cheapest_chain(ext, length, t):
+def _cheapest_chain(ext, length, t, o: BoundaryOptions):
     """Indices into ``t`` (c,) of the cheapest chain from its first candidate to its last (the
     first again, a perimeter on), without the last, and the chain's cost; an empty chain if
     there is none. ``ext``: the loop's positions, arc lengths and normals run twice
     (:func:`extended_loop`)."""
-    return _chain_kernel(*ext, t, float(length), *tol.BOUNDARY_CHORD_RANGE,
-                         tol.BOUNDARY_ARC_REACH, tol.BOUNDARY_OUT_WEIGHT, tol.BOUNDARY_IN_WEIGHT,
-                         tol.BOUNDARY_BULGE_MAX, tol.BOUNDARY_ANGLE_WEIGHT)
+    return _chain_kernel(*ext, t, float(length), *o.chord_range, o.arc_reach, o.out_weight,
+                         o.in_weight, o.bulge_max, o.angle_weight)
 
 
 @njit(cache=True)

@@ -6,21 +6,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from .conformal_relax import undo_folds
 from .draft import Draft
+from .options import SlideOptions, TextureMeshOptions
 
 
-def slide_boundary(draft: Draft, boundary, length: float) -> Draft:
+def slide_boundary(draft: Draft, boundary, length: float,
+                   options: TextureMeshOptions = TextureMeshOptions()) -> Draft:
     """Slide texture boundary vertices along the input's boundary polylines, each to the best
-    of ``2 SLIDE_CANDIDATES + 1`` positions ``SLIDE_STEP x length`` apart by the MIPS energy of
-    its star.
+    of ``2 candidates + 1`` positions ``step x length`` apart (:class:`SlideOptions`) by the
+    MIPS energy of its star.
 
     Vertices alternate in two (three on odd loops) sets along each texture loop, so that no
     two neighbours on a loop move at once; a position must keep every star triangle facing
-    along the surface and above ``RELAX_AREA_FLOOR`` of its area.
+    along the surface and above ``RelaxOptions.area_floor`` of its area.
 
     Parameters
     ----------
@@ -30,6 +31,8 @@ def slide_boundary(draft: Draft, boundary, length: float) -> Draft:
         input's, a :class:`BoundaryPath`.
     length : float
         Target edge length ``L``.
+    options : TextureMeshOptions
+        Its ``slides`` and the relaxation's ``area_floor``.
 
     Returns
     -------
@@ -38,6 +41,7 @@ def slide_boundary(draft: Draft, boundary, length: float) -> Draft:
     """
     part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
     loops, path = boundary
+    o = options.slides
     for phase in range(3):
         x = surface_positions(part, faces, bary)
         pick = [_phase_of(len(lp)) == phase for lp in loops]
@@ -47,25 +51,25 @@ def slide_boundary(draft: Draft, boundary, length: float) -> Draft:
         ends = np.concatenate([np.stack([np.roll(lp, 1)[k], np.roll(lp, -1)[k]], 1)
                                for lp, k in zip(loops, pick, strict=True)])
         seg, along = path.locate(x[movers])
-        offsets = tol.SLIDE_STEP * length * np.arange(-tol.SLIDE_CANDIDATES,
-                                                      tol.SLIDE_CANDIDATES + 1)
+        offsets = o.step * length * np.arange(-o.candidates, o.candidates + 1)
         cand = path.points(seg[:, None], along[:, None] + offsets[None, :])  # (b, c, 3)
-        # A boundary edge stays within SLIDE_EDGE_RANGE x L, or gets no further out of it.
+        # A boundary edge stays within edge_range x L, or gets no further out of it.
         now = np.linalg.norm(x[ends] - x[movers, None], axis=2)[:, None]
-        lo, hi = (r * length for r in tol.SLIDE_EDGE_RANGE)
+        lo, hi = (r * length for r in o.edge_range)
         edge = np.linalg.norm(cand[:, :, None] - x[ends][:, None], axis=3)
         keeps = ((edge >= np.minimum(now, lo)) & (edge <= np.maximum(now, hi))).all(axis=2)
         # Along outlines, nor may the boundary between it and a neighbour bulge away from their
-        # edge more than SLIDE_MAX_ARC_RATIO (or than it does): slides cut tips off otherwise.
+        # edge more than max_arc_ratio (or than it does): slides cut tips off otherwise.
         # Holes are exempt: held there, small holes no longer tiled (docs/decisions.md).
         end_seg, end_along = path.locate(x[ends].reshape(-1, 3))
         arc = path.arc_between(seg[:, None, None], along[:, None, None] + offsets[None, :, None],
                                end_seg.reshape(-1, 1, 2), end_along.reshape(-1, 1, 2))
         ratio = arc / np.maximum(edge, 1e-300)
-        mid = ratio[:, tol.SLIDE_CANDIDATES][:, None]
-        bulges = (ratio > np.maximum(mid, tol.SLIDE_MAX_ARC_RATIO)).any(axis=2)
+        mid = ratio[:, o.candidates][:, None]
+        bulges = (ratio > np.maximum(mid, o.max_arc_ratio)).any(axis=2)
         keeps &= ~bulges | path.on_hole[seg][:, None]
-        best = _best_candidates(x, triangles, movers, cand, part.face_normals[faces], keeps)
+        best = _best_candidates(x, triangles, movers, cand, part.face_normals[faces], keeps,
+                                options.relax.area_floor)
         f2, b2, _ = closest_surface_points(part, cand[np.arange(len(movers)), best])
         new_faces, new_bary = faces.copy(), bary.copy()
         new_faces[movers], new_bary[movers] = f2, b2
@@ -81,7 +85,7 @@ def _phase_of(n: int) -> np.ndarray:
     return phase
 
 
-def _best_candidates(x, triangles, movers, cand, up, keeps):
+def _best_candidates(x, triangles, movers, cand, up, keeps, area_floor):
     """(b,) int64 index of the candidate position (b, c, 3) of each mover giving its star the
     least MIPS energy among those ``keeps`` (b, c) allows; the current position (the middle
     one) where no other is allowed."""
@@ -91,7 +95,7 @@ def _best_candidates(x, triangles, movers, cand, up, keeps):
     owner = slot[triangles[tri, corner]]
     ref = up[triangles[tri]].sum(axis=1)
     ref /= np.maximum(np.linalg.norm(ref, axis=1, keepdims=True), 1e-300)
-    floor = tol.RELAX_AREA_FLOOR * _twice_area(x[triangles[tri]], ref)
+    floor = area_floor * _twice_area(x[triangles[tri]], ref)
     energy = np.zeros(cand.shape[:2])
     allowed = keeps.copy()
     for c in range(cand.shape[1]):
@@ -113,9 +117,10 @@ def _twice_area(y, ref):
 
 class BoundaryPath:
     """The input's boundary loops as one list of segments, with arc-length positions; ``holes``
-    (loops,) bool, given, marks the loops that are holes (the surface outside them)."""
+    (loops,) bool, given, marks the loops that are holes (the surface outside them); ``options``
+    bound the search of :meth:`locate` and the walk of :meth:`points`."""
 
-    def __init__(self, part, holes=None):
+    def __init__(self, part, holes=None, options: SlideOptions = SlideOptions()):
         from scipy.spatial import cKDTree
 
         loops = part.boundary_loops
@@ -131,6 +136,7 @@ class BoundaryPath:
         self.loop_len = np.repeat(np.add.reduceat(self.seg_len, np.cumsum(sizes) - sizes), sizes)
         self.on_hole = np.repeat(np.zeros(len(loops), bool) if holes is None else holes, sizes)
         self.tree = cKDTree(self.a)
+        self.options = options
 
     def arc_between(self, seg0, along0, seg1, along1):
         """Arc length along their loop between positions ``(seg0, along0)`` and ``(seg1,
@@ -141,7 +147,7 @@ class BoundaryPath:
     def locate(self, p):
         """Segment (b,) int64 and arc length along it (b,) of points ``p`` (b, 3) on the
         boundary: the nearest of the segments starting or ending at a nearby loop vertex."""
-        k = min(tol.SLIDE_NEAREST, len(self.a))
+        k = min(self.options.nearest, len(self.a))
         _, near = self.tree.query(p, k=k)
         near = near.reshape(len(p), -1)
         prev = self.first[near] + (near - self.first[near] - 1) % self.size[near]
@@ -160,7 +166,7 @@ class BoundaryPath:
         together), walking on along the segment's loop (either way)."""
         seg, along = np.broadcast_arrays(seg, along)
         seg, along = seg.copy(), along.copy()
-        for _ in range(tol.SLIDE_MAX_SEGMENTS):
+        for _ in range(self.options.max_segments):
             back = along < 0
             fwd = along > self.seg_len[seg]
             if not (back.any() or fwd.any()):

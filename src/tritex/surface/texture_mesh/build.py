@@ -7,6 +7,7 @@ import numpy as np
 
 from ...errors import ParameterError, check_range
 from ...mesh import Mesh
+from .options import TextureMeshOptions
 from .remesh import remesh_texture_mesh
 from .triangulation import TextureMesh
 
@@ -47,7 +48,7 @@ def resolve_edge_length(mesh: Mesh, *, edge_length=None, scale=None, patches=Non
 
 def texture_mesh(
     mesh: Mesh, *, edge_length=None, scale=None, patches=None, seed: int = 0,
-    refine_thin: bool = False,
+    refine_thin: bool = False, options: TextureMeshOptions | None = None,
 ) -> TextureMesh:
     """Lay a near-equilateral texture mesh over ``mesh``.
 
@@ -60,9 +61,12 @@ def texture_mesh(
     seed : int
         Random seed (the result is deterministic given it).
     refine_thin : bool
-        Make closed components denser (edge ``L / THIN_REFINE``) on parts thinner than
-        ``THIN_THICKNESS x L`` (fingers, ears), where geodesics between texture vertices
-        ``L`` apart would cut across the limb; the texture there is finer than asked.
+        Make closed components denser (edge ``L / refine``) on parts thinner than
+        ``thickness x L`` (:class:`ThinPartOptions`: fingers, ears), where geodesics between
+        texture vertices ``L`` apart would cut across the limb; the texture there is finer
+        than asked.
+    options : TextureMeshOptions, optional
+        The stage's knobs (defaults when not given).
 
     Returns
     -------
@@ -79,4 +83,5 @@ def texture_mesh(
     """
     length = resolve_edge_length(mesh, edge_length=edge_length, scale=scale, patches=patches)
     check_range("seed", seed, 0, 2**32 - 1, integer=True)
-    return remesh_texture_mesh(mesh, length, seed, refine_thin=bool(refine_thin))
+    return remesh_texture_mesh(mesh, length, seed, refine_thin=bool(refine_thin),
+                               options=options or TextureMeshOptions())

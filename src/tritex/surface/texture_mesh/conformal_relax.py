@@ -16,15 +16,16 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from ...mesh.topology import grouped
 from ...metrics.texture_mesh_quality import facing
 from .draft import Draft
+from .options import RelaxOptions
 
 
-def relax_conformal(draft: Draft, sweeps: int, held: np.ndarray | None = None) -> Draft:
+def relax_conformal(draft: Draft, sweeps: int, held: np.ndarray | None = None,
+                    options: RelaxOptions = RelaxOptions()) -> Draft:
     """Relax free texture vertices towards equilateral triangles, on the surface.
 
     Parameters
@@ -35,6 +36,8 @@ def relax_conformal(draft: Draft, sweeps: int, held: np.ndarray | None = None) -
         surface.
     held : (k,) bool, optional
         Vertices that do not move (default the boundary vertices).
+    options : RelaxOptions
+        The Newton steps, their backtracking and the area floor.
 
     Returns
     -------
@@ -48,8 +51,8 @@ def relax_conformal(draft: Draft, sweeps: int, held: np.ndarray | None = None) -
     new_faces, new_bary = faces.copy(), bary.copy()
     for _ in range(sweeps):
         moved = _sweep_kernel(surface_positions(part, new_faces, new_bary), triangles, start,
-                              star, free, tol.RELAX_AREA_FLOOR, tol.RELAX_NEWTON_STEPS,
-                              tol.RELAX_BACKTRACKS)
+                              star, free, options.area_floor, options.newton_steps,
+                              options.backtracks)
         new_faces[free], new_bary[free], _ = closest_surface_points(part, moved[free])
     return draft.moved(*undo_folds(part, (faces, bary), (new_faces, new_bary), triangles))
 

@@ -7,19 +7,19 @@ short edges and slivers round them; the count calibration then lengthens every e
 count back, and the wide parts get edges of 1.4 L (docs/decisions.md, density). Rounds, among
 the triangles with a corner on a boundary loop, of:
 
-- collapsing each interior vertex with an edge under ``DENSITY_SHORT x L`` or a star triangle
+- collapsing each interior vertex with an edge under ``DensityOptions.short x L`` or a star triangle
   under 30 degrees into the neighbour that leaves the best minimum angle, where that raises
   the star's minimum angle or brings its edges nearer L and makes no edge over
-  ``DENSITY_LONG x L`` (a strip then is a zigzag between its two sides);
-- splitting each edge over ``DENSITY_LONG x L`` that is not a chord between two boundary
+  ``long x L`` (a strip then is a zigzag between its two sides);
+- splitting each edge over ``long x L`` that is not a chord between two boundary
   vertices (that would put an interior vertex back into a strip) at its midpoint;
 
 then regularising (flips, relaxation, boundary slides), until a round changes nothing. Holes
 are left alone (see :func:`rebalanced_density`). Only
 collapses that mend a triangle under 30 degrees may take the count below (1 -
-``DENSITY_COUNT_MARGIN``) of ``area / (sqrt(3)/4 L^2)``, and splits stop at (1 + it). A round
+``count_margin``) of ``area / (sqrt(3)/4 L^2)``, and splits stop at (1 + it). A round
 whose relaxation folds a star round a limb is undone, and the rounds end. Each round's
-regularisation is held to the band of ``DENSITY_BAND_RINGS`` rings along the outlines, which
+regularisation is held to the band of ``band_rings`` rings along the outlines, which
 keeps the step cheap on fine texture meshes.
 """
 
@@ -27,19 +27,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from ...mesh.topology import edge_half_edges, edge_topology
 from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import vertex_stars
 from .draft import Draft
+from .options import TextureMeshOptions
 from .sideways import alive_star, collapse_move
 
 _LOCAL = np.arange(12).reshape(4, 3)  # a split's four triangles, their corners laid out
 
 
-def rebalanced_density(draft: Draft, length: float, regularise, hole_of) -> Draft:
+def rebalanced_density(draft: Draft, length: float, regularise, hole_of,
+                       options: TextureMeshOptions = TextureMeshOptions()) -> Draft:
     """Collapse crowded interior texture vertices and split long edges, in rounds.
 
     Parameters
@@ -50,7 +51,7 @@ def rebalanced_density(draft: Draft, length: float, regularise, hole_of) -> Draf
         Target edge length ``L``.
     regularise : callable
         ``regularise(draft, band) -> Draft``, run after each round
-        that changed something, ``band`` (k,) bool the vertices within ``DENSITY_BAND_RINGS``
+        that changed something, ``band`` (k,) bool the vertices within ``band_rings``
         rings of an outline: only those need to move, and relaxing the whole of a fine texture
         mesh each round would cost more than the step itself.
     hole_of : callable
@@ -58,6 +59,8 @@ def rebalanced_density(draft: Draft, length: float, regularise, hole_of) -> Draf
         surface outside the loop). Only outlines are worked next to: the arcs round holes are
         sampled for the tiling (:mod:`~tritex.surface.texture_mesh.remesh`), and collapses
         next to small holes left crossing geodesics that the repair could not mend.
+    options : TextureMeshOptions
+        Its ``density``, and the poor angle and the facing bar of the steps.
 
     Returns
     -------
@@ -65,7 +68,8 @@ def rebalanced_density(draft: Draft, length: float, regularise, hole_of) -> Draf
         Vertices renumbered (the kept ones in order, the added ones after).
     """
     target = draft.part.area / (np.sqrt(3) / 4 * length * length)
-    margin = tol.DENSITY_COUNT_MARGIN
+    o = options.density
+    margin = o.count_margin
     folds = _folded(draft)
     # Boundary vertices are neither removed nor added here, nor reordered, and slide along
     # their own loop: which of them lie on outlines is decided once.
@@ -76,17 +80,18 @@ def rebalanced_density(draft: Draft, length: float, regularise, hole_of) -> Draf
         out[on_b] = on_outline
         return out
 
-    for _ in range(tol.DENSITY_ROUNDS):
+    for _ in range(o.rounds):
         before = draft
         room = int(max(len(draft.triangles) - (1 - margin) * target, 0) // 2)
         draft, collapsed = collapsed_crowded_vertices(draft, length, room,
-                                                      outline(draft.on_boundary))
+                                                      outline(draft.on_boundary), options)
         room = int(max((1 + margin) * target - len(draft.triangles), 0) // 2)
-        draft, split = split_long_texture_edges(draft, length, room, outline(draft.on_boundary))
+        draft, split = split_long_texture_edges(draft, length, room, outline(draft.on_boundary),
+                                                options)
         if not collapsed + split:
             break
         draft = regularise(draft, grown_rings(draft.triangles, outline(draft.on_boundary),
-                                              tol.DENSITY_BAND_RINGS))
+                                              o.band_rings))
         if _folded(draft) > folds:  # a relaxed star folded round a limb
             return before
     return draft
@@ -105,7 +110,8 @@ def _folded(draft: Draft) -> int:
     return int((facing(draft.positions, draft.triangles, draft.up) <= 0).sum())
 
 
-def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None):
+def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None,
+                               options: TextureMeshOptions = TextureMeshOptions()):
     """``(draft, n)``: ``draft`` with ``n`` crowded interior vertices collapsed into a
     neighbour (see the module docstring), at most one per star and at most ``room`` of those
     whose star has no triangle under 30 degrees, among the vertices of triangles with a corner
@@ -118,13 +124,16 @@ def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None
     keep = np.ones(len(x), bool)
     touched = np.zeros(len(x), bool)
     angle = triangle_angles_deg(x[triangles]).min(axis=1)
-    for b in _crowded_first(x, triangles, on_b, on_b if ends is None else ends, angle, length):
+    crowded = _crowded_first(x, triangles, on_b, on_b if ends is None else ends, angle,
+                             (length, options))
+    for b in crowded:
         if touched[b]:
             continue
-        poor = angle[alive_star(start, star, alive, b)].min() < tol.POOR_ANGLE_DEG
+        poor = angle[alive_star(start, star, alive, b)].min() < options.relax.poor_angle_deg
         if not poor and room <= 0:
             continue
-        best = _best_collapse(x, triangles, up, on_b, (start, star, alive), angle, b, length)
+        best = _best_collapse(x, triangles, up, on_b, (start, star, alive), angle, b,
+                              (length, options))
         if best is None:
             continue
         room -= not poor
@@ -138,12 +147,14 @@ def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None
         int((~keep).sum())
 
 
-def _crowded_first(x, triangles, on_b, ends, angle, length):
+def _crowded_first(x, triangles, on_b, ends, angle, scale):
     """Interior vertices of triangles with a corner among ``ends``, with an edge under
-    ``DENSITY_SHORT x L`` or a star triangle under 30 degrees, the most crowded (least of min
-    angle / 60 and shortest edge / L) first."""
+    ``short x L`` or a star triangle under 30 degrees, the most crowded (least of min
+    angle / 60 and shortest edge / L) first; ``scale`` is ``(L, TextureMeshOptions)``."""
+    length, options = scale
     tri_score = np.minimum(angle / 60.0, _edge_lengths(x, triangles).min(axis=1) / length)
-    tri_score[(angle >= tol.POOR_ANGLE_DEG) & (tri_score >= tol.DENSITY_SHORT)] = np.inf
+    tri_score[(angle >= options.relax.poor_angle_deg)
+              & (tri_score >= options.density.short)] = np.inf
     score = np.full(len(x), np.inf)
     np.minimum.at(score, triangles.ravel(), np.repeat(tri_score, 3))
     score[on_b | ~grown_rings(triangles, ends, 1)] = np.inf
@@ -151,26 +162,28 @@ def _crowded_first(x, triangles, on_b, ends, angle, length):
     return order[np.isfinite(score[order])].tolist()
 
 
-def _best_collapse(x, triangles, up, on_b, stars, angle, b, length):
+def _best_collapse(x, triangles, up, on_b, stars, angle, b, scale):
     """The collapse of ``b`` (:func:`~tritex.surface.texture_mesh.sideways.collapse_move`) into the
     neighbour that leaves the largest minimum angle, among those that keep every edge under
-    ``DENSITY_LONG x L``, the minimum angle at least min(what it was, 30 degrees), and raise it
-    or bring the star's farthest edge from L nearer; None if there is none."""
+    ``long x L``, the minimum angle at least min(what it was, 30 degrees), and raise it
+    or bring the star's farthest edge from L nearer; None if there is none. ``scale`` is
+    ``(L, TextureMeshOptions)``."""
+    length, options = scale
     start, star, alive = stars
     tris = alive_star(start, star, alive, b)
     old_angle = angle[tris].min()
     old_off = np.abs(_edge_lengths(x, triangles[tris]) / length - 1.0).max()
     best, best_key = None, None
     for a in np.setdiff1d(np.unique(triangles[tris]), [b]).tolist():
-        move = collapse_move(x, triangles, up, on_b, start, star, alive, a, b)
+        move = collapse_move(x, triangles, up, on_b, stars, a, b, options.sideways.fix_facing)
         if move is None:
             continue
         rows = move[1]
         lengths = _edge_lengths(x, rows) / length
         new_angle = triangle_angles_deg(x[rows]).min()
         new_off = np.abs(lengths - 1.0).max()
-        if (lengths.max() >= tol.DENSITY_LONG
-                or new_angle < min(old_angle, tol.POOR_ANGLE_DEG)
+        if (lengths.max() >= options.density.long
+                or new_angle < min(old_angle, options.relax.poor_angle_deg)
                 or (new_angle <= old_angle and new_off >= old_off)):
             continue
         key = (new_angle, -new_off)
@@ -179,11 +192,12 @@ def _best_collapse(x, triangles, up, on_b, stars, angle, b, length):
     return best
 
 
-def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None):
+def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None,
+                             options: TextureMeshOptions = TextureMeshOptions()):
     """``(draft, n)``: ``draft`` with ``n`` (at most ``room``) edges over
-    ``DENSITY_LONG x L`` split at their midpoints on the surface, longest first, no triangle
-    split twice, where the new triangles face the surface with a cosine over
-    ``SIDEWAYS_FIX_FACING``. Only edges between vertices of triangles with a corner among
+    ``DensityOptions.long x L`` split at their midpoints on the surface, longest first, no
+    triangle split twice, where the new triangles face the surface with a cosine over
+    ``SidewaysOptions.fix_facing``. Only edges between vertices of triangles with a corner among
     ``ends`` (k,) bool (the boundary vertices when not given) are split, and not chords between
     two boundary vertices (that would put interior vertices back into a strip)."""
     part, faces, bary, triangles, on_b = (draft.part, draft.faces, draft.bary, draft.triangles,
@@ -193,7 +207,7 @@ def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None):
     lengths = np.linalg.norm(x[edges[:, 0]] - x[edges[:, 1]], axis=1)
     half = edge_half_edges(tri_edges, len(edges))
     near = grown_rings(triangles, on_b if ends is None else ends, 1)[edges].all(axis=1)
-    cand = np.flatnonzero((lengths > tol.DENSITY_LONG * length) & (half[:, 1] >= 0) & near
+    cand = np.flatnonzero((lengths > options.density.long * length) & (half[:, 1] >= 0) & near
                           & ~on_b[edges].all(axis=1))
     cand = cand[np.argsort(-lengths[cand], kind="stable")]
     if not len(cand) or room <= 0:
@@ -213,7 +227,7 @@ def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None):
         at = np.minimum(new, len(x) - 1)
         pts = np.where((new == k)[..., None], mid[i], x[at]).reshape(-1, 3)
         ups = np.where((new == k)[..., None], part.face_normals[mid_faces[i]], up[at])
-        if (facing(pts, _LOCAL, ups.reshape(-1, 3)) <= tol.SIDEWAYS_FIX_FACING).any():
+        if (facing(pts, _LOCAL, ups.reshape(-1, 3)) <= options.sideways.fix_facing).any():
             continue
         used[pair] = True
         dead.extend(pair.tolist())

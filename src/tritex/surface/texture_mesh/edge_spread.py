@@ -9,21 +9,21 @@ search over the connectivity too -- flip, split or collapse an edge far from the
 settle the positions round it, keep the move if the objective fell -- follows the settle
 (docs/decisions.md, edge spread).
 
-The objective is the squared edge CV plus penalties (weight ``SPREAD_PENALTY``) on corner
-angles under ``SPREAD_ANGLE_DEG``, on triangles with less than ``SPREAD_MIN_AREA`` x L^2 of
-area along the surface normal (turned against it), on boundary edges under ``HOLE_EDGE_MIN`` x
-L, and on boundary edges whose arc along the outline is over ``SLIDE_MAX_ARC_RATIO`` x their
+The objective is the squared edge CV plus penalties (weight ``penalty``) on corner
+angles under ``angle_deg``, on triangles with less than ``min_area`` x L^2 of
+area along the surface normal (turned against it), on boundary edges under ``hole_edge_min`` x
+L, and on boundary edges whose arc along the outline is over ``max_arc_ratio`` x their
 chord, or over what it was (sliding vertices otherwise walk off a tip and cut it off).
 Interior vertices move in their tangent planes, boundary ones by arc length along the input
-boundary. L-BFGS (:func:`_lbfgs`, numba) takes ``SPREAD_ITERATIONS`` steps at a time, and the
+boundary. L-BFGS (:func:`_lbfgs`, numba) takes ``iterations`` steps at a time, and the
 vertices are put back onto the surface after each: long runs in the tangent planes land worse
 once projected onto a curved surface. A move is judged by the whole mesh's CV (the edges it does
 not touch enter by their sums) and kept only if the count stays within
-``DENSITY_COUNT_MARGIN`` of ``area / (sqrt(3)/4 L^2)`` (or comes nearer it), the topology is
+``count_margin`` of ``area / (sqrt(3)/4 L^2)`` (or comes nearer it), the topology is
 kept, and no figure gets worse (:meth:`_Search._valid`).
 
 The search is quadratic in the size (every move is judged on the whole mesh), so components of
-more than ``SPREAD_MAX_TRIANGLES`` triangles are only settled, which brings them under the bar
+more than ``max_triangles`` triangles are only settled, which brings them under the bar
 at a small fraction of the search's time.
 """
 
@@ -32,7 +32,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from ...mesh.topology import boundary_loops, edge_topology, unique_rows
@@ -41,13 +40,13 @@ from .boundary_slide import BoundaryPath
 from .conformal_relax import tangent_frames
 from .density import grown_rings
 from .draft import Draft
+from .options import TextureMeshOptions
 
-COS_MIN = np.cos(np.radians(tol.SPREAD_ANGLE_DEG))
 
-
-def evened_edge_lengths(draft: Draft, length: float) -> Draft:
-    """``draft`` with its edge-length spread lowered where its edge CV is over ``SPREAD_CV``:
-    positions settled, and with at most ``SPREAD_MAX_TRIANGLES`` triangles the connectivity
+def evened_edge_lengths(draft: Draft, length: float,
+                        options: TextureMeshOptions = TextureMeshOptions()) -> Draft:
+    """``draft`` with its edge-length spread lowered where its edge CV is over ``SpreadOptions.cv``:
+    positions settled, and with at most ``max_triangles`` triangles the connectivity
     searched too; else as given.
 
     Parameters
@@ -55,6 +54,8 @@ def evened_edge_lengths(draft: Draft, length: float) -> Draft:
     draft : Draft
     length : float
         Target edge length ``L``.
+    options : TextureMeshOptions
+        Its ``spread``, and the bars the result must keep.
 
     Returns
     -------
@@ -62,10 +63,10 @@ def evened_edge_lengths(draft: Draft, length: float) -> Draft:
         After the search, renumbered; ``draft`` itself when the search found nothing better.
     """
     x = draft.positions
-    if edge_cv(x, draft.triangles) <= tol.SPREAD_CV:
+    if edge_cv(x, draft.triangles) <= options.spread.cv:
         return draft
     search = _Search(draft.part, x, draft.faces, np.asarray(draft.triangles, np.int64),
-                     draft.on_boundary, length)
+                     draft.on_boundary, (length, options))
     if not search.run():
         return draft
     f, b, _ = closest_surface_points(draft.part, search.x)
@@ -85,8 +86,8 @@ class _Loops:
     :class:`~tritex.surface.texture_mesh.boundary_slide.BoundaryPath`; empty on a closed
     component)."""
 
-    def __init__(self, part):
-        self.path = BoundaryPath(part) if part.boundary_loops else None
+    def __init__(self, part, options):
+        self.path = BoundaryPath(part, options=options) if part.boundary_loops else None
         names = ("a", "b", "seg_len", "seg_arc", "loop_len", "size", "first")
         # the path's dtypes, so that the kernels compiled for it serve closed components too
         empty = (np.zeros((0, 3)),) * 2 + (np.zeros(0),) * 3 + (np.zeros(0, np.int64),) * 2
@@ -105,13 +106,14 @@ class _Search:
     """The state of the search, changed in place by :meth:`run`: vertex positions ``x``
     (k, 3), triangles ``triangles`` (t, 3), ``on_b`` (k,), the input face under each vertex
     ``under`` (k,), and for boundary vertices their loop's first segment ``first`` (k,) (-1
-    inside) and arc length ``arc`` (k,) along it."""
+    inside) and arc length ``arc`` (k,) along it; ``scale`` is ``(L, TextureMeshOptions)``."""
 
     _FIELDS = ("x", "triangles", "on_b", "under", "first", "arc")
 
-    def __init__(self, part, x, under, triangles, on_b, length):
+    def __init__(self, part, x, under, triangles, on_b, scale):
+        length, self.options = scale
         self.part, self.length = part, length
-        self.loops = _Loops(part)
+        self.loops = _Loops(part, self.options.slides)
         self.ideal = part.area / (np.sqrt(3) / 4 * length * length)
         self.x, self.under, self.triangles, self.on_b = x.copy(), under, triangles, on_b.copy()
         self.first = np.full(len(x), -1)
@@ -120,7 +122,7 @@ class _Search:
             self.first[on_b], self.arc[on_b], _ = self.loops.locate(x[on_b])
         self.euler = _euler(triangles, len(x))
         self.n_loops = len(boundary_loops(triangles))
-        self.arc_allowance = self.arc_excess() + tol.SPREAD_ARC_SLACK
+        self.arc_allowance = self.arc_excess() + self.options.spread.arc_slack
 
     def state(self):
         return tuple(getattr(self, f) for f in self._FIELDS)
@@ -153,7 +155,7 @@ class _Search:
                   t0=self.arc[rim], ends=ends[local], triangles=triangles, up=up,
                   rim_edges=rim_edges, slot=slot,
                   sums=np.array([fixed.sum(), (fixed * fixed).sum(), len(ends)]))
-        fr["arc_limit"] = np.maximum(self._arc_ratios(fr), tol.SLIDE_MAX_ARC_RATIO)
+        fr["arc_limit"] = np.maximum(self._arc_ratios(fr), self.options.slides.max_arc_ratio)
         return fr
 
     def _arc_ratios(self, fr):
@@ -166,10 +168,10 @@ class _Search:
 
     def arc_excess(self, fr=None) -> float:
         """Sum over the boundary edges (of frame ``fr``, a whole one when not given) of their
-        arc-over-chord ratio beyond ``SLIDE_MAX_ARC_RATIO``: it grows where an edge cuts off a
+        arc-over-chord ratio beyond ``max_arc_ratio``: it grows where an edge cuts off a
         tip."""
         ratio = self._arc_ratios(self._frame(self.on_b, whole=True) if fr is None else fr)
-        return float(np.maximum(0.0, ratio - tol.SLIDE_MAX_ARC_RATIO).sum())
+        return float(np.maximum(0.0, ratio - self.options.slides.max_arc_ratio).sum())
 
     def _args(self, fr):
         """The objective's arguments: the ``frame`` (positions, inner vertices, their bases and
@@ -182,8 +184,10 @@ class _Search:
                 p.loop_len)
         shape = (fr["ends"], fr["sums"], fr["triangles"], fr["up"], fr["rim_edges"], fr["slot"],
                  self.arc, self.first, fr["arc_limit"])
-        weights = (float(self.length), float(tol.SPREAD_PENALTY), float(COS_MIN),
-                   float(tol.SPREAD_MIN_AREA), float(tol.HOLE_EDGE_MIN))
+        o = self.options
+        weights = (float(self.length), float(o.spread.penalty),
+                   float(np.cos(np.radians(o.spread.angle_deg))), float(o.spread.min_area),
+                   float(o.boundary.hole_edge_min))
         return frame, path, shape, weights
 
     def settle(self, free, iterations):
@@ -206,16 +210,16 @@ class _Search:
         return self.value()
 
     def settle_whole(self) -> float:
-        """Settle every vertex, in up to ``SPREAD_SETTLE_ROUNDS`` rounds of at most
-        ``SPREAD_ITERATIONS`` steps while they lower the objective; returns it. A vertex moved
+        """Settle every vertex, in up to ``settle_rounds`` rounds of at most
+        ``iterations`` steps while they lower the objective; returns it. A vertex moved
         in its tangent plane and put back onto a curved surface can land worse: such a round
         is undone and tried again with half the steps."""
         best = self.value()
-        steps = tol.SPREAD_ITERATIONS
-        for _ in range(tol.SPREAD_SETTLE_ROUNDS):
+        steps = self.options.spread.iterations
+        for _ in range(self.options.spread.settle_rounds):
             saved = self.state()
             value = self.settle(np.ones(len(self.x), bool), steps)
-            if value > best - tol.SPREAD_MIN_GAIN:
+            if value > best - self.options.spread.min_gain:
                 if value > best:
                     self.restore(saved)
                 if steps == 1:
@@ -232,21 +236,22 @@ class _Search:
 
     # -- moves -----------------------------------------------------------------------------
     def run(self) -> bool:
-        """Settle, then (on at most ``SPREAD_MAX_TRIANGLES`` triangles) keep the first move
-        that lowers the objective until none does, at most ``SPREAD_MAX_MOVES``. Returns
+        """Settle, then (on at most ``max_triangles`` triangles) keep the first move
+        that lowers the objective until none does, at most ``max_moves``. Returns
         whether the edge CV fell with every figure kept."""
         start_cv = edge_cv(self.x, self.triangles)
         best = self.settle_whole()
         kept = 0
-        while kept < tol.SPREAD_MAX_MOVES and len(self.triangles) <= tol.SPREAD_MAX_TRIANGLES:
+        spread = self.options.spread
+        while kept < spread.max_moves and len(self.triangles) <= spread.max_triangles:
             found = False
             for move in self._moves():
                 saved = self.state()
                 near = self._apply(move)
                 if near is None:
                     continue
-                value = self.settle(near, tol.SPREAD_MOVE_ITERATIONS)
-                if value < best - tol.SPREAD_MIN_GAIN and self._valid():
+                value = self.settle(near, self.options.spread.move_iterations)
+                if value < best - self.options.spread.min_gain and self._valid():
                     best, found = value, True
                     kept += 1
                     break
@@ -258,14 +263,14 @@ class _Search:
         return self._valid() and edge_cv(self.x, self.triangles) < start_cv
 
     def _moves(self):
-        """Candidate moves on the edges more than ``SPREAD_MIN_DEVIATION`` off the mean length,
+        """Candidate moves on the edges more than ``min_deviation`` off the mean length,
         the farthest first: ``("flip", a, b)``, then ``("split", a, b)`` for a long edge or
         ``("collapse", a, b)`` (a into b) and ``("collapse", b, a)`` for a short one."""
         e = edge_topology(self.triangles)[0]
         d = np.linalg.norm(self.x[e[:, 0]] - self.x[e[:, 1]], axis=1)
         dev = d / d.mean() - 1
         order = np.argsort(-np.abs(dev), kind="stable")
-        for i in order[np.abs(dev[order]) > tol.SPREAD_MIN_DEVIATION]:
+        for i in order[np.abs(dev[order]) > self.options.spread.min_deviation]:
             a, b = e[i]
             yield ("flip", a, b)
             if dev[i] > 0:
@@ -305,7 +310,7 @@ class _Search:
             on_b = np.r_[on_b, len(both) == 1]
         off = abs(len(triangles) / self.ideal - 1)
         was = abs(len(self.triangles) / self.ideal - 1)
-        if (off > tol.DENSITY_COUNT_MARGIN and off >= was) or \
+        if (off > self.options.density.count_margin and off >= was) or \
                 not _topology_kept(triangles, on_b, len(on_b), self.euler, self.n_loops):
             return None
         if kind == "split":
@@ -333,11 +338,12 @@ class _Search:
         self.arc = np.r_[self.arc, t]
 
     def _valid(self) -> bool:
-        """The figures the search must keep: no angle under ``SLIVER_ANGLE_DEG``, at most
-        ``SPREAD_MAX_POOR`` under 30, no triangle against the surface, boundary edges of
-        ``HOLE_EDGE_MIN`` x L or more, no more of the outline cut off."""
+        """The figures the search must keep: no angle under ``sliver_angle_deg``, at most
+        ``max_poor`` under 30, no triangle against the surface, boundary edges of
+        ``hole_edge_min`` x L or more, no more of the outline cut off."""
         angle = triangle_angles_deg(self.x[self.triangles]).min(axis=1)
-        if angle.min() < tol.SLIVER_ANGLE_DEG or (angle < 30).mean() > tol.SPREAD_MAX_POOR:
+        o = self.options
+        if angle.min() < o.remesh.sliver_angle_deg or (angle < 30).mean() > o.spread.max_poor:
             return False
         fr = self._frame(self.on_b, whole=True)
         n = np.cross(self.x[self.triangles[:, 1]] - self.x[self.triangles[:, 0]],
@@ -348,7 +354,7 @@ class _Search:
             return False
         r = fr["rim_edges"]
         return bool((np.linalg.norm(self.x[r[:, 0]] - self.x[r[:, 1]], axis=1)
-                     >= tol.HOLE_EDGE_MIN * self.length).all())
+                     >= self.options.boundary.hole_edge_min * self.length).all())
 
 
 def _flipped(triangles, both, a, b):

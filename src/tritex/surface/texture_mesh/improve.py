@@ -6,14 +6,15 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .draft import Draft
+from .options import RelaxOptions
 
 
-def improve_texture_mesh(draft: Draft, rounds: int = 4) -> Draft:
+def improve_texture_mesh(draft: Draft, rounds: int = 4,
+                         options: RelaxOptions = RelaxOptions()) -> Draft:
     """Flip edges and relax vertices around poor triangles until nothing improves.
 
     Parameters
@@ -22,6 +23,8 @@ def improve_texture_mesh(draft: Draft, rounds: int = 4) -> Draft:
         Its boundary vertices are never moved.
     rounds : int
         Flip + relax rounds at most.
+    options : RelaxOptions
+        Its ``poor_angle_deg``.
 
     Returns
     -------
@@ -30,23 +33,26 @@ def improve_texture_mesh(draft: Draft, rounds: int = 4) -> Draft:
     """
     for _ in range(rounds):
         x, up = draft.positions, draft.up
-        draft = draft.with_triangles(flip_poor_edges(x, draft.triangles, up)[0])
-        poor = poor_triangles(x, draft.triangles, up)
+        draft = draft.with_triangles(flip_poor_edges(x, draft.triangles, up, options)[0])
+        poor = poor_triangles(x, draft.triangles, up, options)
         if not poor.any():
             break
-        draft = draft.moved(*_relax_around(draft, poor))
+        draft = draft.moved(*_relax_around(draft, poor, options))
     return draft
 
 
-def poor_triangles(x: np.ndarray, triangles: np.ndarray, up: np.ndarray) -> np.ndarray:
-    """(t,) bool: triangles with an angle under 30 or over 120 degrees, or folded over."""
+def poor_triangles(x: np.ndarray, triangles: np.ndarray, up: np.ndarray,
+                   options: RelaxOptions = RelaxOptions()) -> np.ndarray:
+    """(t,) bool: triangles with an angle under ``poor_angle_deg`` (30) or over 180 - twice it,
+    or folded over."""
     ang = triangle_angles_deg(x[triangles])
-    too_small = ang.min(axis=1) < tol.POOR_ANGLE_DEG
-    bad_angle = too_small | (ang.max(axis=1) > 180.0 - 2 * tol.POOR_ANGLE_DEG)
+    too_small = ang.min(axis=1) < options.poor_angle_deg
+    bad_angle = too_small | (ang.max(axis=1) > 180.0 - 2 * options.poor_angle_deg)
     return bad_angle | (facing(x, triangles, up) <= 0)
 
 
-def flip_poor_edges(x: np.ndarray, triangles: np.ndarray, up: np.ndarray):
+def flip_poor_edges(x: np.ndarray, triangles: np.ndarray, up: np.ndarray,
+                    options: RelaxOptions = RelaxOptions()):
     """Flip interior edges of poor triangles where that raises the smaller triangle's min angle.
 
     Parameters
@@ -71,7 +77,7 @@ def flip_poor_edges(x: np.ndarray, triangles: np.ndarray, up: np.ndarray):
         for k in range(3):
             sides[(tri[k], tri[(k + 1) % 3])] = f
     flips = 0
-    for f in np.flatnonzero(poor_triangles(x, triangles, up)).tolist():
+    for f in np.flatnonzero(poor_triangles(x, triangles, up, options)).tolist():
         for k in range(3):
             a, b = int(triangles[f, k]), int(triangles[f, (k + 1) % 3])
             h = sides.get((b, a))
@@ -106,7 +112,7 @@ def _flip_is_better(x, up, old, new) -> bool:
     return triangle_angles_deg(x[new]).min() > triangle_angles_deg(x[old]).min() + 1e-9
 
 
-def _relax_around(draft: Draft, poor):
+def _relax_around(draft: Draft, poor, options: RelaxOptions):
     """Move the free vertices of poor triangles and their neighbours to their neighbours'
     centroid within the tangent plane, then exactly back onto the surface: ``(faces, bary)``."""
     part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
@@ -133,7 +139,8 @@ def _relax_around(draft: Draft, poor):
     # smaller minimum angle (on a thin feature the closest point can jump to the far side).
     # Undoing one vertex can make a triangle of a neighbour that moved worse: repeat.
     while True:
-        worse = _worse_triangles(part, (faces, bary), (new_faces, new_bary), triangles)
+        worse = _worse_triangles(part, (faces, bary), (new_faces, new_bary), triangles,
+                                 options.poor_angle_deg)
         undo = np.zeros(k, bool)
         undo[triangles[worse].ravel()] = True
         undo &= (new_faces != faces) | (new_bary != bary).any(axis=1)
@@ -142,7 +149,7 @@ def _relax_around(draft: Draft, poor):
         new_faces[undo], new_bary[undo] = faces[undo], bary[undo]
 
 
-def _worse_triangles(part, old, new, triangles) -> np.ndarray:
+def _worse_triangles(part, old, new, triangles, poor_angle_deg: float) -> np.ndarray:
     """(t,) bool: triangles that fold or lose minimum angle going from ``old`` to ``new``
     vertex surface points (each a ``(faces, bary)`` pair)."""
     x0, x1 = surface_positions(part, *old), surface_positions(part, *new)
@@ -151,5 +158,5 @@ def _worse_triangles(part, old, new, triangles) -> np.ndarray:
     a0 = triangle_angles_deg(x0[triangles]).min(axis=1)
     a1 = triangle_angles_deg(x1[triangles]).min(axis=1)
     was_fine = f0 > 0
-    return was_fine & ((f1 <= 0) | (a1 < np.minimum(a0, tol.POOR_ANGLE_DEG)))
+    return was_fine & ((f1 <= 0) | (a1 < np.minimum(a0, poor_angle_deg)))
 

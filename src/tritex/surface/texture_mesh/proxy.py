@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import tolerances as tol
 from ...mesh import Mesh
 from ...mesh.topology import (
     boundary_loops,
@@ -41,10 +40,13 @@ from ...mesh.topology import (
     split_triangles,
     unique_rows,
 )
+from .options import TextureMeshOptions
 from .thickness import thin_vertices
 
 
-def remesh_source(part: Mesh, length: float) -> tuple[np.ndarray, np.ndarray]:
+def remesh_source(part: Mesh, length: float,
+                  options: TextureMeshOptions = TextureMeshOptions()
+                  ) -> tuple[np.ndarray, np.ndarray]:
     """The mesh to remesh ``part`` from at edge length ``length``: ``part`` or a decimated copy.
 
     Parameters
@@ -53,26 +55,29 @@ def remesh_source(part: Mesh, length: float) -> tuple[np.ndarray, np.ndarray]:
         One connected component of the input.
     length : float
         Target texture edge length ``L``.
+    options : TextureMeshOptions
+        Its ``proxy``, ``remesh.source_max_edge`` and ``thin``.
 
     Returns
     -------
     vertices : (n, 3) float64
     faces : (m, 3) int64
-        ``part``'s own arrays, edges longer than ``SOURCE_MAX_EDGE x length`` split; or a
-        copy with ``PROXY_FACES_PER_TRIANGLE`` faces per texture triangle when ``part`` has
-        at least twice that many and at least ``PROXY_MIN_FACES`` (closed) or
-        ``PROXY_OPEN_MIN_FACES`` (with boundary loops), and the copy keeps its topology.
+        ``part``'s own arrays, edges longer than ``source_max_edge x length`` split; or a
+        copy with ``faces_per_triangle`` faces per texture triangle when ``part`` has
+        at least twice that many and at least ``min_faces`` (closed) or
+        ``open_min_faces`` (with boundary loops), and the copy keeps its topology.
     """
     triangles = part.area / (np.sqrt(3) / 4 * length * length)
-    n_faces = int(tol.PROXY_FACES_PER_TRIANGLE * triangles)
+    o = options.proxy
+    n_faces = int(o.faces_per_triangle * triangles)
     if part.boundary_loops:
-        if len(part.faces) >= max(tol.PROXY_OPEN_MIN_FACES, 2 * n_faces):
-            copy = _open_copy(part, length, n_faces)
+        if len(part.faces) >= max(o.open_min_faces, 2 * n_faces):
+            copy = _open_copy(part, (length, options), n_faces)
             if copy is not None:
                 return copy
-    elif len(part.faces) >= max(tol.PROXY_MIN_FACES, 2 * n_faces):
+    elif len(part.faces) >= max(o.min_faces, 2 * n_faces):
         return _closed_copy(part, n_faces)
-    return split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length)
+    return split_long_edges(part.vertices, part.faces, options.remesh.source_max_edge * length)
 
 
 def _closed_copy(part: Mesh, n_faces: int):
@@ -92,11 +97,12 @@ def _closed_copy(part: Mesh, n_faces: int):
     return part.vertices, part.faces
 
 
-def _open_copy(part: Mesh, length: float, n_faces: int):
+def _open_copy(part: Mesh, scale, n_faces: int):
     """``(vertices, faces)``: ``part``, which has boundary loops, decimated by quadric
     collapses to about ``n_faces`` faces in all, but for the faces on parts thinner than
-    ``THIN_THICKNESS x length`` and within ``PROXY_OPEN_RIM x length`` of a loop, which are
-    kept as they are; None when that would not halve the others or breaks the topology.
+    ``thickness x L`` and within ``open_rim x L`` of a loop, which are kept as they are; None
+    when that would not halve the others or breaks the topology. ``scale`` is
+    ``(L, TextureMeshOptions)``.
 
     The kept faces are cut off first, so that their rim is a border too: the collapses
     (``preserve_border``) then move no vertex of theirs or of the loops, and the copy shares
@@ -107,12 +113,13 @@ def _open_copy(part: Mesh, length: float, n_faces: int):
     import fast_simplification
     from scipy.spatial import cKDTree
 
+    length, options = scale
     rim = cKDTree(part.vertices[np.concatenate(part.boundary_loops)])
     near_rim = np.isfinite(rim.query(part.vertices,
-                                     distance_upper_bound=tol.PROXY_OPEN_RIM * length)[0])
+                                     distance_upper_bound=options.proxy.open_rim * length)[0])
     if near_rim[part.faces].any(axis=1).sum() >= n_faces:  # before the rays, which cost more
         return None
-    kept = (thin_vertices(part, length) | near_rim)[part.faces].any(axis=1)
+    kept = (thin_vertices(part, length, options.thin) | near_rim)[part.faces].any(axis=1)
     target = n_faces - int(kept.sum())
     if target <= 0 or 2 * target > len(part.faces) - kept.sum():
         return None

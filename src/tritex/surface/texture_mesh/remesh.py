@@ -46,7 +46,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ... import tolerances as tol
 from ..._numba import njit
 from ...errors import MeshError
 from ...mesh import Mesh
@@ -67,6 +66,7 @@ from .density import collapsed_crowded_vertices, rebalanced_density
 from .draft import Draft
 from .edge_spread import evened_edge_lengths
 from .improve import improve_texture_mesh
+from .options import BoundaryOptions, RemeshOptions, TextureMeshOptions
 from .proxy import remesh_source, split_long_edges
 from .sideways import fix_sideways_triangles
 from .thickness import thin_vertices
@@ -84,7 +84,8 @@ class ComponentRefinement:
 
 
 def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
-                        refine_thin: bool = False) -> TextureMesh:
+                        refine_thin: bool = False,
+                        options: TextureMeshOptions = TextureMeshOptions()) -> TextureMesh:
     """Texture mesh of every component of ``mesh`` at target edge length ``edge_length``.
 
     Parameters
@@ -94,6 +95,9 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
         Target edge length ``L`` in mesh units.
     seed : int
         Seeds the phase of the boundary resampling.
+    refine_thin : bool
+        Remesh thin parts denser from the start.
+    options : TextureMeshOptions
 
     Returns
     -------
@@ -105,9 +109,9 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
         part = _component(mesh, face_ids)
-        dense = (lambda h, p=part: (thin_vertices(p, h), tol.THIN_REFINE)) if refine_thin \
-            else None
-        draft, refined = _component_texture_mesh(part, edge_length, rng, comp, dense)
+        dense = (lambda h, p=part: (thin_vertices(p, h, options.thin), options.thin.refine)) \
+            if refine_thin else None
+        draft, refined = _component_texture_mesh(part, (edge_length, options), rng, comp, dense)
         if refined is not None:
             refinements.append(refined)
         parts.append((face_ids[draft.faces], draft.bary, draft.triangles, draft.on_boundary))
@@ -115,8 +119,10 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
                        refinements=tuple(refinements), thin_parts_refined=refine_thin)
 
 
-def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh | None:
-    """``tm`` with each closed component that has thin parts within ``THIN_NEAR x L`` of
+def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray,
+                           options: TextureMeshOptions = TextureMeshOptions()
+                           ) -> TextureMesh | None:
+    """``tm`` with each closed component that has thin parts within ``thin.near x L`` of
     ``points`` remeshed denser there and near the places refined before
     (:func:`_remesh_denser`), the other components as they are; None when no point is near a
     thin part of a closed component or farther than that from the places refined before.
@@ -131,6 +137,8 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
     tm : TextureMesh
     points : (m, 3) float64
         Places on ``tm.mesh`` (the ends of defective texture edges).
+    options : TextureMeshOptions
+        Its ``thin`` parts, and the knobs of the rebuild.
 
     Returns
     -------
@@ -139,7 +147,8 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
     """
     from scipy.spatial import cKDTree
 
-    reach = tol.THIN_NEAR * tm.edge_length
+    thin = options.thin
+    reach = thin.near * tm.edge_length
     if len(tm.refined_near):
         points = points[cKDTree(tm.refined_near).query(points)[0] > reach]
     if tm.thin_parts_refined or not len(points):
@@ -150,18 +159,20 @@ def refine_thin_parts_near(tm: TextureMesh, points: np.ndarray) -> TextureMesh |
         if part.boundary_loops:
             return None
         new = cKDTree(points).query(part.vertices)[0] <= reach
-        if not (new & thin_vertices(part, tm.edge_length)).any():
+        if not (new & thin_vertices(part, tm.edge_length, thin)).any():
             return None
         near = cKDTree(places).query(part.vertices)[0] <= reach
-        return lambda h: (near & thin_vertices(part, h), tol.THIN_REPAIR_REFINE)
+        return lambda h: (near & thin_vertices(part, h, thin), thin.repair_refine)
 
-    return _rebuilt_components(tm, dense, places)
+    return _rebuilt_components(tm, dense, places, options=options)
 
 
-def refine_cut_off_tips(tm: TextureMesh, near: float = tol.TIP_NEAR,
-                        refine: float = tol.TIP_REFINE, seed: int = 0) -> TextureMesh | None:
+def refine_cut_off_tips(tm: TextureMesh, near: float | None = None, refine: float | None = None,
+                        seed: int = 0, options: TextureMeshOptions = TextureMeshOptions()
+                        ) -> TextureMesh | None:
     """``tm`` with each component that it cuts a tip off (:func:`cut_off_tips`) remeshed at
-    ``L / refine`` within ``near x L`` of the tips; None when there is none.
+    ``L / refine`` within ``near x L`` of the tips (by default ``options.thin.tip_refine`` and
+    ``tip_near``); None when there is none.
 
     A claw thinner than L is spanned by one texture triangle whose patch wraps the whole claw
     and holds much of the distortion. Smaller texture triangles there follow the claw instead.
@@ -178,7 +189,9 @@ def refine_cut_off_tips(tm: TextureMesh, near: float = tol.TIP_NEAR,
     """
     from scipy.spatial import cKDTree
 
-    tips = cut_off_tips(tm, (near + 1) * tm.edge_length)
+    near = options.thin.tip_near if near is None else near
+    refine = options.thin.tip_refine if refine is None else refine
+    tips = cut_off_tips(tm, (near + 1) * tm.edge_length, options)
     if not len(tips):
         return None
     places = np.vstack([tm.refined_near, tips])
@@ -187,14 +200,15 @@ def refine_cut_off_tips(tm: TextureMesh, near: float = tol.TIP_NEAR,
         fine = cKDTree(tips).query(part.vertices)[0] <= near * tm.edge_length
         return (lambda h: (fine, refine)) if fine.any() else None
 
-    return _rebuilt_components(tm, dense, places, np.random.default_rng(seed))
+    return _rebuilt_components(tm, dense, places, np.random.default_rng(seed), options)
 
 
-def cut_off_tips(tm: TextureMesh, clearance: float = 0.0) -> np.ndarray:
+def cut_off_tips(tm: TextureMesh, clearance: float = 0.0,
+                 options: TextureMeshOptions = TextureMeshOptions()) -> np.ndarray:
     """(p, 3) float64: the tips of the parts of ``tm.mesh`` that ``tm`` leaves out, farther
-    than ``TIP_DISTANCE x L`` from its triangles (claws, ear tips) and farther than
+    than ``ThinPartOptions.tip_distance x L`` from its triangles (claws, ear tips) and farther than
     ``clearance`` (mesh units) from the boundary loops: the farthest input vertices, greedily,
-    each at least ``TIP_SPACING x L`` from the others.
+    each at least ``tip_spacing x L`` from the others.
     """
     import igl
     from scipy.spatial import cKDTree
@@ -203,7 +217,7 @@ def cut_off_tips(tm: TextureMesh, clearance: float = 0.0) -> np.ndarray:
     x = surface_positions(mesh, tm.faces, tm.bary)
     d2, _, _ = igl.point_mesh_squared_distance(mesh.vertices, x, tm.triangles)
     d = np.sqrt(np.asarray(d2))
-    far = np.flatnonzero(d > tol.TIP_DISTANCE * length)
+    far = np.flatnonzero(d > options.thin.tip_distance * length)
     rims = np.concatenate(mesh.boundary_loops) if mesh.boundary_loops else np.zeros(0, np.int64)
     if len(rims):  # a tip's fine remesh must not reach a hole, which is resampled at L
         clear = cKDTree(mesh.vertices[rims]).query(mesh.vertices[far])[0]
@@ -215,11 +229,13 @@ def cut_off_tips(tm: TextureMesh, clearance: float = 0.0) -> np.ndarray:
     for i in range(len(far)):
         if not taken[i]:
             chosen.append(far[i])
-            taken[tree.query_ball_point(mesh.vertices[far[i]], tol.TIP_SPACING * length)] = True
+            spacing = options.thin.tip_spacing * length
+            taken[tree.query_ball_point(mesh.vertices[far[i]], spacing)] = True
     return mesh.vertices[np.array(chosen, np.int64)]
 
 
-def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None):
+def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None,
+                        options: TextureMeshOptions = TextureMeshOptions()):
     """``tm`` with each component for which ``dense(part)`` gives a rule (see
     :func:`_component_texture_mesh`) remeshed by it, the others as they are; None when no
     component is rebuilt. ``rng`` draws the resampling of the rebuilt components' boundary
@@ -235,7 +251,7 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None):
         built = None
         if rule is not None:
             try:
-                built = _component_texture_mesh(part, tm.edge_length, rng, comp, rule)
+                built = _component_texture_mesh(part, (tm.edge_length, options), rng, comp, rule)
             except MeshError:  # no denser remesh makes it valid: it stays as it is
                 pass
         if built is None:
@@ -284,50 +300,54 @@ def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
     return Mesh(mesh.vertices[used], inverse.reshape(-1, 3), mesh.name)
 
 
-def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dense=None):
-    """``(Draft, ComponentRefinement or None)`` of one component;
+def _component_texture_mesh(part: Mesh, scale, rng, comp: int, dense=None):
+    """``(Draft, ComponentRefinement or None)`` of one component at ``scale``, ``(L,
+    TextureMeshOptions)``;
     ``dense(length)``, given, says which input vertices of a closed ``part`` keep the vertices
     of a finer remesh, and how much finer: ``((n,) bool, factor)``.
 
-    A component with boundary loops is drawn up to ``BOUNDARY_DRAWS`` times at each length
+    A component with boundary loops is drawn up to ``boundary_draws`` times at each length
     (each draw a new phase of every loop's samples) while its draws fold triangles at a loop
-    or have an angle under ``SLIVER_ANGLE_DEG``, and the valid draw with the largest least
-    angle is kept; other folds (a limb thinner than L) are refined at once. Redraw before
-    refining: a small hole's folds and slivers depend on the phase of its samples
+    or have an angle under ``sliver_angle_deg`` (:class:`RemeshOptions`), and the valid draw
+    with the largest least angle is kept; other folds (a limb thinner than L) are refined at
+    once. Redraw before refining: a small hole's folds and slivers depend on the phase of its
+    samples
     (docs/decisions.md, holes)."""
+    edge_length, options = scale
+    o = options.remesh
     length, first_problem, best, draws, lengths = edge_length, None, None, 0, 0
-    while lengths < tol.REFINE_MAX_TRIES:
+    while lengths < o.refine_max_tries:
         if draws == 0:
-            first = _first_remesh(part, length, dense)
-        draw, problem = _try_length(part, length, rng, first)
+            first = _first_remesh(part, (length, options), dense)
+        draw, problem = _try_length(part, (length, options), rng, first)
         draws += 1
         if problem is None:
             least = _least_angle(draw)
             if best is None or least > best[0]:
                 best = (least, length, draw)
         first_problem = first_problem or problem
-        redraw = (bool(part.boundary_loops) and draws < tol.BOUNDARY_DRAWS
-                  and (problem is None or _folds_at_loops(draw)))
-        if best is not None and (best[0] >= tol.SLIVER_ANGLE_DEG or not redraw):
+        redraw = (bool(part.boundary_loops) and draws < o.boundary_draws
+                  and (problem is None or _folds_at_loops(draw, o.folded_facing)))
+        if best is not None and (best[0] >= o.sliver_angle_deg or not redraw):
             _, length, draw = best
             refined = None
             if length < edge_length:
                 refined = ComponentRefinement(comp, float(length), first_problem)
             return draw, refined
         if not redraw:
-            length, lengths, draws = length / tol.REFINE_FACTOR, lengths + 1, 0
+            length, lengths, draws = length / o.refine_factor, lengths + 1, 0
     raise MeshError(
         f"{part.name}: component {comp} cannot carry a valid texture mesh even at edge length "
-        f"{length * tol.REFINE_FACTOR:.4g} ({first_problem}); the component is degenerate or "
+        f"{length * o.refine_factor:.4g} ({first_problem}); the component is degenerate or "
         "self-intersecting: repair or remove it."
     )
 
 
-def _folds_at_loops(draft: Draft) -> bool:
-    """Whether the texture mesh folds triangles over against the surface, each of them with a
-    corner on a boundary loop."""
+def _folds_at_loops(draft: Draft, folded_facing: float) -> bool:
+    """Whether the texture mesh folds triangles over against the surface (a cosine at most
+    ``folded_facing``), each of them with a corner on a boundary loop."""
     cos = facing(draft.positions, draft.triangles, draft.up)
-    folded = draft.triangles[cos <= tol.FOLDED_FACING]
+    folded = draft.triangles[cos <= folded_facing]
     return bool(len(folded)) and bool(draft.on_boundary[folded].any(axis=1).all())
 
 
@@ -336,85 +356,93 @@ def _least_angle(draft: Draft) -> float:
     return float(triangle_angles_deg(draft.positions[draft.triangles]).min())
 
 
-def _first_remesh(part: Mesh, length: float, dense):
+def _first_remesh(part: Mesh, scale, dense):
     """``(u, triangles, kept)``: the remesh of ``part`` at ``length`` that no draw changes (the
     denser one of :func:`_remesh_denser` with the positions it kept, or the plain one and None),
-    made once for all the draws at that length (it is most of a draw's time)."""
+    made once for all the draws at that length (it is most of a draw's time); ``scale`` is
+    ``(L, TextureMeshOptions)``."""
+    length, options = scale
     fine, factor = (None, 1.0) if dense is None else dense(length)
     if fine is not None and fine.any():
-        return _remesh_denser(part, length, fine, factor)
-    return *_remesh(*remesh_source(part, length), length, tol.REMESH_ITERATIONS), None
+        return _remesh_denser(part, scale, fine, factor)
+    return *_remesh(*remesh_source(part, length, options), length,
+                    options.remesh.iterations), None
 
 
-def _try_length(part: Mesh, length: float, rng, first):
+def _try_length(part: Mesh, scale, rng, first):
+    length, options = scale
     u, triangles, kept = first
     if kept is not None:
         if part.boundary_loops:
-            u, triangles = _resampled_keeping_fine(part, u, triangles, length, kept, rng)
+            u, triangles = _resampled_keeping_fine(part, (u, triangles), scale, kept, rng)
     else:
         if part.boundary_loops:
-            u, triangles = resample_boundary_loops(part, u, triangles, length, rng)
-            u, triangles = _remesh(u, triangles, length, tol.REMESH_BOUNDARY_ITERATIONS)
-        u, triangles = _calibrate_count(part, u, triangles, length)
+            u, triangles = resample_boundary_loops(part, u, triangles, length, rng,
+                                                   options.boundary)
+            u, triangles = _remesh(u, triangles, length, options.remesh.boundary_iterations)
+        u, triangles = _calibrate_count(part, u, triangles, (length, options.remesh))
     faces, bary, _ = closest_surface_points(part, u)
     on_b = np.zeros(len(u), bool)
     for loop in boundary_loops(triangles):
         on_b[loop] = True
-    improved = improve_texture_mesh(Draft(part, faces, bary, triangles, on_b), tol.IMPROVE_ROUNDS)
-    regular = _regularise(improved, length)
+    improved = improve_texture_mesh(Draft(part, faces, bary, triangles, on_b),
+                                    options.relax.improve_rounds, options.relax)
+    regular = _regularise(improved, scale)
     if part.boundary_loops:
         regular = rebalanced_density(
             regular, length, lambda d, band: _regularise(
-                d, length, tol.DENSITY_REGULARISE_ROUNDS, band),
-            _hole_vertices(part))
-    regular = _without_sideways(regular, length)
-    regular = _without_slivers(regular, length)
+                d, scale, options.density.regularise_rounds, band),
+            _hole_vertices(part), options)
+    regular = _without_sideways(regular, scale)
+    regular = _without_slivers(regular, scale)
     if kept is None:  # a remesh made denser on purpose is not evened out
-        regular = evened_edge_lengths(regular, length)
-    problem = _problem(regular)
+        regular = evened_edge_lengths(regular, length, options)
+    problem = _problem(regular, options.remesh)
     if problem is None:
         return regular, None
     # Relaxing a star wrapped round a limb thinner than L can fold it: judge the texture mesh
     # as it was before, and keep that one if it is valid.
-    return improved, _problem(improved)
+    return improved, _problem(improved, options.remesh)
 
 
-def _without_sideways(draft: Draft, length: float) -> Draft:
+def _without_sideways(draft: Draft, scale) -> Draft:
     """``draft`` with texture triangles laid sideways across thin limbs collapsed or split away
     (:func:`~tritex.surface.texture_mesh.sideways.fix_sideways_triangles`) and the mesh
     regularised again, when that leaves fewer of them; else as given. More than
-    ``SIDEWAYS_MAX_FRACTION`` of them say the scale is too coarse for the component, which
-    :func:`_problem` then refines: they are left for it to see."""
+    ``RemeshOptions.sideways_max_fraction`` of them say the scale is too coarse for the
+    component, which :func:`_problem` then refines: they are left for it to see."""
 
     def sideways(d):
         return int((facing(d.positions, d.triangles, d.up) <= 0).sum())
 
+    options = scale[1]
     before = sideways(draft)
-    if before == 0 or before > tol.SIDEWAYS_MAX_FRACTION * len(draft.triangles):
+    if before == 0 or before > options.remesh.sideways_max_fraction * len(draft.triangles):
         return draft
-    fixed = _regularise(fix_sideways_triangles(draft), length)
+    fixed = _regularise(fix_sideways_triangles(draft, options.sideways), scale)
     return fixed if sideways(fixed) < before else draft
 
 
-def _without_slivers(draft: Draft, length: float) -> Draft:
+def _without_slivers(draft: Draft, scale) -> Draft:
     """``draft`` with the crowded interior vertices round triangles with an angle under
-    ``SLIVER_ANGLE_DEG`` collapsed into a neighbour
+    ``RemeshOptions.sliver_angle_deg`` collapsed into a neighbour
     (:func:`~tritex.surface.texture_mesh.density.collapsed_crowded_vertices`, which lowers no
     star's least angle), when that raises the least angle; else as given. At a hole about L
     across, an interior vertex left close to a loop vertex makes slivers."""
+    length, options = scale
+    sliver = options.remesh.sliver_angle_deg
     angle = triangle_angles_deg(draft.positions[draft.triangles]).min(axis=1)
-    if angle.min() >= tol.SLIVER_ANGLE_DEG:
+    if angle.min() >= sliver:
         return draft
     ends = np.zeros(len(draft.faces), bool)
-    ends[draft.triangles[angle < tol.SLIVER_ANGLE_DEG]] = True
-    fixed, n = collapsed_crowded_vertices(draft, length, 0, ends)
+    ends[draft.triangles[angle < sliver]] = True
+    fixed, n = collapsed_crowded_vertices(draft, length, 0, ends, options)
     if n and _least_angle(fixed) > angle.min():
         return fixed
     return draft
 
 
-def _regularise(draft: Draft, length: float, rounds: int = tol.REGULARISE_ROUNDS,
-                band=None) -> Draft:
+def _regularise(draft: Draft, scale, rounds: int | None = None, band=None) -> Draft:
     """Valence flips, then ``rounds`` rounds of conformal relaxation of the interior vertices
     and slides of the boundary ones; flips and relaxation only within ``band`` (k,) bool, when
     given.
@@ -422,10 +450,10 @@ def _regularise(draft: Draft, length: float, rounds: int = tol.REGULARISE_ROUNDS
     Parameters
     ----------
     draft : Draft
-    length : float
-        Target edge length ``L``.
-    rounds : int
-        Relaxation and slide rounds.
+    scale : tuple
+        ``(L, TextureMeshOptions)``: the target edge length and the stage's options.
+    rounds : int, optional
+        Relaxation and slide rounds (default ``RelaxOptions.rounds``).
     band : (k,) bool, optional
         The vertices that flips and relaxation may touch; all when not given.
 
@@ -434,15 +462,18 @@ def _regularise(draft: Draft, length: float, rounds: int = tol.REGULARISE_ROUNDS
     Draft
         The vertices moved on the surface, and the triangles after the flips.
     """
+    length, options = scale
+    rounds = options.relax.rounds if rounds is None else rounds
     part, on_b = draft.part, draft.on_boundary
     draft = draft.with_triangles(flip_valence(draft.positions, draft.triangles, draft.up, on_b,
-                                              band))
+                                              band, options.flips))
     loops = boundary_loops(draft.triangles)
-    path = BoundaryPath(part, _hole_loops(part)) if loops else None
+    path = BoundaryPath(part, _hole_loops(part), options.slides) if loops else None
     for _ in range(rounds):
-        draft = relax_conformal(draft, tol.RELAX_SWEEPS, None if band is None else on_b | ~band)
+        draft = relax_conformal(draft, options.relax.sweeps,
+                                None if band is None else on_b | ~band, options.relax)
         if loops:
-            draft = slide_boundary(draft, (loops, path), length)
+            draft = slide_boundary(draft, (loops, path), length, options)
     return draft
 
 
@@ -467,7 +498,7 @@ def _remesh(u, triangles, length, iterations, feature=None):
     return np.asarray(u, np.float64), np.asarray(triangles, np.int64)
 
 
-def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
+def _remesh_denser(part: Mesh, scale, fine: np.ndarray, factor: float):
     """Remesh at ``length`` everywhere but where ``fine`` (n,) bool marks input vertices (thin
     parts: fingers, ears, handles a few L round), which keep the vertices of a remesh at
     ``length / factor`` (fixed as feature vertices), so that texture edges there stay short
@@ -475,27 +506,28 @@ def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float):
 
     Only the faces near a marked vertex (:func:`_faces_near`) are remeshed finely (their outer
     rim kept), and the result is sewn back into the rest of ``part`` before the coarse pass.
-    Edges longer than ``SOURCE_MAX_EDGE x length`` are split first
+    Edges longer than ``source_max_edge x L`` are split first
     (:func:`~tritex.surface.texture_mesh.proxy.split_long_edges`), the new vertices marked like the
     input vertex nearest to them, so that a thin part whose faces are longer than L still has
     faces to remesh finely (docs/decisions.md, proxy).
 
     Returns ``(u (n', 3) float64, triangles (m', 3) int64, kept (k, 3) float64)``: the mesh and the
-    positions of the fine vertices it kept.
+    positions of the fine vertices it kept. ``scale`` is ``(L, TextureMeshOptions)``.
     """
     from scipy.spatial import cKDTree
 
-    u, triangles = split_long_edges(part.vertices, part.faces, tol.SOURCE_MAX_EDGE * length)
+    length, options = scale
+    o = options.remesh
+    u, triangles = split_long_edges(part.vertices, part.faces, o.source_max_edge * length)
     if len(u) > len(fine):  # the midpoints, appended after the input's vertices
         fine = np.r_[fine, fine[cKDTree(part.vertices).query(u[len(fine):])[1]]]
     near = _faces_near(u, triangles, fine, length)
-    fine_u, fine_g = _spliced_remesh(u, triangles, near, length / factor)
+    fine_u, fine_g = _spliced_remesh(u, triangles, near, (length / factor, o.iterations))
     _, nearest = cKDTree(u).query(fine_u)
     keep = fine[nearest]
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
         return fine_u, fine_g, fine_u
-    u, triangles = _remesh(fine_u, fine_g, length, tol.REMESH_ITERATIONS,
-                           feature=np.flatnonzero(keep))
+    u, triangles = _remesh(fine_u, fine_g, length, o.iterations, feature=np.flatnonzero(keep))
     return u, triangles, fine_u[keep]
 
 
@@ -519,29 +551,29 @@ def _faces_near(u: np.ndarray, triangles: np.ndarray, marked: np.ndarray,
     return inside
 
 
-def _resampled_keeping_fine(part: Mesh, u, triangles, length: float, kept: np.ndarray, rng):
-    """The boundary loops of a denser remesh resampled at ``length``, and the interior next to
-    them settled again, its vertices at the fine positions ``kept`` (k, 3) staying where they
-    are."""
+def _resampled_keeping_fine(part: Mesh, remeshed, scale, kept: np.ndarray, rng):
+    """The boundary loops of a denser remesh ``(u, triangles)`` resampled at ``scale`` ``(L,
+    TextureMeshOptions)``, and the interior next to them settled again, its vertices at the
+    fine positions ``kept`` (k, 3) staying where they are."""
     from scipy.spatial import cKDTree
 
-    u, triangles = resample_boundary_loops(part, u, triangles, length, rng)
+    length, options = scale
+    u, triangles = resample_boundary_loops(part, *remeshed, length, rng, options.boundary)
     dist, _ = cKDTree(kept).query(u) if len(kept) else (np.full(len(u), np.inf), None)
-    return _remesh(u, triangles, length, tol.REMESH_BOUNDARY_ITERATIONS,
+    return _remesh(u, triangles, length, options.remesh.boundary_iterations,
                    feature=np.flatnonzero(dist == 0.0))
 
 
-def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray,
-                    length: float):
+def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray, at):
     """The mesh ``vertices`` (n, 3), ``faces`` (m, 3) with its faces ``inside`` (m,) bool
-    remeshed at ``length`` and the rest as they are: ``(u (n', 3) float64, triangles (m', 3)
-    int64)``.
+    remeshed at ``at`` ``(length, iterations)`` and the rest as they are: ``(u (n', 3)
+    float64, triangles (m', 3) int64)``.
     The remesher keeps the rim of the inside faces where it is (its first vertices, in order),
     so both sides share it exactly."""
     if not inside.any():  # the remesher crashes on an empty mesh
         return vertices, faces
     used, local = np.unique(faces[inside], return_inverse=True)
-    u, triangles = _remesh(vertices[used], local.reshape(-1, 3), length, tol.REMESH_ITERATIONS)
+    u, triangles = _remesh(vertices[used], local.reshape(-1, 3), *at)
     if inside.all():
         return u, triangles
     rim = used[np.unique(np.concatenate(boundary_loops(local.reshape(-1, 3))))]
@@ -553,26 +585,28 @@ def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray,
     return np.vstack([u, vertices[kept]]), np.vstack([triangles, index[outside]])
 
 
-def _calibrate_count(part: Mesh, u, triangles, length):
+def _calibrate_count(part: Mesh, u, triangles, at: tuple[float, RemeshOptions]):
     """Remesh the coarse result at a corrected length until the triangle count is close to
     ``area / (sqrt(3)/4 L^2)``.
 
     Chords of a detailed surface (armadillo) or across sharp creases (fandisk, a tetrahedron)
     cover less area than the surface, so the remesher's count falls short of the target; the
-    coarse mesh is small, so correcting on it costs little.
+    coarse mesh is small, so correcting on it costs little. ``at`` is ``(L, RemeshOptions)``.
     """
+    length, o = at
     target = part.area / (np.sqrt(3) / 4 * length * length)
     h = length
-    for _ in range(tol.REMESH_CALIBRATION_ROUNDS):
+    for _ in range(o.calibration_rounds):
         ratio = len(triangles) / target
-        if abs(ratio - 1.0) <= tol.REMESH_COUNT_TOLERANCE:
+        if abs(ratio - 1.0) <= o.count_tolerance:
             break
         h *= float(np.clip(np.sqrt(ratio), 0.6, 1.5))
-        u, triangles = _remesh(u, triangles, h, tol.REMESH_BOUNDARY_ITERATIONS)
+        u, triangles = _remesh(u, triangles, h, o.boundary_iterations)
     return u, triangles
 
 
-def resample_boundary_loops(part: Mesh, u: np.ndarray, triangles: np.ndarray, length: float, rng):
+def resample_boundary_loops(part: Mesh, u: np.ndarray, triangles: np.ndarray, length: float, rng,
+                            options: BoundaryOptions = BoundaryOptions()):
     """Resample every boundary loop of a remesh of ``part`` at spacing close to ``length``.
 
     Vertices stay on the loops' polylines: long edges are split, vertices nearest to target
@@ -592,6 +626,7 @@ def resample_boundary_loops(part: Mesh, u: np.ndarray, triangles: np.ndarray, le
     length : float
     rng : numpy.random.Generator
         Draws the phase of the targets along each loop.
+    options : BoundaryOptions
 
     Returns
     -------
@@ -608,9 +643,10 @@ def resample_boundary_loops(part: Mesh, u: np.ndarray, triangles: np.ndarray, le
         p = u[loop]
         s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
         if hole_of(p).mean() > 0.5:  # a hole: the surface lies outside the loop
-            targets = equal_chord_parameters(p, s, length, rng.uniform(), normals[loop])
+            targets = equal_chord_parameters(p, s, length, rng.uniform(), normals[loop], options)
         else:
-            targets = boundary_sample_parameters(p, s, normals[loop], length, rng.uniform())
+            targets = boundary_sample_parameters(p, s, normals[loop], length, rng.uniform(),
+                                                 options)
         gap = _circular(s[:-1, None] - targets[None, :], s[-1])
         kept, first = np.unique(np.argmin(np.abs(gap), axis=0), return_index=True)
         if len(kept) < 3:
@@ -713,19 +749,21 @@ def _collapse(triangles, alive, star, v, k) -> bool:
 
 
 def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: float,
-                           normals: np.ndarray | None = None):
+                           normals: np.ndarray | None = None,
+                           options: BoundaryOptions = BoundaryOptions()):
     """:func:`_equal_chords` from ``phase``, or, where a chord comes out under
-    ``HOLE_EDGE_MIN x length`` (a hole about L across that wiggles), from whichever of
-    ``HOLE_PHASES`` phases spread from it gives the longest shortest chord."""
-    best = _equal_chords(p, s, length, phase, normals)
-    if _shortest_chord(p, s, best) >= tol.HOLE_EDGE_MIN * length:
+    ``hole_edge_min x length`` (a hole about L across that wiggles), from whichever of
+    ``hole_phases`` phases spread from it gives the longest shortest chord."""
+    best = _equal_chords(p, s, (length, options), phase, normals)
+    if _shortest_chord(p, s, best) >= options.hole_edge_min * length:
         return best
-    tries = [best] + [_equal_chords(p, s, length, (phase + k / tol.HOLE_PHASES) % 1.0, normals)
-                      for k in range(1, tol.HOLE_PHASES)]
+    n = options.hole_phases
+    tries = [best] + [_equal_chords(p, s, (length, options), (phase + k / n) % 1.0, normals)
+                      for k in range(1, n)]
     return max(tries, key=lambda t: _shortest_chord(p, s, t))
 
 
-def _equal_chords(p: np.ndarray, s: np.ndarray, length: float, phase: float,
+def _equal_chords(p: np.ndarray, s: np.ndarray, at, phase: float,
                   normals: np.ndarray | None = None):
     """Arc-length parameters of points on a closed polyline whose consecutive chords are equal.
 
@@ -740,18 +778,19 @@ def _equal_chords(p: np.ndarray, s: np.ndarray, length: float, phase: float,
         Loop vertices in order.
     s : (k + 1,) float64
         Cumulative arc length, ``s[0] = 0``, ``s[k]`` the perimeter.
-    length : float
-        Target chord.
+    at : tuple
+        ``(length, BoundaryOptions)``: the target chord and the bulge and edge bars.
     phase : float
         In [0, 1): where the first point sits, as a fraction of the first step.
     normals : (k, 3) float64, optional
         Surface normal at each loop vertex; given, no arc may bulge into the surface by more
-        than ``BOUNDARY_BULGE_MAX`` of its chord (more points are taken where it would).
+        than ``bulge_max`` of its chord (more points are taken where it would).
 
     Returns
     -------
     (n,) float64 increasing parameters in [0, perimeter).
     """
+    length, options = at
     total = s[-1]
     start = phase * total / max(3, int(round(total / length)))
     n = max(3, int(round(total / length)))
@@ -769,14 +808,14 @@ def _equal_chords(p: np.ndarray, s: np.ndarray, length: float, phase: float,
             best, best_score = params, score
     # Where a hole's loop bulges into the surface (a hole only a few L round), an interior texture
     # vertex next to an edge is hidden behind the arc, and its geodesic to the edge's end would
-    # hug the hole: add points until no arc bulges more than BOUNDARY_BULGE_MAX x its chord.
+    # hug the hole: add points until no arc bulges more than bulge_max x its chord.
     # Jagged loops (a scan's torn edge) bulge at every scale: stop at twice the count, or
-    # before the chord falls under BOUNDARY_EDGE_MIN x L.
+    # before the chord falls under edge_min x L.
     m, most = len(best), min(2 * len(best) + 6, len(p))
     while (normals is not None and m < most
-           and _max_bulge(p, s, normals, best % total) > tol.BOUNDARY_BULGE_MAX):
+           and _max_bulge(p, s, normals, best % total) > options.bulge_max):
         params, chord = _chord_walk(p, s, m + 1, start)
-        if chord < tol.BOUNDARY_EDGE_MIN * length:
+        if chord < options.edge_min * length:
             break
         m, best = m + 1, params
     return best % total
@@ -921,8 +960,9 @@ def _split_long_boundary_pass(u, triangles, length):
     return np.vstack(new_u), np.vstack([triangles[keep], *new_g]), False
 
 
-def _problem(draft: Draft) -> str | None:
-    """Why this texture mesh is unusable for its component, or None when it is valid."""
+def _problem(draft: Draft, options: RemeshOptions) -> str | None:
+    """Why this texture mesh is unusable for its component, or None when it is valid (folds and
+    sideways triangles judged by ``options``)."""
     part, faces, triangles = draft.part, draft.faces, draft.triangles
     if len(triangles) < 4:
         return "fewer than 4 texture triangles"
@@ -938,8 +978,8 @@ def _problem(draft: Draft) -> str | None:
             f"{len(part.boundary_loops)} -> {len(tm.boundary_loops)})"
         )
     cos = facing(tm.vertices, triangles, part.face_normals[faces])
-    if (cos <= tol.FOLDED_FACING).any():
+    if (cos <= options.folded_facing).any():
         return "texture triangles folded over against the surface"
-    if (cos <= 0).mean() > tol.SIDEWAYS_MAX_FRACTION:
+    if (cos <= 0).mean() > options.sideways_max_fraction:
         return f"{(cos <= 0).mean():.0%} of the texture triangles lie across limbs thinner than L"
     return None

@@ -21,22 +21,24 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import tolerances as tol
 from ...metrics.texture_mesh_quality import facing
 from .conformal_relax import vertex_stars
 from .draft import Draft
+from .options import SidewaysOptions
 
 
-def fix_sideways_triangles(draft: Draft) -> Draft:
+def fix_sideways_triangles(draft: Draft,
+                           options: SidewaysOptions = SidewaysOptions()) -> Draft:
     """Collapse, flip or split every texture triangle facing the surface at a right angle or
     against it, where the triangles that result all face along the surface (with a cosine over
-    ``SIDEWAYS_FIX_FACING`` for a collapse or a split, over 0 for a flip, which the
+    ``fix_facing`` for a collapse or a split, over 0 for a flip, which the
     regularisation after it then evens out); a triangle no move fixes stays.
 
     Parameters
     ----------
     draft : Draft
         Its boundary vertices are never removed.
+    options : SidewaysOptions
 
     Returns
     -------
@@ -55,7 +57,8 @@ def fix_sideways_triangles(draft: Draft) -> Draft:
         if touched[triangles[t]].any():
             continue  # its neighbourhood changed: judged again on the next call
         for a, b in _edges_shortest_first(x, triangles[t]):
-            move = collapse_move(x, triangles, up, on_b, start, star, alive, a, b)
+            move = collapse_move(x, triangles, up, on_b, (start, star, alive), a, b,
+                                 options.fix_facing)
             if move is None:
                 continue
             moved, rows, dead = move
@@ -73,7 +76,7 @@ def fix_sideways_triangles(draft: Draft) -> Draft:
                 splits.append(t)
             touched[triangles[t]] = True
     new_faces, new_bary, rows = _tip_splits(part, x, triangles, up, alive,
-                                            np.asarray(splits, np.int64))
+                                            np.asarray(splits, np.int64), options)
     alive[np.asarray(splits, np.int64)[np.isin(splits, rows[:, 3])]] = False
     index = np.r_[np.cumsum(keep) - 1, keep.sum() + np.arange(len(new_faces))]
     triangles = np.vstack([triangles[alive], rows[:, :3]])
@@ -105,13 +108,13 @@ def _flip_move(x, triangles, up, start, star, alive, t):
     return None
 
 
-def _tip_splits(part, x, triangles, up, alive, tris):
+def _tip_splits(part, x, triangles, up, alive, tris, options: SidewaysOptions):
     """The tip of each triangle of ``tris`` as a surface point, and the rows splitting it there:
     ``(faces (s,), bary (s, 3), rows (3s, 4))``, each row three corners (the ``i``-th tip
     numbered ``len(x) + i``) and the triangle it replaces; triangles whose split would not face
     along the surface are left out. The tip is the input vertex farthest from the triangle
     among those nearest to it (of the ``alive`` (t,) bool triangles) and within
-    ``SIDEWAYS_TIP_REACH`` times its mean edge."""
+    ``tip_reach`` times its mean edge."""
     import igl
 
     faces, bary, rows = [], [], []
@@ -121,7 +124,7 @@ def _tip_splits(part, x, triangles, up, alive, tris):
         nearest = live[nearest]
     for t in tris.tolist():
         sides = np.linalg.norm(x[triangles[t]] - x[np.roll(triangles[t], 1)], axis=1)
-        reach = (tol.SIDEWAYS_TIP_REACH * sides.mean()) ** 2
+        reach = (options.tip_reach * sides.mean()) ** 2
         mine = np.flatnonzero((nearest == t) & (d2 <= reach))
         if not len(mine):
             continue
@@ -129,7 +132,7 @@ def _tip_splits(part, x, triangles, up, alive, tris):
         face = int(np.flatnonzero((part.faces == v).any(axis=1))[0])
         pos = np.vstack([x[triangles[t]], part.vertices[v]])
         ups = np.vstack([up[triangles[t]], part.face_normals[face]])
-        if (facing(pos, _FAN, ups) <= tol.SIDEWAYS_FIX_FACING).any():
+        if (facing(pos, _FAN, ups) <= options.fix_facing).any():
             continue
         tip = len(x) + len(faces)
         corners = np.where(_FAN == 3, tip, triangles[t][np.minimum(_FAN, 2)])
@@ -151,9 +154,11 @@ def _edges_shortest_first(x, tri):
     return [q for a, b in pairs for q in ((a, b), (b, a))]
 
 
-def collapse_move(x, triangles, up, on_b, start, star, alive, a, b):
+def collapse_move(x, triangles, up, on_b, stars, a, b, fix_facing: float):
     """``(moved triangles, their new rows, deleted triangles)`` for collapsing ``b`` onto
-    ``a``, or None if that is not allowed."""
+    ``a``, or None if that is not allowed (the link condition, or a new triangle facing the
+    surface with a cosine at most ``fix_facing``); ``stars`` is ``(start, star, alive)``."""
+    start, star, alive = stars
     if on_b[b]:
         return None
     # Sets, not numpy's set routines: stars are a handful of triangles (4x faster).
@@ -171,7 +176,7 @@ def collapse_move(x, triangles, up, on_b, start, star, alive, a, b):
     moved = np.array(sorted(around_b - shared), np.int64)
     shared = np.array(sorted(shared), np.int64)
     rows = np.where(triangles[moved] == b, a, triangles[moved])
-    if (facing(x, rows, up) <= tol.SIDEWAYS_FIX_FACING).any():
+    if (facing(x, rows, up) <= fix_facing).any():
         return None
     return moved, rows, shared
 

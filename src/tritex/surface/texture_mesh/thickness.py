@@ -6,10 +6,12 @@ import numpy as np
 
 from ... import tolerances as tol
 from ...mesh import Mesh
+from .options import ThinPartOptions
 
 
-def thin_vertices(part: Mesh, length: float) -> np.ndarray:
-    """(n,) bool: input vertices on parts thinner than ``THIN_THICKNESS x length``.
+def thin_vertices(part: Mesh, length: float,
+                  options: ThinPartOptions = ThinPartOptions()) -> np.ndarray:
+    """(n,) bool: input vertices on parts thinner than ``options.thickness x length``.
 
     Thickness is the shape diameter along the inward normal: the distance to the first
     surface hit by a ray from the vertex into the solid (libigl's AABB ray cast), the least
@@ -25,4 +27,4 @@ def thin_vertices(part: Mesh, length: float) -> np.ndarray:
         d /= np.linalg.norm(d, axis=1, keepdims=True)
         hit, t, _ = part.aabb.intersect_ray_first(v, f, start, d)
         thickness = np.minimum(thickness, np.where(np.asarray(hit) >= 0, t, np.inf))
-    return thickness < tol.THIN_THICKNESS * length
+    return thickness < options.thickness * length

@@ -6,22 +6,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from ... import tolerances as tol
 from ...mesh.topology import index_of
 from ...metrics.texture_mesh_quality import facing, triangle_angles_deg
 from .conformal_relax import mips_energy
+from .options import FlipOptions
 
 
 def flip_valence(x: np.ndarray, triangles: np.ndarray, up: np.ndarray, on_b: np.ndarray,
-                 movable: np.ndarray | None = None):
+                 movable: np.ndarray | None = None, options: FlipOptions = FlipOptions()):
     """Flip interior edges where that brings vertex valences closer to their targets.
 
     The target is 6 edges at an interior vertex and ``round(angle / 60 deg) + 1`` at a boundary
     vertex whose triangles' angles there sum to ``angle``. Rounds of flips sharing no vertex,
-    until none lowers the summed squared deviation (``FLIP_BOUNDARY_WEIGHT`` times heavier at
+    until none lowers the summed squared deviation (``boundary_weight`` times heavier at
     boundary vertices, which relaxation cannot move); a flip must leave both new triangles facing
     along ``up`` and must not raise the pair's largest MIPS energy above
-    ``max(old, FLIP_VALENCE_MAX_MIPS)``.
+    ``max(old, valence_max_mips)`` (:class:`FlipOptions`).
 
     Parameters
     ----------
@@ -31,6 +31,7 @@ def flip_valence(x: np.ndarray, triangles: np.ndarray, up: np.ndarray, on_b: np.
     on_b : (k,) bool
     movable : (k,) bool, optional
         Only edges of quads with every corner movable are flipped; all when not given.
+    options : FlipOptions
 
     Returns
     -------
@@ -40,9 +41,9 @@ def flip_valence(x: np.ndarray, triangles: np.ndarray, up: np.ndarray, on_b: np.
     angle = np.bincount(triangles.ravel(), triangle_angles_deg(x[triangles]).ravel(),
                         minlength=len(x))
     target = np.where(on_b, np.round(angle / 60.0) + 1, 6.0)
-    weight = np.where(on_b, tol.FLIP_BOUNDARY_WEIGHT, 1.0)  # boundary vertices cannot move
+    weight = np.where(on_b, options.boundary_weight, 1.0)  # boundary vertices cannot move
     n = len(x)
-    for _ in range(tol.FLIP_ROUNDS):
+    for _ in range(options.rounds):
         valence = np.bincount(triangles.ravel(), minlength=n) + on_b
         dev = valence - target
         f, h, a, b, c, d = _interior_quads(triangles, n)
@@ -56,7 +57,7 @@ def flip_valence(x: np.ndarray, triangles: np.ndarray, up: np.ndarray, on_b: np.
         worst_old = np.maximum(mips_energy(x, old[0]), mips_energy(x, old[1]))
         worst_new = np.maximum(mips_energy(x, new[0]), mips_energy(x, new[1]))
         ok = (change < 0) & (facing(x, new[0], up) > 0) & (facing(x, new[1], up) > 0)
-        ok &= worst_new <= np.maximum(worst_old, tol.FLIP_VALENCE_MAX_MIPS)
+        ok &= worst_new <= np.maximum(worst_old, options.valence_max_mips)
         ok &= ~_is_edge(triangles, c, d, n)
         order = np.flatnonzero(ok)[np.argsort(change[ok], kind="stable")]
         chosen = _non_conflicting(order, np.stack([a, b, c, d], 1), None, n)

@@ -6,9 +6,9 @@ torn, sawtooth rims, or on limbs about as thin as the scale, some draws leave ge
 that still cross after every round while the next draw tiles (docs/decisions.md, draws). A draw
 whose patches smear their tiles over parts thinner than the scale fails too (see
 ``loop._refuse_smeared``). So a draw
-that does not tile is followed by ``TILING_SEED_TRIES - 1`` others at the same scale (seeds
-``seed + 1, ...``), then by the same at lengths ``REFINE_FACTOR`` times finer, at most
-``TILING_FINER_TRIES`` times; the result says which draws failed and why. Deterministic given
+that does not tile is followed by ``TilingOptions.seed_tries - 1`` others at the same scale (seeds
+``seed + 1, ...``), then by the same at lengths ``RemeshOptions.refine_factor`` times finer, at
+most ``finer_tries`` times; the result says which draws failed and why. Deterministic given
 the seed.
 """
 
@@ -17,11 +17,11 @@ from __future__ import annotations
 import contextlib
 from dataclasses import dataclass
 
-from ... import tolerances as tol
 from ...errors import TilingError
 from ..texture_mesh.build import resolve_edge_length, texture_mesh
 from ..texture_mesh.triangulation import TextureMesh
 from .loop import FINER_SCALE, Tiling, tile_surface
+from .options import SurfaceOptions
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class TiledSurface:
 
 
 def tiled_surface(mesh, *, edge_length=None, scale=None, patches=None, seed: int = 0,
-                  uv_method: str = "harmonic", stages=None) -> TiledSurface:
+                  options: SurfaceOptions | None = None, stages=None) -> TiledSurface:
     """Lay a texture mesh on ``mesh`` and tile it (:func:`~tritex.surface.texture_mesh`, then
     :func:`~tritex.surface.tile_surface`), drawing again where a draw does not tile.
 
@@ -80,7 +80,8 @@ def tiled_surface(mesh, *, edge_length=None, scale=None, patches=None, seed: int
         Exactly one size control; see :func:`~tritex.surface.texture_mesh`.
     seed : int
         The first draw's seed.
-    uv_method : {"harmonic", "geodesic"}
+    options : SurfaceOptions, optional
+        Every surface stage's knobs (defaults when not given).
     stages : Stages, optional
         Times the ``texture_mesh`` and ``tiling`` stages (summed over draws).
 
@@ -96,21 +97,24 @@ def tiled_surface(mesh, *, edge_length=None, scale=None, patches=None, seed: int
         As :func:`~tritex.surface.texture_mesh` and :func:`~tritex.surface.tile_surface`.
     """
 
+    options = options or SurfaceOptions()
+    o = options.tiling
     length = resolve_edge_length(mesh, edge_length=edge_length, scale=scale, patches=patches)
     stage = stages.stage if stages is not None else (lambda *a: contextlib.nullcontext())
     failed = []
-    for _ in range(tol.TILING_FINER_TRIES + 1):
-        for k in range(tol.TILING_SEED_TRIES):
+    for _ in range(o.finer_tries + 1):
+        for k in range(o.seed_tries):
             draw = (seed + k) % 2**32
             with stage("texture_mesh", "texture mesh"):
-                tm = texture_mesh(mesh, edge_length=length, seed=draw)
+                tm = texture_mesh(mesh, edge_length=length, seed=draw,
+                                  options=options.texture_mesh)
             try:
                 with stage("tiling", "geodesics, cut, UV"):
-                    tiling = tile_surface(mesh, tm, uv_method=uv_method)
+                    tiling = tile_surface(mesh, tm, options=options)
             except TilingError as err:
                 failed.append(TilingAttempt(draw, float(length), str(err)))
                 continue
             return TiledSurface(tm, tiling, draw, tuple(failed))
-        length /= tol.REFINE_FACTOR
+        length /= options.texture_mesh.remesh.refine_factor
     raise TilingError(f"{failed[-1].reason}; {len(failed)} texture meshes were drawn, at edge "
                       f"lengths {failed[0].edge_length:.4g} to {failed[-1].edge_length:.4g}")

@@ -25,7 +25,6 @@ from dataclasses import replace
 import numpy as np
 from numba import njit
 
-from ... import tolerances as tol
 from ...mesh.closest import closest_surface_points
 from ...mesh.surface_point import surface_positions
 from ...mesh.topology import grouped
@@ -33,7 +32,9 @@ from ...metrics.distortion import weighted_percentile
 from ..cut.geodesics import GeodesicPaths
 from ..cut.patch_shapes import triangle_shape_distortion
 from ..texture_mesh.conformal_relax import star_newton, tangent_frames
+from ..texture_mesh.options import RelaxOptions
 from ..texture_mesh.triangulation import TextureMesh, apart_from_vertices
+from .options import SurfaceOptions
 
 
 def shape_distortion_p95(tm: TextureMesh, paths: GeodesicPaths) -> float:
@@ -49,7 +50,8 @@ RELAX_MOVES = ("star", "centroid")
 
 
 def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
-                         move: str = "star") -> TextureMesh | None:
+                         move: str = "star",
+                         options: SurfaceOptions = SurfaceOptions()) -> TextureMesh | None:
     """``tm`` with the interior vertices of its distorted triangles moved, or None if no
     triangle is distorted.
 
@@ -61,6 +63,8 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
     move : str
         One of :data:`RELAX_MOVES`: towards the least MIPS energy of the vertex's geodesic star,
         or towards the geodesic centroid of its neighbours.
+    options : SurfaceOptions
+        Its ``tiling.relax`` and the Newton steps of ``texture_mesh.relax``.
 
     Returns
     -------
@@ -69,15 +73,18 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
     """
     d, _ = triangle_shape_distortion(paths.length[tm.triangle_edges])
     move_it = np.zeros(len(tm.faces), bool)
-    move_it[tm.triangles[d > tol.GEODESIC_RELAX_DISTORTION].ravel()] = True
+    o = options.tiling.relax
+    move_it[tm.triangles[d > o.distortion].ravel()] = True
     move_it &= ~tm.on_boundary
     if not move_it.any():
         return None
     logs = edge_log_vectors(tm, paths)
-    steps = _star_steps if move == "star" else _centroid_steps
-    step, ok = steps(tm, paths, logs, move_it)
+    if move == "star":
+        step, ok = _star_steps(tm, paths, logs, (move_it, options.texture_mesh.relax))
+    else:
+        step, ok = _centroid_steps(tm, logs)
     move_it &= ok
-    target = tm.positions[move_it] + tol.GEODESIC_RELAX_STEP * step[move_it]
+    target = tm.positions[move_it] + o.step * step[move_it]
     faces, bary, _ = closest_surface_points(tm.mesh, target)
     # A step onto (nearly) another vertex would leave an edge without a path (two vertices
     # projected onto one rim point).
@@ -118,7 +125,7 @@ def edge_log_vectors(tm: TextureMesh, paths: GeodesicPaths) -> np.ndarray:
     return logs
 
 
-def _centroid_steps(tm, paths, logs, move):
+def _centroid_steps(tm, logs):
     """(k, 3) mean log vector of each vertex's edges, and (k,) bool where it has one."""
     total = np.zeros((len(tm.faces), 3))
     count = np.zeros(len(tm.faces), np.int64)
@@ -129,9 +136,11 @@ def _centroid_steps(tm, paths, logs, move):
     return total / np.maximum(count, 1)[:, None], count > 0
 
 
-def _star_steps(tm, paths, logs, move):
+def _star_steps(tm, paths, logs, moving: tuple[np.ndarray, RelaxOptions]):
     """(k, 3) step of each ``move`` vertex to the least MIPS energy of its geodesic star, and
-    (k,) bool where it has one (every log vector of the star known)."""
+    (k,) bool where it has one (every log vector of the star known); ``moving`` is ``(move,
+    RelaxOptions)``, the vertices and the Newton steps' options."""
+    move, relax = moving
     tri, te, edges = tm.triangles, tm.triangle_edges, tm.edges
     e1, e2 = tangent_frames(tm.mesh.face_normals[tm.faces])
     q = np.zeros((len(tri), 3, 4))
@@ -145,8 +154,8 @@ def _star_steps(tm, paths, logs, move):
         lengths = paths.length[np.stack([ea, eb, te[:, (c + 1) % 3]], axis=1)]
         q[:, c] = geodesic_star_triangles(plane[0], plane[1], lengths)
     start, star = grouped(tri.ravel(), len(tm.faces))
-    step2, ok = _star_kernel(q.reshape(-1, 4), start, star, move, tol.RELAX_AREA_FLOOR,
-                             tol.RELAX_NEWTON_STEPS, tol.RELAX_BACKTRACKS)
+    step2, ok = _star_kernel(q.reshape(-1, 4), start, star, move, relax.area_floor,
+                             relax.newton_steps, relax.backtracks)
     return step2[:, :1] * e1 + step2[:, 1:] * e2, ok
 
 

@@ -39,9 +39,8 @@ from .geodesic_relax import (
     shape_distortion_p95,
     with_vertices_of,
 )
+from .options import SurfaceOptions
 from .repair import repair_texture_mesh
-
-UV_METHODS = ("harmonic", "geodesic")
 
 
 @dataclass(frozen=True)
@@ -129,7 +128,8 @@ class Tiling:
     figures: TilingFigures
 
 
-def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic") -> Tiling:
+def tile_surface(mesh, texture_mesh: TextureMesh, *,
+                 options: SurfaceOptions | None = None) -> Tiling:
     """Cut ``mesh`` along the geodesic edges of ``texture_mesh`` and map each patch to the tile.
 
     Parameters
@@ -138,11 +138,13 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
         The input (the mesh ``texture_mesh`` lies on).
     texture_mesh : TextureMesh
         From :func:`tritex.texture_mesh`.
-    uv_method : {"harmonic", "geodesic"}
-        Interior of each patch: a mean-value map with the boundary fixed (sides of distorted
-        patches reparameterised for conformality, see ``uv_sides``; on patches with a side on
-        the input's boundary, that side free where a conformal map does better), then refined
-        by MIPS with the shared sides gliding along their tile edges (``uv_mips``); or the
+    options : SurfaceOptions, optional
+        Every surface stage's knobs (defaults when not given). ``options.uv.method`` is the
+        interior of each patch: ``"harmonic"``, a mean-value map with the boundary fixed (sides
+        of distorted patches reparameterised for conformality, see ``uv_sides``; on patches
+        with a side on the input's boundary, that side free where a conformal map does
+        better), then refined by MIPS with the shared sides gliding along their tile edges
+        (``uv_mips``); or ``"geodesic"``, the
         paper's geodesic distances to the three sides as barycentric coordinates, with
         arc-length sides.
 
@@ -153,29 +155,35 @@ def tile_surface(mesh, texture_mesh: TextureMesh, *, uv_method: str = "harmonic"
     Raises
     ------
     ParameterError
-        A bad ``uv_method``, or a texture mesh that does not lie on ``mesh``.
+        A texture mesh that does not lie on ``mesh``.
     TilingError
         Geodesic edges still invalid after repair, or 2% of the surface mapped with distortion
         over 10 (the message gives a finer scale to use;
         :func:`~tritex.surface.tiling.draws.tiled_surface` tries other draws and finer scales).
     """
-    if uv_method not in UV_METHODS:
-        raise ParameterError(
-            f"parameter 'uv_method' - value '{uv_method}' is not one of {', '.join(UV_METHODS)}"
-        )
     if texture_mesh.mesh is not mesh:
         raise ParameterError(
             "parameter 'texture_mesh' - it lies on another mesh; build it from this one with "
             "tritex.texture_mesh(mesh, ...)"
         )
     timings = {"geodesics": 0.0, "cut": 0.0, "repair": 0.0, "relax": 0.0, "tips": 0.0}
-    tm, cut, counts = _repaired_cut(mesh, texture_mesh, timings)
-    tm, cut, counts = _refined_at_tips(mesh, tm, cut, counts, uv_method, timings)
-    tm, cut, relaxed = _relax(mesh, tm, cut, uv_method, timings)
-    return _parameterize(mesh, tm, cut, uv_method, timings, *counts, relaxed)
+    run = _Run(mesh, options or SurfaceOptions(), timings)
+    tm, cut, counts = _repaired_cut(run, texture_mesh)
+    tm, cut, counts = _refined_at_tips(run, tm, cut, counts)
+    tm, cut, relaxed = _relax(run, tm, cut)
+    return _parameterize(run, tm, cut, (*counts, relaxed))
 
 
-def _repaired_cut(mesh, tm: TextureMesh, timings):
+@dataclass(frozen=True, eq=False)
+class _Run:
+    """What every step of one tiling shares: the input, the options, the stage timings."""
+
+    mesh: object
+    options: SurfaceOptions
+    timings: dict
+
+
+def _repaired_cut(run: _Run, tm: TextureMesh):
     """Cut ``mesh`` along ``tm``'s geodesics, repairing ``tm``
     (:mod:`~tritex.surface.tiling.repair`) until they tile the surface.
 
@@ -184,63 +192,69 @@ def _repaired_cut(mesh, tm: TextureMesh, timings):
     Raises
     ------
     TilingError
-        Geodesic edges still invalid after ``REPAIR_MAX_ROUNDS`` rounds, or nothing left to do.
+        Geodesic edges still invalid after ``RepairOptions.max_rounds`` rounds, or nothing left
+        to do.
     """
 
+    mesh = run.mesh
     given = tm
     found_cross, found_edges, rounds = 0, 0, 0
     visited, before = frozenset(), None
     while True:
-        cut = _cut(mesh, tm, timings, before)
+        cut = _cut(run, tm, before)
         bad_edges = cut.bad_edges
         found_cross += len(cut.overlay.crossing_pairs)
         found_edges += len(bad_edges)
         if len(bad_edges) == 0:
             return tm, cut, (found_cross, found_edges, rounds)
         repaired = None
-        if rounds < tol.REPAIR_MAX_ROUNDS:
+        if rounds < run.options.tiling.repair.max_rounds:
             t0 = time.perf_counter()
-            repaired, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited)
+            repaired, visited = repair_texture_mesh(tm, cut.paths, bad_edges, visited,
+                                                    run.options)
         if repaired is None:
             raise TilingError(
                 f"{mesh.name}: {len(bad_edges)} geodesic texture edges still cross or touch "
-                f"after {rounds} repair rounds; {_finer_scale_hint(given.edge_length)}"
+                f"after {rounds} repair rounds; "
+                f"{_finer_scale_hint(given.edge_length, run.options)}"
             )
         rebuilt = len(repaired.refined_near) > len(tm.refined_near)
         before = None if rebuilt else _traced_before(cut, tm, repaired)
         tm = repaired
-        timings["repair"] += time.perf_counter() - t0
+        run.timings["repair"] += time.perf_counter() - t0
         rounds += 1
 
 
-def _refined_at_tips(mesh, tm: TextureMesh, cut, counts, uv_method, timings):
+def _refined_at_tips(run: _Run, tm: TextureMesh, cut, counts):
     """The valid cut of :func:`~tritex.surface.texture_mesh.remesh.refine_cut_off_tips` when ``tm``
     cuts
     tips off its surface and that lowers the conformal p95 (both before relaxation, which then
     runs once, on the one kept); otherwise the one given. ``(tm, cut, counts)``, counts summed
     over both.
 
-    Where the rebuild does not tile, the next of ``TIP_ATTEMPTS`` is tried: crossings where L/3
-    meets L next to a claw can go with the fine part reaching 2 L. A surface with holes also
-    has them resampled again, a new draw each attempt (a rebuild can leave crossings at torn
-    holes).
+    Where the rebuild does not tile, the next of ``ThinPartOptions.tip_attempts`` is tried:
+    crossings where L/3 meets L next to a claw can go with the fine part reaching 2 L. A
+    surface with holes also has them resampled again, a new draw each attempt (a rebuild can
+    leave crossings at torn holes).
     """
 
-    if _wrapped_area_fraction(tm, cut) < tol.TIP_WRAPPED_AREA:
+    options = run.options
+    if _wrapped_area_fraction(tm, cut, options.tiling) < options.tiling.tip_wrapped_area:
         return tm, cut, counts
-    for draw, (near, refine) in enumerate(tol.TIP_ATTEMPTS):
-        if draw and not mesh.boundary_loops and (near, refine) == tol.TIP_ATTEMPTS[draw - 1]:
+    attempts = options.texture_mesh.thin.tip_attempts
+    for draw, (near, refine) in enumerate(attempts):
+        if draw and not run.mesh.boundary_loops and (near, refine) == attempts[draw - 1]:
             continue  # a closed surface rebuilds the same way
         t0 = time.perf_counter()
-        refined = refine_cut_off_tips(tm, near, refine, draw)
-        timings["tips"] += time.perf_counter() - t0
+        refined = refine_cut_off_tips(tm, near, refine, draw, options.texture_mesh)
+        run.timings["tips"] += time.perf_counter() - t0
         if refined is None:
             return tm, cut, counts
         try:
-            new_tm, new_cut, new_counts = _repaired_cut(mesh, refined, timings)
+            new_tm, new_cut, new_counts = _repaired_cut(run, refined)
         except TilingError:  # the finer claws did not tile: draw again, or keep what did
             continue
-        if _conformal_p95(new_tm, new_cut, uv_method) >= _conformal_p95(tm, cut, uv_method):
+        if _conformal_p95(new_tm, new_cut, options) >= _conformal_p95(tm, cut, options):
             return tm, cut, counts
         return new_tm, new_cut, tuple(a + b for a, b in zip(counts, new_counts, strict=True))
     return tm, cut, counts
@@ -259,55 +273,57 @@ class _Cut:
     uv_maps: dict = field(default_factory=dict)
 
 
-def _wrapped_area_fraction(tm: TextureMesh, cut) -> float:
-    """Fraction of the surface in patches of more than ``TIP_WRAPPED_RATIO`` times the area of
+def _wrapped_area_fraction(tm: TextureMesh, cut, options) -> float:
+    """Fraction of the surface in patches of more than ``options.tip_wrapped_ratio`` (a
+    :class:`TilingOptions`) times the area of
     the flat triangle with their geodesic sides (patches wrapping a tip)."""
 
     ov = cut.overlay
     mesh = PatchMesh(ov.vertices, ov.faces, cut.patches.face_patch)
     _, patch_area, flat_area = patch_shapes(mesh, cut.paths.length[tm.triangle_edges])
-    wrapped = ~(patch_area <= tol.TIP_WRAPPED_RATIO * flat_area)
+    wrapped = ~(patch_area <= options.tip_wrapped_ratio * flat_area)
     return float(patch_area[wrapped].sum() / patch_area.sum())
 
 
-def _relax(mesh, tm: TextureMesh, cut: _Cut, uv_method, timings):
+def _relax(run: _Run, tm: TextureMesh, cut: _Cut):
     """Rounds of :func:`~tritex.surface.tiling.geodesic_relax.relaxed_texture_mesh` on a valid
     tiling whose
-    geodesic shape p95 is above ``GEODESIC_RELAX_ABOVE_P95``, while they lower the conformal p95
-    of its UV map by ``GEODESIC_RELAX_MIN_GAIN``: each round takes the first move of
+    geodesic shape p95 is above ``GeodesicRelaxOptions.above_p95``, while they lower the
+    conformal p95 of its UV map by ``min_gain``: each round takes the first move of
     ``RELAX_MOVES`` that does.
 
     Returns ``(tm, cut, rounds)``: the relaxed texture mesh, its valid cut, rounds kept.
     """
 
     t0 = time.perf_counter()
+    o = run.options.tiling.relax
     kept, score = 0, None
-    if shape_distortion_p95(tm, cut.paths) > tol.GEODESIC_RELAX_ABOVE_P95:
-        score = _conformal_p95(tm, cut, uv_method)
-    for _ in range(tol.GEODESIC_RELAX_ROUNDS if score is not None else 0):
+    if shape_distortion_p95(tm, cut.paths) > o.above_p95:
+        score = _conformal_p95(tm, cut, run.options)
+    for _ in range(o.rounds if score is not None else 0):
         for move in RELAX_MOVES:
-            trial = _relax_round(mesh, tm, cut, move, timings)
+            trial = _relax_round(run, tm, cut, move)
             if trial is not None:
-                new_score = _conformal_p95(*trial, uv_method)
-                if new_score <= score - tol.GEODESIC_RELAX_MIN_GAIN:
+                new_score = _conformal_p95(*trial, run.options)
+                if new_score <= score - o.min_gain:
                     break
         else:
             break
         (tm, cut), score, kept = trial, new_score, kept + 1
-    timings["relax"] += time.perf_counter() - t0
+    run.timings["relax"] += time.perf_counter() - t0
     return tm, cut, kept
 
 
-def _relax_round(mesh, tm: TextureMesh, cut: _Cut, move: str, timings):
+def _relax_round(run: _Run, tm: TextureMesh, cut: _Cut, move: str):
     """``(tm, cut)`` after one round of ``move``, a moved vertex whose edges then cross or touch
     put back; None if there was nothing to move or that did not settle it."""
 
-    trial = relaxed_texture_mesh(tm, cut.paths, move)
+    trial = relaxed_texture_mesh(tm, cut.paths, move, run.options)
     if trial is None:
         return None
     trial_cut, last_tm, last_cut = None, tm, cut
-    for _ in range(tol.GEODESIC_RELAX_SETTLE_TRIES):
-        trial_cut = _cut(mesh, trial, timings, _traced_before(last_cut, last_tm, trial))
+    for _ in range(run.options.tiling.relax.settle_tries):
+        trial_cut = _cut(run, trial, _traced_before(last_cut, last_tm, trial))
         bad = np.unique(trial.edges[trial_cut.bad_edges])
         back = bad[tm.moved_in(trial)[bad]]
         if len(trial_cut.bad_edges) == 0 or len(back) == 0:
@@ -317,10 +333,10 @@ def _relax_round(mesh, tm: TextureMesh, cut: _Cut, move: str, timings):
     return None if len(trial_cut.bad_edges) else (trial, trial_cut)
 
 
-def _conformal_p95(tm: TextureMesh, cut: _Cut, uv_method) -> float:
+def _conformal_p95(tm: TextureMesh, cut: _Cut, options: SurfaceOptions) -> float:
     """Area-weighted conformal p95 of the tiling's UV map."""
 
-    mesh, _, uv, _ = _uv_map(tm, cut, uv_method)
+    mesh, _, uv, _ = _uv_map(tm, cut, options)
     d = face_distortion(mesh.vertices, mesh.faces, uv, tm.edge_length)
     return weighted_percentile(d.conformal, d.area, 95)
 
@@ -335,13 +351,15 @@ def _traced_before(cut: _Cut, tm: TextureMesh, repaired: TextureMesh):
     )
 
 
-def _cut(mesh, tm: TextureMesh, timings, before=None) -> _Cut:
+def _cut(run: _Run, tm: TextureMesh, before=None) -> _Cut:
 
+    mesh, timings = run.mesh, run.timings
     t0 = time.perf_counter()
     insertion = insert_points(mesh, tm.faces, tm.bary)
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
     boundary = (left < 0).any(axis=1)
-    paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0, before)
+    paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0, before,
+                           run.options.cut.geodesics)
     overlay = cut_along_paths(mesh, paths, insertion.vertex_of_texture)
     t1 = time.perf_counter()
     patches = label_patches(overlay, tm.triangles, tm.triangle_edges, tm.edges)
@@ -351,11 +369,12 @@ def _cut(mesh, tm: TextureMesh, timings, before=None) -> _Cut:
     return _Cut(insertion, paths, overlay, patches, bad)
 
 
-def _open_flat_faces(ov, face_patch, sides, tm):
+def _open_flat_faces(ov, face_patch, sides, tm, passes: int):
     """The cut mesh with every face whose corners all lie on one patch side split open
-    (:mod:`~tritex.surface.cut.flat_faces`); ``(PatchMesh, face_source)``."""
+    (:mod:`~tritex.surface.cut.flat_faces`), in up to ``passes`` passes; ``(PatchMesh,
+    face_source)``."""
     mesh, face_source = PatchMesh(ov.vertices, ov.faces, face_patch), ov.face_source
-    for _ in range(tol.FLAT_FACE_PASSES):
+    for _ in range(passes):
         faces, face_patch = mesh.faces, mesh.face_patch
         nv = len(mesh.vertices)
         boundary = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
@@ -383,29 +402,30 @@ def _open_flat_faces(ov, face_patch, sides, tm):
     return mesh, face_source
 
 
-def _uv_map(tm, cut, uv_method):
+def _uv_map(tm, cut, options: SurfaceOptions):
     """The cut mesh (flat faces split open) and its tile-space UVs: ``(PatchMesh, face_source,
-    uv, sides)``, made once per cut and method."""
-    if uv_method not in cut.uv_maps:
-        cut.uv_maps[uv_method] = _new_uv_map(tm, cut, uv_method)
-    return cut.uv_maps[uv_method]
+    uv, sides)``, made once per cut and UV options."""
+    if options.uv not in cut.uv_maps:
+        cut.uv_maps[options.uv] = _new_uv_map(tm, cut, options)
+    return cut.uv_maps[options.uv]
 
 
-def _new_uv_map(tm, cut, uv_method):
+def _new_uv_map(tm, cut, options: SurfaceOptions):
 
-    ov = cut.overlay
+    ov, uv_options = cut.overlay, options.uv
     sides = side_parameters(ov.vertices, cut.paths.ptr, cut.paths.node)
-    mesh, face_source = _open_flat_faces(ov, cut.patches.face_patch, sides, tm)
+    mesh, face_source = _open_flat_faces(ov, cut.patches.face_patch, sides, tm,
+                                         options.cut.flat_face_passes)
     nv = len(mesh.vertices)
     is_boundary = np.zeros(nv, bool)
     is_boundary[sides.node] = True
-    if uv_method == "harmonic":
+    if uv_options.method == "harmonic":
         sides = conformal_side_parameters(mesh, sides, tm.triangles, tm.triangle_edges, tm.edges,
-                                          cut.paths.length)
+                                          cut.paths.length, uv_options)
         boundary = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
-        uv = harmonic_uv(mesh, is_boundary, boundary)
+        uv = harmonic_uv(mesh, is_boundary, boundary, uv_options)
         free = cut.paths.on_boundary[tm.triangle_edges]
-        uv = free_side_uv(mesh, uv, free, sides, tm.triangle_edges, boundary)
+        uv = free_side_uv(mesh, uv, free, sides, tm.triangle_edges, boundary, uv_options)
     else:
         boundary = boundary_uv(sides, tm.triangles, tm.triangle_edges, tm.edges, nv)
         uv = geodesic_uv(mesh, is_boundary, boundary, sides, tm)
@@ -415,40 +435,43 @@ def _new_uv_map(tm, cut, uv_method):
 FINER_SCALE = "use a finer texture scale"
 
 
-def _finer_scale_hint(length: float) -> str:
+def _finer_scale_hint(length: float, options: SurfaceOptions) -> str:
     """The fix a :class:`TilingError` message ends with, for a texture mesh at ``length``."""
-    return f"{FINER_SCALE} (edge length below {tol.TILING_FINER_HINT * length:.4g})"
+    return f"{FINER_SCALE} (edge length below {options.tiling.finer_hint * length:.4g})"
 
 
-def _refuse_smeared(mesh, tm: TextureMesh, dist) -> None:
-    """Raise TilingError when ``BROKEN_AREA`` of the surface or more maps with conformal
-    distortion over ``BROKEN_DISTORTION`` (``dist``: its FaceDistortion): texture triangles laid
-    over a part thinner than the scale, whose patches smear their tiles (healthy tilings stay
-    far below the bar: docs/decisions.md, draws)."""
-    smeared = dist.area[~(dist.conformal <= tol.BROKEN_DISTORTION)].sum() / dist.area.sum()
-    if smeared >= tol.BROKEN_AREA:
+def _refuse_smeared(run: _Run, tm: TextureMesh, dist) -> None:
+    """Raise TilingError when ``TilingOptions.broken_area`` of the surface or more maps with
+    conformal distortion over ``broken_distortion`` (``dist``: its FaceDistortion): texture
+    triangles laid over a part thinner than the scale, whose patches smear their tiles (healthy
+    tilings stay far below the bar: docs/decisions.md, draws)."""
+    o = run.options.tiling
+    smeared = dist.area[~(dist.conformal <= o.broken_distortion)].sum() / dist.area.sum()
+    if smeared >= o.broken_area:
         raise TilingError(
-            f"{mesh.name}: {100 * smeared:.1f}% of the surface maps onto its tiles with "
-            f"distortion above {tol.BROKEN_DISTORTION:g}, its texture triangles wider than the "
-            f"parts under them; {_finer_scale_hint(tm.edge_length)}"
+            f"{run.mesh.name}: {100 * smeared:.1f}% of the surface maps onto its tiles with "
+            f"distortion above {o.broken_distortion:g}, its texture triangles wider than the "
+            f"parts under them; {_finer_scale_hint(tm.edge_length, run.options)}"
         )
 
 
-def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, rounds,
-                  relaxed):
+def _parameterize(run: _Run, tm, cut, counts):
 
+    mesh, timings, uv_options = run.mesh, run.timings, run.options.uv
+    found_cross, found_edges, rounds, relaxed = counts
     t0 = time.perf_counter()
-    mesh_uv, face_source, uv, sides = _uv_map(tm, cut, uv_method)
+    mesh_uv, face_source, uv, sides = _uv_map(tm, cut, run.options)
     vertices, faces, face_patch = mesh_uv.vertices, mesh_uv.faces, mesh_uv.face_patch
-    if uv_method == "harmonic":
+    if uv_options.method == "harmonic":
         # Refined once, on the tiling kept: the repair, tip and relaxation rounds compare the
         # maps before it, and refining each round's map costs much more (docs/decisions.md, MIPS).
 
         free = cut.paths.on_boundary[tm.triangle_edges]
-        uv, sides = mips_uv(mesh_uv, uv, sides, free, tm.triangles, tm.triangle_edges, tm.edges)
+        uv, sides = mips_uv(mesh_uv, uv, sides, free, tm.triangles, tm.triangle_edges, tm.edges,
+                            uv_options.mips)
     timings["parameterize"] = time.perf_counter() - t0
     dist = face_distortion(vertices, faces, uv, tm.edge_length)
-    _refuse_smeared(mesh, tm, dist)
+    _refuse_smeared(run, tm, dist)
     ov = cut.overlay
     figures = TilingFigures(
         face_ratio=len(faces) / len(mesh.faces),
@@ -457,7 +480,7 @@ def _parameterize(mesh, tm, cut, uv_method, timings, found_cross, found_edges, r
         defective_edges_found=found_edges,
         repair_rounds=rounds,
         relax_rounds=relaxed,
-        uv_method=uv_method,
+        uv_method=uv_options.method,
         distortion=distortion_summary(dist),
         timings_s={k: round(v, 4) for k, v in timings.items()},
     )

@@ -26,7 +26,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from ... import tolerances as tol
 from ...mesh.surface_point import surface_positions
 from ...mesh.topology import match_rows, red_green_closure, split_triangles
 from ..cut.face_triangulation import EDGE, edge_faces
@@ -34,10 +33,12 @@ from ..cut.geodesics import GeodesicPaths
 from ..cut.patches import left_triangles
 from ..texture_mesh import refine_thin_parts_near
 from ..texture_mesh.triangulation import TextureMesh, apart_from_vertices
+from .options import SurfaceOptions
 
 
 def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.ndarray,
-                        visited: frozenset = frozenset()):
+                        visited: frozenset = frozenset(),
+                        options: SurfaceOptions = SurfaceOptions()):
     """A texture mesh with boundary vertices slid, or defective edges flipped or bisected.
 
     Parameters
@@ -54,6 +55,8 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         instead. Also ``("edge", a, b)`` for edges flipped away or bisected in earlier rounds:
         no flip brings one back (a bisected edge's geodesic runs through its midpoint vertex,
         and bisecting it again would put a second vertex there).
+    options : SurfaceOptions
+        Its ``tiling.repair``, and the texture mesh's for a remesh of thin parts.
 
     Returns
     -------
@@ -61,11 +64,12 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         Same vertices first (new ones appended), new triangles; or, after a thin part was
         remeshed, new vertices and triangles (``refined_near`` has more rows); None when
         nothing is left to do (every defective edge to bisect is shorter than
-        ``REPAIR_MIN_BISECT x L``).
+        ``RepairOptions.min_bisect x L``).
     visited : frozenset of tuple
         ``visited`` with this round's slides, flips and bisections added (empty after a
         remesh).
     """
+    o = options.tiling.repair
     vertex, node = _boundary_slides(tm, paths, bad_edges)
     faces, bary = _node_surface_points(tm.mesh, paths.nodes, node)
     apart = apart_from_vertices(tm, surface_positions(tm.mesh, faces, bary), vertex)
@@ -77,21 +81,23 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         return _split_boundary_edges(tm, split, faces[back], bary[back]), visited
     moved = np.isin(tm.edges[bad_edges], vertex).any(axis=1)
     removed = {x for x in visited if x[0] == "edge"}
-    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved], removed)
+    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved],
+                                            (removed, o.flip_max_corner_deg))
     if len(vertex) or len(flipped):
         here = {(v, _place(tm.faces[v], tm.bary[v])) for v in vertex.tolist()}
         here |= {("edge", *tm.edges[e].tolist()) for e in flipped.tolist()}
         new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
         new_faces[vertex], new_bary[vertex] = faces, bary
         return _with(tm, new_faces, new_bary, triangles, tm.on_boundary), visited | here
-    refined = refine_thin_parts_near(tm, tm.positions[np.unique(tm.edges[bad_edges])])
+    refined = refine_thin_parts_near(tm, tm.positions[np.unique(tm.edges[bad_edges])],
+                                     options.texture_mesh)
     if refined is not None:
         return refined, frozenset()
     sides = _longest_bad_sides(tm, paths.length, bad_edges)
-    sides = sides[paths.length[sides] >= tol.REPAIR_MIN_BISECT * tm.edge_length]
+    sides = sides[paths.length[sides] >= o.min_bisect * tm.edge_length]
     if len(sides) == 0:
         return None, visited
-    new_tm, split = _bisect(tm, paths, triangles, sides)
+    new_tm, split = _bisect(tm, paths, triangles, (sides, o.off_middle))
     return new_tm, visited | {("edge", *e) for e in split.tolist()}
 
 
@@ -200,19 +206,19 @@ def _with(tm, faces, bary, triangles, on_boundary):
     return replace(tm, faces=faces, bary=bary, triangles=triangles, on_boundary=on_boundary)
 
 
-def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray,
-                       removed: frozenset = frozenset()):
+def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray, limits):
     """Flip candidate edges whose opposite intrinsic angles sum past 180 degrees.
 
     Angles come from the geodesic lengths of the triangles' sides (law of cosines), so an edge
     whose geodesic runs through the opposite corner (angle 180) is always flipped. Worst
-    first; only across a strictly convex quad (``REPAIR_FLIP_MAX_CORNER_DEG``: the new
+    first; only across a strictly convex quad (corners under ``max_corner_deg``: the new
     diagonal must not run through a corner); a triangle takes part in one flip per round; a
     flip that would duplicate an edge
     is skipped, and so is one that would bring back an edge in ``removed`` (``("edge", a, b)``
-    with ``a < b``: flipped away in an earlier round, where flips went round in circles).
-    Returns ``(triangles, flipped edges)``.
+    with ``a < b``: flipped away in an earlier round, where flips went round in circles);
+    ``limits`` is ``(removed, max_corner_deg)``. Returns ``(triangles, flipped edges)``.
     """
+    removed, max_corner_deg = limits
     triangles = tm.triangles.copy()
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
     angle = _corner_angles(length[tm.triangle_edges])  # (t, 3): angle at corner j
@@ -225,7 +231,7 @@ def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarr
     # The quad's angles at u and w: the new diagonal must pass strictly between them.
     convex = np.maximum(angle[ta, ja] + angle[tb, (jb + 1) % 3],
                         angle[ta, (ja + 1) % 3] + angle[tb, jb])
-    convex = convex < np.deg2rad(tol.REPAIR_FLIP_MAX_CORNER_DEG)
+    convex = convex < np.deg2rad(max_corner_deg)
     order = np.argsort(-opposite, kind="stable")
     existing = {tuple(e) for e in tm.edges.tolist()}
     touched = np.zeros(len(triangles), bool)
@@ -277,13 +283,16 @@ def _split_boundary_edges(tm: TextureMesh, edges: np.ndarray, faces: np.ndarray,
     )
 
 
-def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split):
-    """Split the given edges at their geodesic midpoints, closing red-green style.
+def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, split_at):
+    """Split the given edges at their geodesic midpoints, closing red-green style;
+    ``split_at`` is ``(edges_to_split, off_middle)``, the fractions tried where a midpoint
+    falls on a vertex.
 
     Returns ``(texture mesh, (s, 2) int64 the edges split, rows sorted)``.
     """
     import igl
 
+    edges_to_split, off_middle = split_at
     # Edges of the (possibly flipped) triangles, and the closure of the marked set.
     directed = triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
@@ -300,7 +309,7 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_
     # A midpoint on a texture vertex (the geodesic of an edge flipped back runs through the
     # vertex that bisected it) or on another midpoint would make two vertices one: split there
     # off the middle instead.
-    for frac in tol.REPAIR_OFF_MIDDLE:
+    for frac in off_middle:
         near = np.flatnonzero(has_path & ~apart_from_vertices(tm, mid, np.zeros(0, np.int64)))
         if not len(near):
             break

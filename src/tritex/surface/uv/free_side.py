@@ -32,6 +32,7 @@ from ...metrics.distortion import face_distortion
 from ..cut.patch_mesh import PatchMesh
 from .boundary import TILE_CORNERS, BoundaryUV, SideParameters, tile_edge_distance
 from .harmonic import solve_by_blocks
+from .options import UVOptions
 
 
 def conformal_gradients(vertices: np.ndarray, faces: np.ndarray) -> tuple:
@@ -65,7 +66,7 @@ def conformal_gradients(vertices: np.ndarray, faces: np.ndarray) -> tuple:
 
 
 def free_side_uv(mesh: PatchMesh, uv, free, sides: SideParameters, triangle_edges,
-                 boundary: BoundaryUV) -> np.ndarray:
+                 boundary: BoundaryUV, options: UVOptions = UVOptions()) -> np.ndarray:
     """``uv`` with the patches that have a free side remapped by LSCM where that is better.
 
     Parameters
@@ -81,6 +82,8 @@ def free_side_uv(mesh: PatchMesh, uv, free, sides: SideParameters, triangle_edge
         Texture edge of each patch side.
     boundary : BoundaryUV
         From :func:`tritex.surface.uv.boundary.boundary_uv`.
+    options : UVOptions
+        The solves of the conformal maps.
 
     Returns
     -------
@@ -104,7 +107,7 @@ def free_side_uv(mesh: PatchMesh, uv, free, sides: SideParameters, triangle_edge
     grad = (*conformal_gradients(vertices, sub_faces), corner)
     patch = point_key // nv
     maps = [uv[in_free]] + [
-        _kept_in_tile(grad, fixed_uv, side, start, patch)[corner]
+        _kept_in_tile(grad, fixed_uv, side, (start, patch), options)[corner]
         for start in (np.full(len(side), -1), side)
     ]
     best = _best_maps(vertices[sub_faces], maps, face_patch[in_free], len(free))
@@ -138,13 +141,15 @@ def free_side_points(sides: SideParameters, free, triangle_edges, nv):
     return key[order], edge[order]
 
 
-def _kept_in_tile(grad, fixed_uv, side, edge, patch) -> np.ndarray:
+def _kept_in_tile(grad, fixed_uv, side, start, options: UVOptions) -> np.ndarray:
     """(n, 2) float64 points of the conformal map, free points (``side >= 0``) starting on the
-    line of tile edge ``edge`` (or free where -1): one that leaves the tile is put on the line of
-    the edge it crossed and the map solved again, up to ``FREE_SIDE_SOLVES`` times."""
+    line of tile edge ``edge`` (or free where -1; ``start`` is ``(edge, patch)``): one that
+    leaves the tile is put on the line of the edge it crossed and the map solved again, up to
+    ``options.free_side_solves`` times."""
+    edge, patch = start
     edge = edge.copy()
-    for _ in range(tol.FREE_SIDE_SOLVES):
-        points = conformal_points(grad, fixed_uv, edge, patch)
+    for _ in range(options.free_side_solves):
+        points = conformal_points(grad, fixed_uv, edge, patch, options)
         dist = tile_edge_distance(points)
         out = (side >= 0) & (edge < 0) & (dist.min(axis=1) < -tol.FREE_SIDE_OUTSIDE)
         if not out.any():
@@ -154,7 +159,7 @@ def _kept_in_tile(grad, fixed_uv, side, edge, patch) -> np.ndarray:
 
 
 def conformal_points(grad: tuple, fixed_uv: np.ndarray, edge: np.ndarray,
-                     patch: np.ndarray) -> np.ndarray:
+                     patch: np.ndarray, options: UVOptions = UVOptions()) -> np.ndarray:
     """Points of the least-squares conformal map with some points fixed and some sliding.
 
     Parameters
@@ -168,6 +173,8 @@ def conformal_points(grad: tuple, fixed_uv: np.ndarray, edge: np.ndarray,
         For a point that is not fixed, the tile edge whose line it slides on, or -1 (free).
     patch : (n,) int64
         Patch of each point, non-decreasing (each patch is solved on its own).
+    options : UVOptions
+        How the system is split into solves.
 
     Returns
     -------
@@ -186,7 +193,7 @@ def conformal_points(grad: tuple, fixed_uv: np.ndarray, edge: np.ndarray,
     offset = np.where(fixed[:, None], fixed_uv, np.where(slides[:, None], start, 0.0))
     ptr, order = grouped(corner.ravel(), n)
     A, rhs = normal_equations(dx, dy, corner, width, first, along, offset, ptr, order)
-    x = solve_by_blocks(A, rhs[:, None], np.repeat(patch, width))
+    x = solve_by_blocks(A, rhs[:, None], np.repeat(patch, width), options)
     uv = offset.copy()
     free, slide = width == 2, width == 1
     uv[free] += x[first[free][:, None] + np.arange(2), 0]

@@ -21,11 +21,11 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
-from ... import tolerances as tol
 from ..._numba import njit
 from ...mesh.topology import grouped
 from ..cut.patch_mesh import PatchMesh
 from .boundary import BoundaryUV
+from .options import UVOptions
 
 
 def mean_value_weights(vertices: np.ndarray, faces: np.ndarray, inner: np.ndarray):
@@ -87,7 +87,8 @@ def _mean_value_kernel(vertices, faces, corner, n_inner_corners):
     return rows, cols, vals
 
 
-def harmonic_uv(mesh: PatchMesh, is_boundary, boundary: BoundaryUV) -> np.ndarray:
+def harmonic_uv(mesh: PatchMesh, is_boundary, boundary: BoundaryUV,
+                options: UVOptions = UVOptions()) -> np.ndarray:
     """Per-corner tile-space UV of every face, interior by the mean-value map.
 
     Parameters
@@ -98,6 +99,8 @@ def harmonic_uv(mesh: PatchMesh, is_boundary, boundary: BoundaryUV) -> np.ndarra
         Vertices on a patch boundary (their UV is fixed, per patch).
     boundary : BoundaryUV
         From :func:`tritex.surface.uv.boundary.boundary_uv`.
+    options : UVOptions
+        How the system is split into solves.
 
     Returns
     -------
@@ -128,19 +131,20 @@ def harmonic_uv(mesh: PatchMesh, is_boundary, boundary: BoundaryUV) -> np.ndarra
     rhs = np.zeros((n_in, 2))
     for d in range(2):
         rhs[:, d] = np.bincount(index[r[fixed]], weights=w[fixed] * value[:, d], minlength=n_in)
-    solved = solve_by_blocks(A, rhs, vertex_patch[by_patch])
+    solved = solve_by_blocks(A, rhs, vertex_patch[by_patch], options)
     return corner_uv(mesh, is_boundary, boundary, solved[index])
 
 
-def solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
+def solve_by_blocks(A, rhs, patch_of_row, options: UVOptions = UVOptions()) -> np.ndarray:
     """(k, m) float64 solution of the block-diagonal ``A x = rhs`` (``rhs`` (k, m) float64), one
-    factorisation per run of whole patches of about ``UV_BLOCK_UNKNOWNS`` unknowns (rows sorted
-    by ``patch_of_row``), so that a large mesh never needs one factorisation of everything."""
+    factorisation per run of whole patches of about ``options.block_unknowns`` unknowns (rows
+    sorted by ``patch_of_row``), ``solve_threads`` at a time, so that a large mesh never needs
+    one factorisation of everything."""
     n = len(patch_of_row)
     if n == 0:
         return np.zeros_like(rhs)
     starts = np.flatnonzero(np.r_[True, patch_of_row[1:] != patch_of_row[:-1]])
-    at = np.searchsorted(starts, np.arange(0, n, tol.UV_BLOCK_UNKNOWNS))
+    at = np.searchsorted(starts, np.arange(0, n, options.block_unknowns))
     cuts = np.unique(starts[np.minimum(at, len(starts) - 1)])  # each at a patch's first row
     bounds = np.r_[cuts, n]
     out = np.zeros_like(rhs)
@@ -153,7 +157,7 @@ def solve_by_blocks(A, rhs, patch_of_row) -> np.ndarray:
 
     runs = list(zip(bounds[:-1].tolist(), bounds[1:].tolist(), strict=True))
     # SuperLU lets go of the GIL: two runs at once take 0.6 of the time on 2 cores.
-    with ThreadPoolExecutor(min(tol.UV_SOLVE_THREADS, len(runs))) as pool:
+    with ThreadPoolExecutor(min(options.solve_threads, len(runs))) as pool:
         list(pool.map(solve, runs))
     return out
 

@@ -39,10 +39,11 @@ from ...metrics.distortion import face_distortion
 from ..cut.patch_mesh import PatchMesh
 from .boundary import TILE_CORNERS, SideParameters, side_point_uv, side_points
 from .free_side import free_side_points, uv_face_defects
+from .options import MipsOptions
 
 
 def mips_points(positions: np.ndarray, corner: np.ndarray, points: np.ndarray,
-                free: np.ndarray, glides=None, *, sweeps: int | None = None) -> tuple:
+                free: np.ndarray, glides=None, options: MipsOptions = MipsOptions()) -> tuple:
     """Tile-space points moved to lower the MIPS energy.
 
     Parameters
@@ -60,9 +61,9 @@ def mips_points(positions: np.ndarray, corner: np.ndarray, points: np.ndarray,
         points ``point[ptr[g]:ptr[g + 1]]`` (k,) int64, each by the same multiple of its
         ``direction`` (k, 2) float64 (a shared side's point as its two patches see it). Points
         in neither stay exactly where they are.
-    sweeps : int, optional
-        At most this many Gauss-Seidel sweeps (default ``MIPS_SWEEPS``); fewer once a sweep
-        lowers the energy by under ``MIPS_SWEEP_GAIN`` of it.
+    options : MipsOptions
+        At most ``sweeps`` Gauss-Seidel sweeps, fewer once a sweep lowers the energy by under
+        ``sweep_gain`` of it; the steps' backtracking, area floor and activity bar.
 
     Returns
     -------
@@ -90,9 +91,9 @@ def mips_points(positions: np.ndarray, corner: np.ndarray, points: np.ndarray,
     shift = np.zeros(len(unit_ptr) - 1)
     mesh = (np.ascontiguousarray(corner, np.int64), ptr, order, area, cot)
     units = (unit_ptr, unit_point, unit_dir, len(alone))
-    settings = (tol.MIPS_SWEEPS if sweeps is None else int(sweeps), tol.MIPS_AREA_FLOOR,
-                tol.MIPS_BACKTRACKS, tol.MIPS_DECREMENT, tol.MIPS_ACTIVE + 1.0 / tol.MIPS_ACTIVE,
-                tol.MIPS_SWEEP_GAIN)
+    o = options
+    settings = (o.sweeps, o.area_floor, o.backtracks, o.decrement, o.active + 1.0 / o.active,
+                o.sweep_gain)
     _mips_kernel(out, shift, mesh, units, settings)
     return out, shift[len(alone):]
 
@@ -284,7 +285,8 @@ def _star_energy(uv, p, y0, y1, derivatives, mesh, floor, en):
 
 
 def mips_uv(mesh: PatchMesh, uv: np.ndarray, sides: SideParameters, free: np.ndarray,
-            triangles: np.ndarray, triangle_edges: np.ndarray, edges: np.ndarray) -> tuple:
+            triangles: np.ndarray, triangle_edges: np.ndarray, edges: np.ndarray,
+            options: MipsOptions = MipsOptions()) -> tuple:
     """The tiling's UVs refined by MIPS: interior points and free-side points move inside
     the tile, each shared side's points glide along their tile edges (both patches reading
     one new parameter), corners stay.
@@ -302,11 +304,12 @@ def mips_uv(mesh: PatchMesh, uv: np.ndarray, sides: SideParameters, free: np.nda
         Texture triangles and the texture edge of each of their sides.
     edges : (e, 2) int64
         Texture edges.
+    options : MipsOptions
 
     Returns
     -------
     uv : (f, 3, 2) float64
-        Patches with no face distorted above ``MIPS_PATCH_ACTIVE``, and those with a flat face
+        Patches with no face distorted above ``options.patch_active``, and those with a flat face
         or a point outside the tile, are left as they were, and so are the sides they share.
     sides : SideParameters
         With the shared sides' new parameters (free sides keep theirs).
@@ -315,7 +318,7 @@ def mips_uv(mesh: PatchMesh, uv: np.ndarray, sides: SideParameters, free: np.nda
     vertices, faces, face_patch = mesh.vertices, mesh.faces, mesh.face_patch
     # Only patches with a distorted face are refined (the others' faces are not even set up).
     hot = np.bincount(face_patch, face_distortion(vertices, faces, uv, 1.0).conformal
-                      > tol.MIPS_PATCH_ACTIVE, len(triangles)) > 0
+                      > options.patch_active, len(triangles)) > 0
     sub = np.flatnonzero(hot[face_patch])
     nv = len(vertices)
     key, corner = np.unique(face_patch[sub, None] * nv + faces[sub], return_inverse=True)
@@ -336,7 +339,8 @@ def mips_uv(mesh: PatchMesh, uv: np.ndarray, sides: SideParameters, free: np.nda
     c1 = TILE_CORNERS[(pts.tile_edge[pair] + 1) % 3]
     direction = np.where(pts.forward[pair][..., None], c1 - c0, c0 - c1)
     glides = (2 * np.arange(len(pair) + 1), at[pair].ravel(), direction.reshape(-1, 2))
-    points, shift = mips_points(vertices[faces[sub]], corner, points, moves & valid, glides)
+    points, shift = mips_points(vertices[faces[sub]], corner, points, moves & valid, glides,
+                                options)
     s = sides.s.copy()
     s[pts.index[pair[:, 0]]] += shift
     sides = replace(sides, s=s)

@@ -24,17 +24,18 @@ from dataclasses import replace
 
 import numpy as np
 
-from ... import tolerances as tol
 from ...mesh.topology import csr_row_ids
 from ..cut.patch_mesh import PatchMesh
 from ..cut.patch_shapes import patch_shapes
 from .boundary import TILE_CORNERS, SideParameters, side_points, unit_parameters
 from .free_side import conformal_gradients, conformal_points
+from .options import UVOptions
 
 
 def conformal_side_parameters(mesh: PatchMesh, sides: SideParameters, triangles: np.ndarray,
                               triangle_edges: np.ndarray, edges: np.ndarray,
-                              lengths: np.ndarray) -> SideParameters:
+                              lengths: np.ndarray,
+                              options: UVOptions = UVOptions()) -> SideParameters:
     """``sides`` with ``s`` the mean of its patches' sliding conformal parameters.
 
     Parameters
@@ -50,6 +51,8 @@ def conformal_side_parameters(mesh: PatchMesh, sides: SideParameters, triangles:
     lengths : (e,) float64
         Geodesic length of each texture edge: only patches that :func:`distorted_patches`
         picks are mapped, the others read their sides by arc length.
+    options : UVOptions
+        Which patches are mapped, the solves and the least step.
 
     Returns
     -------
@@ -63,7 +66,7 @@ def conformal_side_parameters(mesh: PatchMesh, sides: SideParameters, triangles:
     inner = (pts.index != sides.ptr[:-1][path]) & (pts.index != sides.ptr[1:][path] - 1)
     n = len(sides.s)
     count = np.bincount(pts.index[inner], minlength=n)
-    solve = distorted_patches(mesh, lengths[triangle_edges])
+    solve = distorted_patches(mesh, lengths[triangle_edges], options)
     keep = solve[face_patch]
     mine = solve[pts.key // nv]
     if not (inner & mine).any():
@@ -83,7 +86,7 @@ def conformal_side_parameters(mesh: PatchMesh, sides: SideParameters, triangles:
     t_end = np.where(forward[ends], s_end, 1.0 - s_end)  # 0 or 1: a tile corner
     fixed_uv[at[ends]] = TILE_CORNERS[(tile_edge[ends] + (t_end == 1.0)) % 3]
     grad = (*conformal_gradients(vertices, faces), corner)
-    uv = conformal_points(grad, fixed_uv, edge, point_key // nv)[at[inner]]
+    uv = conformal_points(grad, fixed_uv, edge, point_key // nv, options)[at[inner]]
     j = tile_edge[inner]
     c0 = TILE_CORNERS[j]
     t = np.einsum("ij,ij->i", uv - c0, TILE_CORNERS[(j + 1) % 3] - c0)  # tile edges: length 1
@@ -92,14 +95,15 @@ def conformal_side_parameters(mesh: PatchMesh, sides: SideParameters, triangles:
     # A patch not solved reads its sides by arc length, as before.
     total = np.bincount(idx, np.where(forward[inner], t, 1.0 - t), n) + (count - solved) * sides.s
     s = np.where(count > 0, total / np.maximum(count, 1), sides.s)
-    return replace(sides, s=_strictly_increasing(s, sides))
+    return replace(sides, s=_strictly_increasing(s, sides, options.side_min_step))
 
 
-def distorted_patches(mesh: PatchMesh, side_lengths: np.ndarray) -> np.ndarray:
+def distorted_patches(mesh: PatchMesh, side_lengths: np.ndarray,
+                      options: UVOptions = UVOptions()) -> np.ndarray:
     """(t,) bool: patches whose arc-length map is likely to be distorted, read from their
     geodesic sides: the flat triangle with those sides is far from equilateral (conformal
-    distortion above ``SIDE_REPARAM_SHAPE``), or the patch's area is more than
-    ``SIDE_REPARAM_AREA`` away from that triangle's, relatively (it is curved).
+    distortion above ``options.side_reparam_shape``), or the patch's area is more than
+    ``side_reparam_area`` away from that triangle's, relatively (it is curved).
 
     The others are near-equilateral and near-flat: their sliding map is close to arc length,
     and leaving them out is what keeps large meshes in their time budget.
@@ -108,12 +112,12 @@ def distorted_patches(mesh: PatchMesh, side_lengths: np.ndarray) -> np.ndarray:
     shape, patch_area, flat_area = patch_shapes(mesh, side_lengths)
     with np.errstate(divide="ignore", invalid="ignore"):
         off = np.abs(patch_area / flat_area - 1.0)
-    return (shape > tol.SIDE_REPARAM_SHAPE) | ~(off <= tol.SIDE_REPARAM_AREA)
+    return (shape > options.side_reparam_shape) | ~(off <= options.side_reparam_area)
 
 
-def _strictly_increasing(s: np.ndarray, sides: SideParameters) -> np.ndarray:
-    """(p,) float64 ``s`` made to rise along each path by at least ``SIDE_MIN_STEP`` times its
+def _strictly_increasing(s: np.ndarray, sides: SideParameters, min_step: float) -> np.ndarray:
+    """(p,) float64 ``s`` made to rise along each path by at least ``min_step`` times its
     arc-length step, rescaled to run from exactly 0 to exactly 1."""
-    step = np.maximum(np.diff(s, prepend=0.0), tol.SIDE_MIN_STEP * np.diff(sides.s, prepend=0.0))
+    step = np.maximum(np.diff(s, prepend=0.0), min_step * np.diff(sides.s, prepend=0.0))
     step[sides.ptr[:-1]] = 0.0
     return unit_parameters(np.cumsum(step), sides.ptr)
