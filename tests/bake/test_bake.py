@@ -155,7 +155,7 @@ def test_mesh_without_uvs_is_unwrapped(tmp_path):
     r = tritex.bake(src, size=256, scale=0.15)
     assert r.uv_mode == "auto" and r.report["bake"]["uv"] == "auto"
     assert r.report["bake"]["faces_out"] == 320 and r.report["bake"]["unwritten_texels"] == 0
-    assert r.report["bake"]["mirrored_shells"] == 0
+    assert r.report["bake"]["overlapping_shells"] == 0
     out = tmp_path / "ball.glb"
     r.save(out)
     _validated(out)

@@ -87,23 +87,8 @@ def unwrap(positions: np.ndarray, triangles: np.ndarray, size: int, texels_per_u
     vmap, idx, uv = atlas[0]
     # Read as glTF UVs (v down) and written back as such: the image follows the layout.
     vertex, tris = np.asarray(vmap, np.int64), np.asarray(idx, np.int64).reshape(-1, 3)
-    uv = _unmirrored(positions[vertex], tris, np.asarray(uv, np.float64))
+    # xatlas leaves some charts mirrored (fix_winding or not); turning them over in place
+    # would overlap their packed neighbours, so they are reported like a user's.
+    uv = np.asarray(uv, np.float64)
     return Unwrap(vertex, tris, uv, float(density), int(atlas.chart_count))
 
-
-def _unmirrored(positions, triangles, uv):
-    """``uv`` with each mirrored chart turned over in u within its own bounding box (xatlas
-    leaves some charts mirrored, fix_winding or not; the packing is unchanged)."""
-    from .shells import uv_shells
-
-    shells = uv_shells(positions, triangles, uv)
-    vertex_shell = np.zeros(len(uv), np.int64)
-    vertex_shell[triangles.ravel()] = np.repeat(shells.label, 3)
-    flip = shells.mirrored[vertex_shell]
-    lo = np.full(shells.count, np.inf)
-    hi = np.full(shells.count, -np.inf)
-    np.minimum.at(lo, vertex_shell, uv[:, 0])
-    np.maximum.at(hi, vertex_shell, uv[:, 0])
-    out = uv.copy()
-    out[flip, 0] = lo[vertex_shell[flip]] + hi[vertex_shell[flip]] - uv[flip, 0]
-    return out
