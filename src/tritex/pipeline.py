@@ -214,10 +214,7 @@ def texture(
         assignment, probabilities = _assigned(mesh, tiling, tileset, seed, material_map)
     with stages.stage("export", "atlas coordinates"):
         textured, seams = _textured(tiling, tileset, assignment)
-    report = _report(mesh, tiling, assignment, seams, stages)
-    report["texture_mesh"]["seed"] = tiled.seed
-    report["texture_mesh"]["failed_draws"] = [
-        {"seed": a.seed, "edge_length": a.edge_length} for a in tiled.failed]
+    report = _report(mesh, tiled, assignment, seams, stages)
     if probabilities is not None:
         report["materials"] = _materials_report(tiling, tileset, assignment, probabilities,
                                                 material_map.mode)
@@ -284,7 +281,8 @@ def _textured(tiling, tileset, assignment):
     return textured, seams
 
 
-def _report(mesh, tiling, assignment, seams, stages) -> dict:
+def _report(mesh, tiled, assignment, seams, stages) -> dict:
+    tiling = tiled.tiling
     fig = tiling.figures
     timings = dict(stages.timings)
     timings.pop("tiling", None)
@@ -295,7 +293,8 @@ def _report(mesh, tiling, assignment, seams, stages) -> dict:
     with_faces = np.bincount(tiling.face_patch[tiling.face_patch >= 0], minlength=n_patches)
     return {
         "input": mesh.summary(),
-        "texture_mesh": tiling.texture_mesh.summary(),
+        "texture_mesh": {**tiling.texture_mesh.summary(), "seed": tiled.seed, "failed_draws": [
+            {"seed": a.seed, "edge_length": a.edge_length} for a in tiled.failed]},
         "output": {"vertices": int(len(tiling.vertices)), "faces": int(len(tiling.faces)),
                    "face_ratio": float(fig.face_ratio)},
         "coverage": {
