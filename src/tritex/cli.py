@@ -301,20 +301,6 @@ def _cmd_bake(args) -> None:
     run_bake(args)
 
 
-def _add_blender_addon(sub):
-    p = sub.add_parser("blender-addon",
-                       help="write the Blender add-on (a .zip to install from Blender's "
-                            "preferences)")
-    p.add_argument("-o", "--output", required=True, help="output .zip")
-    p.set_defaults(run=_cmd_blender_addon)
-
-
-def _cmd_blender_addon(args) -> None:
-    from .commands.blender_addon import run_blender_addon
-
-    run_blender_addon(args)
-
-
 # Subcommand registrars, in the order ``tritex --help`` lists them.
 COMMANDS = [_add_texture, _add_bake, _add_texture_mesh, _add_tiles, _add_template, _add_view,
             _add_blender_addon, _add_options]
