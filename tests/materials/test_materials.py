@@ -60,7 +60,7 @@ def test_modes_at_texture_vertices(terrain_file):
     p = material_probabilities(mesh, RULE, ["forest", "ground"])
     assert texture_vertex_materials(tm, p, "random") is None
     q = texture_vertex_materials(tm, p, "probability")
-    assert q.shape == (len(tm.faces), 2) and np.allclose(q.sum(axis=1), 1.0)
+    assert q.shape == (len(tm.host_face), 2) and np.allclose(q.sum(axis=1), 1.0)
     assert (texture_vertex_materials(tm, p, "argmax") == np.argmax(q, axis=1)).all()
     with pytest.raises(ParameterError, match="material_mode"):
         texture_vertex_materials(tm, p, "vote")

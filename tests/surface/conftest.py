@@ -34,7 +34,7 @@ def standin_texture_mesh(mesh, scale: float) -> TextureMesh:
     bary /= bary.sum(axis=1, keepdims=True)
     return TextureMesh(
         mesh=mesh,
-        faces=np.asarray(face, np.int64),
+        host_face=np.asarray(face, np.int64),
         bary=bary,
         triangles=np.asarray(G, np.int64),
         edge_length=float(length),
@@ -92,7 +92,7 @@ def texture_mesh_on_plane(mesh, points_xy, triangles, edge_length=0.3) -> Textur
         faces.append(f)
         bary.append(np.clip(w[f], 0, None) / np.clip(w[f], 0, None).sum())
     return TextureMesh(
-        mesh=mesh, faces=np.asarray(faces, np.int64), bary=np.asarray(bary),
+        mesh=mesh, host_face=np.asarray(faces, np.int64), bary=np.asarray(bary),
         triangles=np.asarray(triangles, np.int64), edge_length=edge_length,
         on_boundary=np.zeros(len(p), bool),
     )

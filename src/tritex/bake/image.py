@@ -81,6 +81,22 @@ def bake_image(result, positions, triangles, uv, options, name: str = "<mesh>") 
     image[texels[finite]] = colour[finite]
     written = np.zeros(size * size, bool)
     written[texels[finite]] = True
+    import os
+    if os.environ.get("SEAMS", "1") == "1":
+        from .seams import seam_edges
+        from .seam_erasure import erase_seams
+        se = seam_edges(positions, triangles, uv, size, size)
+        pre = dilate(image.reshape(size, size, 3), written.reshape(size, size), max(options.padding, 2))
+        if os.environ.get("DUMP"):
+            np.savez(os.environ["DUMP"], pre=pre, inside=raster.inside, a0=se.a0, a1=se.a1, b0=se.b0, b1=se.b1)
+        wgt = np.where(raster.inside, float(os.environ.get("DW", "1e-3")), float(os.environ.get("RW", "1e-6")))
+        import time; t0 = time.perf_counter()
+        er = erase_seams(pre, se, wgt, float(os.environ.get("PT", "3")))
+        print("erase", time.perf_counter() - t0, er.figures)
+        image = pre.reshape(-1, 3).copy()
+        image[er.texels] = er.values
+        written = written.copy()
+        written[er.texels] = True
     image = dilate(image.reshape(size, size, 3), written.reshape(size, size), options.padding)
     inside = raster.inside[texels]
     by_closest = source[raster.owner[texels]] < 0

@@ -127,7 +127,7 @@ def texture_vertex_materials(tm, probabilities: np.ndarray, mode: str):
     _check_mode(mode)
     if mode == "random":
         return None
-    corners = tm.mesh.faces[tm.faces]
+    corners = tm.mesh.faces[tm.host_face]
     p = np.einsum("kj,kjm->km", tm.bary, probabilities[corners])
     return p if mode == "probability" else np.argmax(p, axis=1)
 

@@ -65,10 +65,10 @@ def texture_mesh_quality(tm) -> dict:
         np.linalg.norm(tm.positions[np.roll(lp, -1)] - tm.positions[lp], axis=1) for lp in loops
     ]
     L = tm.edge_length
-    up = tm.mesh.face_normals[tm.faces]
+    up = tm.mesh.face_normals[tm.host_face]
     target = tm.mesh.area / (np.sqrt(3) / 4 * L * L)
     return {
-        "vertices": int(len(tm.faces)),
+        "vertices": int(len(tm.host_face)),
         "triangles": int(len(tm.triangles)),
         "target_edge_length": float(L),
         "edge_length_cv": float(lengths.std() / lengths.mean()),

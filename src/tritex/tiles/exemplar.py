@@ -61,6 +61,7 @@ from .atlas import apron_px, layout_atlas, render_atlas, tile_to_px
 from .conditions import ConditionSet
 from .frames import CORNERS, EDGE_DIR, EDGE_NORMAL, SQRT3_2, distance_to_tile, strip_transform
 from .graphcut import expand_labels
+from .homogeneity import local_stats
 from .limits import PHOTO_MIN_PX, check_tile_params
 from .options import PhotoOptions, TileOptions
 from .tileset import TileSet
@@ -567,7 +568,7 @@ def corner_cost(image, scale: float, tile_size: int, options: PhotoOptions):
     corner : (c,) float64
     typical : Typical
     """
-    from scipy.ndimage import gaussian_filter, sobel
+    from scipy.ndimage import gaussian_filter
 
     r = options.corner_smooth_px * scale
     mean = np.stack([gaussian_filter(image[..., c], r, mode="mirror")
@@ -581,11 +582,8 @@ def corner_cost(image, scale: float, tile_size: int, options: PhotoOptions):
     ends = ((mean - corner) ** 2).sum(axis=-1) / spread + (detail / rms - 1.0) ** 2
     grey = image.mean(axis=-1)
     sigma = max(scale * tile_size / 32.0, 1.0)  # the scale of features
-    m = gaussian_filter(grey, sigma, mode="mirror")
-    contrast = np.sqrt(np.clip(gaussian_filter(grey**2, sigma, mode="mirror") - m**2, 0, None))
-    s = gaussian_filter(grey, 0.8 * scale, mode="mirror")
-    edges = np.sqrt(gaussian_filter(sobel(s, 0) ** 2 + sobel(s, 1) ** 2, sigma, mode="mirror"))
-    stats = np.stack([m, contrast, edges])
+    m, contrast, edges = local_stats(grey, sigma, 0.8 * scale, mode="mirror")
+    stats = np.stack([m, contrast, 8.0 * edges])  # unnormalised Sobel, as these were tuned
     stats /= stats.reshape(3, -1).mean(axis=1)[:, None, None] + 1e-12
     # A corner shows its surroundings at the scale of features too.
     ends = ends + PHOTO_TYPICAL_WEIGHT * ((stats - 1.0) ** 2).sum(axis=0)

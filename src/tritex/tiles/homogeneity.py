@@ -17,18 +17,18 @@ EDGE_HEIGHTS = 0.05
 INTERIOR_ZONE = (0.15, 0.7)
 
 
-def local_stats(grey, sigma: float, smooth: float = 0.8):
+def local_stats(grey, sigma: float, smooth: float = 0.8, mode: str = "reflect"):
     """Local grey mean, contrast (standard deviation) and edge density (gradient magnitude)
     of an image at scale ``sigma`` pixels, gradients taken after a Gaussian of ``smooth``
     pixels: three (h, w) float64 maps (as ``shared/tools/check_homogeneity.py`` measures
-    them)."""
+    them; ``mode`` is how the Gaussians extend the image past its border)."""
 
-    m = ndimage.gaussian_filter(grey, sigma)
-    var = np.maximum(ndimage.gaussian_filter(grey * grey, sigma) - m * m, 0.0)
-    soft = ndimage.gaussian_filter(grey, smooth)
+    m = ndimage.gaussian_filter(grey, sigma, mode=mode)
+    var = np.maximum(ndimage.gaussian_filter(grey * grey, sigma, mode=mode) - m * m, 0.0)
+    soft = ndimage.gaussian_filter(grey, smooth, mode=mode)
     gx = ndimage.sobel(soft, 1) / 8.0
     gy = ndimage.sobel(soft, 0) / 8.0
-    return m, np.sqrt(var), np.sqrt(ndimage.gaussian_filter(gx * gx + gy * gy, sigma))
+    return m, np.sqrt(var), np.sqrt(ndimage.gaussian_filter(gx * gx + gy * gy, sigma, mode=mode))
 
 
 def tile_set_departure(shaders, tile_size: int, gutter: int) -> float:

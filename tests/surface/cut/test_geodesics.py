@@ -11,7 +11,7 @@ from tritex.surface.cut.insert_points import insert_points
 
 
 def trace(tm, options=GeodesicOptions()):
-    ins = insert_points(tm.mesh, tm.faces, tm.bary)
+    ins = insert_points(tm.mesh, tm.host_face, tm.bary)
     none = np.zeros(len(tm.edges), bool)
     return ins, geodesic_paths(tm.mesh, ins, tm.edges, none, none, options=options)
 
@@ -102,7 +102,7 @@ def test_paths_taken_over_from_an_earlier_round_equal_traced_ones(region):
     tm = make_texture_mesh("spot", 0.05)
     ins, paths = trace(tm)
     none = np.zeros(len(tm.edges), bool)
-    moved = np.zeros(len(tm.faces), bool)
+    moved = np.zeros(len(tm.host_face), bool)
     moved[::7] = True
     for mask in (np.zeros_like(moved), moved):
         before = TracedBefore(paths, tm.edges, ins.vertex_of_texture, len(ins.nodes.kind), mask)

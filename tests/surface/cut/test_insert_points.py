@@ -25,7 +25,7 @@ def test_refined_mesh_is_clean_and_conforming():
     """geometry-central refuses unreferenced vertices: the refined mesh has none, is manifold,
     keeps the area and the topology, and holds every texture vertex exactly."""
     tm = make_texture_mesh("spot", 0.05)
-    ins = insert_points(tm.mesh, tm.faces, tm.bary)
+    ins = insert_points(tm.mesh, tm.host_face, tm.bary)
     refined = Mesh(ins.vertices, ins.faces)
     assert np.bincount(ins.faces.ravel(), minlength=len(ins.vertices)).min() > 0
     assert set(np.unique(refined.edge_face_count)) == {2}
@@ -47,7 +47,7 @@ def test_unreferenced_vertices_are_cleaned_before_geodesics():
 
 def test_two_texture_vertices_at_one_point_are_refused():
     tm = make_texture_mesh("spot", 0.05)
-    faces = np.r_[tm.faces, tm.faces[:1]]
+    faces = np.r_[tm.host_face, tm.host_face[:1]]
     bary = np.concatenate([tm.bary, tm.bary[:1]])
     with pytest.raises(tritex.ParameterError, match="same surface point"):
         insert_points(tm.mesh, faces, bary)

@@ -10,7 +10,7 @@ from tritex.surface.cut.overlay import cut_along_paths
 
 
 def cut(tm):
-    ins = insert_points(tm.mesh, tm.faces, tm.bary)
+    ins = insert_points(tm.mesh, tm.host_face, tm.bary)
     none = np.zeros(len(tm.edges), bool)
     paths = geodesic_paths(tm.mesh, ins, tm.edges, none, none)
     return cut_along_paths(tm.mesh, paths, ins.vertex_of_texture)

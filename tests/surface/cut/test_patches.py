@@ -11,7 +11,7 @@ from tritex.surface.texture_mesh.triangulation import TextureMesh
 
 
 def labels(tm):
-    ins = insert_points(tm.mesh, tm.faces, tm.bary)
+    ins = insert_points(tm.mesh, tm.host_face, tm.bary)
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
     boundary = (left < 0).any(axis=1)
     paths = geodesic_paths(tm.mesh, ins, tm.edges, boundary, left[:, 0] >= 0)
@@ -32,8 +32,8 @@ def test_inverted_triangles_are_rejected():
     tm = make_texture_mesh("spot", 0.05)
     v = 50
     nbr = tm.edges[tm.edges[:, 0] == v, 1][0]
-    faces, bary = tm.faces.copy(), tm.bary.copy()
-    faces[v], bary[v] = tm.faces[nbr], 0.5 * tm.bary[nbr] + 0.5 / 3
+    faces, bary = tm.host_face.copy(), tm.bary.copy()
+    faces[v], bary[v] = tm.host_face[nbr], 0.5 * tm.bary[nbr] + 0.5 / 3
     bad = TextureMesh(tm.mesh, faces, bary, tm.triangles, tm.edge_length, tm.on_boundary)
     p = labels(bad)
     around = np.flatnonzero((tm.triangles == v).any(axis=1))

@@ -46,7 +46,7 @@ def test_relax_centres_a_regular_hexagon():
     faces, bary = as_points(part, start)
     on_b = np.arange(7) > 0
     relaxed = relax_conformal(Draft(part, faces, bary, f, on_b), sweeps=3)
-    faces, bary = relaxed.faces, relaxed.bary
+    faces, bary = relaxed.host_face, relaxed.bary
     x = surface_positions(part, faces, bary)
     # By symmetry the six triangles are equilateral with the centre at the origin.
     assert np.abs(x[0]).max() < 1e-6
@@ -97,7 +97,7 @@ def test_slide_evens_out_a_boundary_vertex_and_stays_on_the_side():
     before = mips_energy(x, f)[(f == 1).any(axis=1)].sum()
     on_b = np.isin(np.arange(len(faces)), np.concatenate(loops))
     slid = slide_boundary(Draft(part, faces, bary, f, on_b), (loops, BoundaryPath(part)), 0.25)
-    faces, bary = slid.faces, slid.bary
+    faces, bary = slid.host_face, slid.bary
     y = surface_positions(part, faces, bary)
     assert y[1, 1] == 0.0 and 0.0 < y[1, 0] < 0.33  # on the bottom side, moved back
     assert mips_energy(y, f)[(f == 1).any(axis=1)].sum() < before

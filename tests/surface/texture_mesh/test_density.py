@@ -47,7 +47,7 @@ def test_an_interior_vertex_in_a_strip_narrower_than_l_is_collapsed_into_a_zigza
     before = triangle_angles_deg(pts[g]).min()
     assert before < 20.0
     out, n = collapsed_crowded_vertices(Draft(part, faces, bary, g, on_b), L, 0)
-    f2, b2, g2, on_b2 = out.faces, out.bary, out.triangles, out.on_boundary
+    f2, b2, g2, on_b2 = out.host_face, out.bary, out.triangles, out.on_boundary
     assert n == 1 and on_b2.all() and len(g2) == 6
     x = surface_positions(part, f2, b2)
     # Each triangle of the zigzag is a right triangle of legs L and 0.6 L: atan(0.6) = 30.96
@@ -84,7 +84,7 @@ def test_long_spokes_are_split_at_their_midpoints_longest_first_no_triangle_twic
     faces, bary = on_surface(part, pts)
     draft = Draft(part, faces, bary, g, on_b)
     out, n = split_long_texture_edges(draft, L, 10)
-    f2, b2, g2, on_b2 = out.faces, out.bary, out.triangles, out.on_boundary
+    f2, b2, g2, on_b2 = out.host_face, out.bary, out.triangles, out.on_boundary
     assert n == 3 and len(g2) == 12 and not on_b2[7:].any()
     x = surface_positions(part, f2, b2)
     np.testing.assert_allclose(x[7:], pts[[5, 3, 1]] / 2, atol=1e-12)

@@ -43,7 +43,7 @@ def alligator_before():
 
 def test_objective_gradient_matches_finite_differences(alligator_before):
     tm = alligator_before
-    s = _Search(tm.mesh, tm.positions, tm.faces, tm.triangles, tm.on_boundary,
+    s = _Search(tm.mesh, tm.positions, tm.host_face, tm.triangles, tm.on_boundary,
                 (tm.edge_length, DEFAULTS.texture_mesh))
     frame = s._frame(np.ones(len(s.x), bool))
     args = s._args(frame)
@@ -63,7 +63,7 @@ def test_alligator_search_meets_the_cv_figure_and_keeps_the_outline(alligator_be
     tm = alligator_before
     mesh = tm.mesh
     assert edge_cv(tm.positions, tm.triangles) > 0.18  # measured 0.187 before the step
-    evened = evened_edge_lengths(Draft(mesh, tm.faces, tm.bary, tm.triangles, tm.on_boundary),
+    evened = evened_edge_lengths(Draft(mesh, tm.host_face, tm.bary, tm.triangles, tm.on_boundary),
                                  tm.edge_length)
     x, g = evened.positions, evened.triangles
     cv = edge_cv(x, g)
@@ -95,7 +95,7 @@ def test_a_closed_component_is_settled_only_and_keeps_its_topology():
     tm = texture_mesh(mesh, scale=0.05)
     before = edge_cv(tm.positions, tm.triangles)  # 0.121, under the figure: not settled
     settle_only = TextureMeshOptions(spread=SpreadOptions(cv=0.0, max_triangles=0))  # no moves
-    evened = evened_edge_lengths(Draft(tm.mesh, tm.faces, tm.bary, tm.triangles,
+    evened = evened_edge_lengths(Draft(tm.mesh, tm.host_face, tm.bary, tm.triangles,
                                        tm.on_boundary), tm.edge_length, settle_only)
     g, on_b = evened.triangles, evened.on_boundary
     assert g is tm.triangles or np.array_equal(g, tm.triangles)

@@ -83,7 +83,7 @@ def test_texture_mesh_from_a_proxy_lies_on_the_input():
     q = tm.summary()
     d2 = spot.aabb.squared_distance(spot.vertices, spot.faces, tm.positions)[0]
     assert np.sqrt(d2.max()) <= tol.ON_SURFACE_REL * spot.diagonal
-    assert facing(tm.positions, tm.triangles, spot.face_normals[tm.faces]).min() > 0
+    assert facing(tm.positions, tm.triangles, spot.face_normals[tm.host_face]).min() > 0
     assert tm.as_mesh().component_euler().sum() == spot.component_euler().sum()
     assert abs(q["count_ratio"] - 1) <= 0.10 and q["edge_length_cv"] <= 0.15
     assert q["frac_angle_below_30"] <= 0.01

@@ -25,12 +25,12 @@ def unfixed_texture_mesh(monkeypatch, name):
 def test_sideways_triangle_is_collapsed_or_split(monkeypatch, name, removed, added):
     tm = unfixed_texture_mesh(monkeypatch, name)
     mesh = tm.mesh
-    cos = facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces])
+    cos = facing(tm.positions, tm.triangles, mesh.face_normals[tm.host_face])
     assert (cos <= 0).sum() == 1  # measured -0.49 and -0.19
-    fixed = fix_sideways_triangles(Draft(mesh, tm.faces, tm.bary, tm.triangles,
+    fixed = fix_sideways_triangles(Draft(mesh, tm.host_face, tm.bary, tm.triangles,
                                          tm.on_boundary))
-    faces, bary, g, on_b = fixed.faces, fixed.bary, fixed.triangles, fixed.on_boundary
-    assert len(faces) == len(tm.faces) - removed + added
+    faces, bary, g, on_b = fixed.host_face, fixed.bary, fixed.triangles, fixed.on_boundary
+    assert len(faces) == len(tm.host_face) - removed + added
     assert len(g) == len(tm.triangles) - 2 * removed + 2 * added
     x = surface_positions(mesh, faces, bary)
     assert facing(x, g, mesh.face_normals[faces]).min() > 0
@@ -42,9 +42,10 @@ def test_sideways_triangle_is_collapsed_or_split(monkeypatch, name, removed, add
 
 def test_nothing_to_fix_leaves_the_mesh_as_it_is():
     tm = tritex.texture_mesh(shared_mesh("spot"), scale=0.05)
-    fixed = fix_sideways_triangles(Draft(tm.mesh, tm.faces, tm.bary, tm.triangles,
+    fixed = fix_sideways_triangles(Draft(tm.mesh, tm.host_face, tm.bary, tm.triangles,
                                          tm.on_boundary))
-    assert np.array_equal(fixed.faces, tm.faces) and np.array_equal(fixed.triangles, tm.triangles)
+    assert np.array_equal(fixed.host_face, tm.host_face)
+    assert np.array_equal(fixed.triangles, tm.triangles)
 
 
 def test_a_folded_triangle_on_three_boundary_vertices_is_flipped():

@@ -61,7 +61,7 @@ def test_tetrahedron_hand_computed():
     # 8 sqrt(3) / (sqrt(3) / 4 x 0.49) = 65.3 equilateral triangles of edge 0.7 cover it (at
     # L = 1 triangles fold over its corners and it is refined).
     assert abs(len(tm.triangles) / 65.3 - 1) <= 0.25
-    assert (facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces]) > 0).all()
+    assert (facing(tm.positions, tm.triangles, mesh.face_normals[tm.host_face]) > 0).all()
     # Every vertex lies on one of the four planes |x| + ... : check via barycentrics.
     assert np.allclose(tm.bary.sum(axis=1), 1.0) and (tm.bary >= 0).all()
 
@@ -115,7 +115,7 @@ def test_invariants_on_shared_meshes(name, scale):
     # Every triangle facing the way the surface under it does (the one laid sideways across
     # the bunny's ear tip and the one across an armadillo finger at 0.05 are split and
     # collapsed away: surface/sideways.py).
-    cos = facing(tm.positions, tm.triangles, mesh.face_normals[tm.faces])
+    cos = facing(tm.positions, tm.triangles, mesh.face_normals[tm.host_face])
     assert cos.min() > 0
     q = tm.summary()
     assert q["sideways_triangles"] == 0

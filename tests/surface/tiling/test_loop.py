@@ -57,7 +57,7 @@ def test_patch_corners_at_tile_corners(tiling):
     tm = tiling.texture_mesh
     key, uv = corner_uv_table(tiling)
     n = len(tiling.vertices)
-    alone = np.bincount(tm.triangles.ravel(), minlength=len(tm.faces)) == 1
+    alone = np.bincount(tm.triangles.ravel(), minlength=len(tm.host_face)) == 1
     for j in range(3):
         want = tiling.corner_vertex[tm.triangles[:, j]]
         got = uv[np.searchsorted(key, np.arange(len(tm.triangles)) * n + want)]

@@ -53,8 +53,8 @@ def test_folded_texture_mesh_is_repaired_or_refused():
     the tiling either comes back valid or fails with a clear error."""
     tm = make_texture_mesh("spot", 0.03)
     nbr = tm.edges[tm.edges[:, 0] == 50, 1][0]
-    faces, bary = tm.faces.copy(), tm.bary.copy()
-    faces[50], bary[50] = tm.faces[nbr], 0.5 * tm.bary[nbr] + 0.5 / 3
+    faces, bary = tm.host_face.copy(), tm.bary.copy()
+    faces[50], bary[50] = tm.host_face[nbr], 0.5 * tm.bary[nbr] + 0.5 / 3
     bad = TextureMesh(tm.mesh, faces, bary, tm.triangles, tm.edge_length, tm.on_boundary)
     try:
         t = tritex.tile_surface(tm.mesh, bad)
@@ -125,9 +125,9 @@ def test_a_slide_asked_back_splits_the_boundary_edge_instead():
     faces, bary = _node_surface_points(tm.mesh, cut.paths.nodes, node)
     seen = frozenset({(int(vertex[0]), _place(faces[0], bary[0]))})
     repaired, _ = repair_texture_mesh(tm, cut.paths, cut.bad_edges, seen)
-    assert len(repaired.faces) == len(tm.faces) + 1 and repaired.on_boundary[-1]
+    assert len(repaired.host_face) == len(tm.host_face) + 1 and repaired.on_boundary[-1]
     assert len(repaired.triangles) == len(tm.triangles) + 1
-    assert np.array_equal(repaired.positions[: len(tm.faces)], tm.positions)
+    assert np.array_equal(repaired.positions[: len(tm.host_face)], tm.positions)
 
 
 def test_crossings_on_thin_limbs_are_repaired_by_refining_there():
@@ -151,7 +151,7 @@ def test_defective_edges_too_short_to_bisect_leave_nothing_to_repair(monkeypatch
     short = replace(paths, length=np.full(len(paths.length), 0.1 * tm.edge_length))
     assert repair_texture_mesh(tm, short, bad)[0] is None
     longer = replace(paths, length=np.full(len(paths.length), 0.2 * tm.edge_length))
-    assert len(repair_texture_mesh(tm, longer, bad)[0].faces) > len(tm.faces)  # bisected
+    assert len(repair_texture_mesh(tm, longer, bad)[0].host_face) > len(tm.host_face)  # bisected
 
 
 @pytest.mark.parametrize("seed", [0, 1])

@@ -42,7 +42,7 @@ def spiked_sphere_under_a_texture_mesh(height: float):
     index = np.full(len(vertices), -1)
     index[others] = np.arange(len(others))
     triangles = index[np.vstack([faces[~(faces == 0).any(axis=1)], cap])]
-    tm = TextureMesh(mesh=mesh, faces=owner[others], bary=bary, triangles=triangles,
+    tm = TextureMesh(mesh=mesh, host_face=owner[others], bary=bary, triangles=triangles,
                      edge_length=0.3, on_boundary=np.zeros(len(others), bool))
     return mesh, tm
 
@@ -66,7 +66,7 @@ def test_claws_are_remeshed_finer_near_their_tips_only():
     assert len(refined.triangles) > len(tm.triangles)  # measured 1740 -> 2394
 
     def edge_lengths_near(t, inside):
-        x = surface_positions(t.mesh, t.faces, t.bary)
+        x = surface_positions(t.mesh, t.host_face, t.bary)
         e = t.triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
         near = (cKDTree(tips).query(x[e[:, 0]])[0] <= THIN.tip_near * t.edge_length) == inside
         return np.linalg.norm(x[e[near, 0]] - x[e[near, 1]], axis=1)

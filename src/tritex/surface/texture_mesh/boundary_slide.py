@@ -39,7 +39,7 @@ def slide_boundary(draft: Draft, boundary, length: float,
     Draft
         Boundary vertices moved along the input boundary.
     """
-    part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
+    part, faces, bary, triangles = draft.part, draft.host_face, draft.bary, draft.triangles
     loops, path = boundary
     o = options.slides
     for phase in range(3):

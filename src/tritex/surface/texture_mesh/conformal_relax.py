@@ -45,7 +45,7 @@ def relax_conformal(draft: Draft, sweeps: int, held: np.ndarray | None = None,
         The relaxed vertices; a move is undone where it would turn a triangle against the
         surface.
     """
-    part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
+    part, faces, bary, triangles = draft.part, draft.host_face, draft.bary, draft.triangles
     start, star = vertex_stars(triangles, len(faces))
     free = ~(draft.on_boundary if held is None else held)
     new_faces, new_bary = faces.copy(), bary.copy()

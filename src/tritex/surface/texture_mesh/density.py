@@ -116,7 +116,7 @@ def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None
     neighbour (see the module docstring), at most one per star and at most ``room`` of those
     whose star has no triangle under 30 degrees, among the vertices of triangles with a corner
     among ``ends`` (k,) bool (the boundary vertices when not given)."""
-    faces, bary, on_b = draft.faces, draft.bary, draft.on_boundary
+    faces, bary, on_b = draft.host_face, draft.bary, draft.on_boundary
     x, up = draft.positions, draft.up
     triangles = np.array(draft.triangles, dtype=np.int64)
     start, star = vertex_stars(triangles, len(x))
@@ -200,7 +200,7 @@ def split_long_texture_edges(draft: Draft, length: float, room: int, ends=None,
     ``SidewaysOptions.fix_facing``. Only edges between vertices of triangles with a corner among
     ``ends`` (k,) bool (the boundary vertices when not given) are split, and not chords between
     two boundary vertices (that would put interior vertices back into a strip)."""
-    part, faces, bary, triangles, on_b = (draft.part, draft.faces, draft.bary, draft.triangles,
+    part, faces, bary, triangles, on_b = (draft.part, draft.host_face, draft.bary, draft.triangles,
                                   draft.on_boundary)
     x = draft.positions
     edges, tri_edges = edge_topology(triangles)

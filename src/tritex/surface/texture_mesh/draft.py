@@ -20,7 +20,7 @@ class Draft:
     ----------
     part : Mesh
         The input component.
-    faces : (k,) int64
+    host_face : (k,) int64
         The face of ``part`` each texture vertex lies in.
     bary : (k, 3) float64
         Its barycentric coordinates there.
@@ -31,7 +31,7 @@ class Draft:
     """
 
     part: Mesh
-    faces: np.ndarray
+    host_face: np.ndarray
     bary: np.ndarray
     triangles: np.ndarray
     on_boundary: np.ndarray
@@ -39,16 +39,16 @@ class Draft:
     @property
     def positions(self) -> np.ndarray:
         """(k, 3) float64 texture vertex positions."""
-        return surface_positions(self.part, self.faces, self.bary)
+        return surface_positions(self.part, self.host_face, self.bary)
 
     @property
     def up(self) -> np.ndarray:
         """(k, 3) float64 normal of the face under each texture vertex."""
-        return self.part.face_normals[self.faces]
+        return self.part.face_normals[self.host_face]
 
     def moved(self, faces: np.ndarray, bary: np.ndarray) -> Draft:
         """The same triangles with the vertices at other surface points."""
-        return dataclasses.replace(self, faces=faces, bary=bary)
+        return dataclasses.replace(self, host_face=faces, bary=bary)
 
     def with_triangles(self, triangles: np.ndarray) -> Draft:
         """The same vertices with other triangles."""

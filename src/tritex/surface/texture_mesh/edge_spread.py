@@ -65,7 +65,7 @@ def evened_edge_lengths(draft: Draft, length: float,
     x = draft.positions
     if edge_cv(x, draft.triangles) <= options.spread.cv:
         return draft
-    search = _Search(draft.part, x, draft.faces, np.asarray(draft.triangles, np.int64),
+    search = _Search(draft.part, x, draft.host_face, np.asarray(draft.triangles, np.int64),
                      draft.on_boundary, (length, options))
     if not search.run():
         return draft

@@ -115,7 +115,7 @@ def _flip_is_better(x, up, old, new) -> bool:
 def _relax_around(draft: Draft, poor, options: RelaxOptions):
     """Move the free vertices of poor triangles and their neighbours to their neighbours'
     centroid within the tangent plane, then exactly back onto the surface: ``(faces, bary)``."""
-    part, faces, bary, triangles = draft.part, draft.faces, draft.bary, draft.triangles
+    part, faces, bary, triangles = draft.part, draft.host_face, draft.bary, draft.triangles
     k = len(faces)
     rows = triangles[:, [0, 1, 1, 2, 2, 0]].ravel()
     cols = triangles[:, [1, 0, 2, 1, 0, 2]].ravel()

@@ -114,7 +114,7 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
         draft, refined = _component_texture_mesh(part, (edge_length, options), rng, comp, dense)
         if refined is not None:
             refinements.append(refined)
-        parts.append((face_ids[draft.faces], draft.bary, draft.triangles, draft.on_boundary))
+        parts.append((face_ids[draft.host_face], draft.bary, draft.triangles, draft.on_boundary))
     return TextureMesh(mesh=mesh, edge_length=float(edge_length), **_joined(parts),
                        refinements=tuple(refinements), thin_parts_refined=refine_thin)
 
@@ -214,7 +214,7 @@ def cut_off_tips(tm: TextureMesh, clearance: float = 0.0,
     from scipy.spatial import cKDTree
 
     mesh, length = tm.mesh, tm.edge_length
-    x = surface_positions(mesh, tm.faces, tm.bary)
+    x = surface_positions(mesh, tm.host_face, tm.bary)
     d2, _, _ = igl.point_mesh_squared_distance(mesh.vertices, x, tm.triangles)
     d = np.sqrt(np.asarray(d2))
     far = np.flatnonzero(d > options.thin.tip_distance * length)
@@ -242,7 +242,7 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None,
     loops. A component that no denser remesh makes valid (a rim sharper than the finest try)
     keeps its texture mesh: the caller's other repairs, or another draw, must do."""
     mesh = tm.mesh
-    vertex_comp = mesh.face_components[tm.faces]
+    vertex_comp = mesh.face_components[tm.host_face]
     parts, refinements, rebuilt = [], list(tm.refinements), False
     for comp in range(mesh.n_components):
         face_ids = np.flatnonzero(mesh.face_components == comp)
@@ -258,7 +258,7 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None,
             parts.append(_texture_part(tm, vertex_comp == comp))
             continue
         draft, refined = built
-        parts.append((face_ids[draft.faces], draft.bary, draft.triangles, draft.on_boundary))
+        parts.append((face_ids[draft.host_face], draft.bary, draft.triangles, draft.on_boundary))
         refinements += [refined] if refined is not None else []
         rebuilt = True
     if not rebuilt:
@@ -271,7 +271,7 @@ def _texture_part(tm: TextureMesh, keep: np.ndarray):
     the triangles among them, renumbered."""
     index = np.cumsum(keep) - 1
     tris = tm.triangles[keep[tm.triangles].all(axis=1)]
-    return tm.faces[keep], tm.bary[keep], index[tris], tm.on_boundary[keep]
+    return tm.host_face[keep], tm.bary[keep], index[tris], tm.on_boundary[keep]
 
 
 def _joined(parts) -> dict:
@@ -279,7 +279,7 @@ def _joined(parts) -> dict:
     per-component ``(faces, bary, triangles, on_boundary)``, each numbered from 0."""
     offsets = np.cumsum([0] + [len(p[0]) for p in parts])
     return {
-        "faces": np.concatenate([p[0] for p in parts]),
+        "host_face": np.concatenate([p[0] for p in parts]),
         "bary": np.concatenate([p[1] for p in parts]),
         "triangles": np.concatenate([p[2] + o for p, o in zip(parts, offsets, strict=False)]),
         "on_boundary": np.concatenate([p[3] for p in parts]),
@@ -434,7 +434,7 @@ def _without_slivers(draft: Draft, scale) -> Draft:
     angle = triangle_angles_deg(draft.positions[draft.triangles]).min(axis=1)
     if angle.min() >= sliver:
         return draft
-    ends = np.zeros(len(draft.faces), bool)
+    ends = np.zeros(len(draft.host_face), bool)
     ends[draft.triangles[angle < sliver]] = True
     fixed, n = collapsed_crowded_vertices(draft, length, 0, ends, options)
     if n and _least_angle(fixed) > angle.min():
@@ -963,7 +963,7 @@ def _split_long_boundary_pass(u, triangles, length):
 def _problem(draft: Draft, options: RemeshOptions) -> str | None:
     """Why this texture mesh is unusable for its component, or None when it is valid (folds and
     sideways triangles judged by ``options``)."""
-    part, faces, triangles = draft.part, draft.faces, draft.triangles
+    part, faces, triangles = draft.part, draft.host_face, draft.triangles
     if len(triangles) < 4:
         return "fewer than 4 texture triangles"
     tm = Mesh(draft.positions, triangles, part.name)

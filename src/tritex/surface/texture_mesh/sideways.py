@@ -45,7 +45,7 @@ def fix_sideways_triangles(draft: Draft,
     Draft
         With the vertices collapsed away removed and the tip vertices appended, renumbered.
     """
-    part, faces, bary, on_b = draft.part, draft.faces, draft.bary, draft.on_boundary
+    part, faces, bary, on_b = draft.part, draft.host_face, draft.bary, draft.on_boundary
     x, up = draft.positions, draft.up
     triangles = np.array(draft.triangles, dtype=np.int64)
     keep = np.ones(len(x), bool)

@@ -23,7 +23,7 @@ class TextureMesh:
     ----------
     mesh : Mesh
         The input surface the texture mesh lies on.
-    faces : (k,) int64
+    host_face : (k,) int64
         Input face holding each texture vertex.
     bary : (k, 3) float64
         Barycentric coordinates of each texture vertex in its face.
@@ -44,7 +44,7 @@ class TextureMesh:
     """
 
     mesh: Mesh
-    faces: np.ndarray
+    host_face: np.ndarray
     bary: np.ndarray
     triangles: np.ndarray
     edge_length: float
@@ -56,13 +56,13 @@ class TextureMesh:
     @cached_property
     def positions(self) -> np.ndarray:
         """(k, 3) float64 positions of the texture vertices on the input surface."""
-        return surface_positions(self.mesh, self.faces, self.bary)
+        return surface_positions(self.mesh, self.host_face, self.bary)
 
     def moved_in(self, other: TextureMesh) -> np.ndarray:
         """(k,) bool: vertices that ``other`` (these vertices first, maybe more appended, as
         repairs and relaxation leave them) has on another surface point."""
-        k = len(self.faces)
-        return (other.faces[:k] != self.faces) | (other.bary[:k] != self.bary).any(axis=1)
+        k = len(self.host_face)
+        return (other.host_face[:k] != self.host_face) | (other.bary[:k] != self.bary).any(axis=1)
 
     @cached_property
     def edges(self) -> np.ndarray:

@@ -72,7 +72,7 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
         Same vertices (moved ones on new surface points) and triangles.
     """
     d, _ = triangle_shape_distortion(paths.length[tm.triangle_edges])
-    move_it = np.zeros(len(tm.faces), bool)
+    move_it = np.zeros(len(tm.host_face), bool)
     o = options.tiling.relax
     move_it[tm.triangles[d > o.distortion].ravel()] = True
     move_it &= ~tm.on_boundary
@@ -117,7 +117,7 @@ def edge_log_vectors(tm: TextureMesh, paths: GeodesicPaths) -> np.ndarray:
     first, last = paths.ptr[inner], paths.ptr[inner + 1] - 1
     for end, (a, b) in enumerate(((first, first + 1), (last, last - 1))):
         step = pos[paths.node[b]] - pos[paths.node[a]]
-        normal = mesh.face_normals[tm.faces[tm.edges[inner, end]]]
+        normal = mesh.face_normals[tm.host_face[tm.edges[inner, end]]]
         step -= np.einsum("ij,ij->i", step, normal)[:, None] * normal
         norm = np.linalg.norm(step, axis=1)
         ok = norm > 0
@@ -127,12 +127,12 @@ def edge_log_vectors(tm: TextureMesh, paths: GeodesicPaths) -> np.ndarray:
 
 def _centroid_steps(tm, logs):
     """(k, 3) mean log vector of each vertex's edges, and (k,) bool where it has one."""
-    total = np.zeros((len(tm.faces), 3))
-    count = np.zeros(len(tm.faces), np.int64)
+    total = np.zeros((len(tm.host_face), 3))
+    count = np.zeros(len(tm.host_face), np.int64)
     for end in range(2):
         ok = np.isfinite(logs[:, end, 0])
         np.add.at(total, tm.edges[ok, end], logs[ok, end])
-        count += np.bincount(tm.edges[ok, end], minlength=len(tm.faces))
+        count += np.bincount(tm.edges[ok, end], minlength=len(tm.host_face))
     return total / np.maximum(count, 1)[:, None], count > 0
 
 
@@ -142,7 +142,7 @@ def _star_steps(tm, paths, logs, moving: tuple[np.ndarray, RelaxOptions]):
     RelaxOptions)``, the vertices and the Newton steps' options."""
     move, relax = moving
     tri, te, edges = tm.triangles, tm.triangle_edges, tm.edges
-    e1, e2 = tangent_frames(tm.mesh.face_normals[tm.faces])
+    e1, e2 = tangent_frames(tm.mesh.face_normals[tm.host_face])
     q = np.zeros((len(tri), 3, 4))
     for c in range(3):  # corner c sees corner c + 1 along side c, corner c + 2 along side c + 2
         v, ea, eb = tri[:, c], te[:, c], te[:, (c + 2) % 3]
@@ -153,7 +153,7 @@ def _star_steps(tm, paths, logs, moving: tuple[np.ndarray, RelaxOptions]):
                                    np.einsum("ij,ij->i", log, e2[v])], axis=1))
         lengths = paths.length[np.stack([ea, eb, te[:, (c + 1) % 3]], axis=1)]
         q[:, c] = geodesic_star_triangles(plane[0], plane[1], lengths)
-    start, star = grouped(tri.ravel(), len(tm.faces))
+    start, star = grouped(tri.ravel(), len(tm.host_face))
     step2, ok = _star_kernel(q.reshape(-1, 4), start, star, move, relax.area_floor,
                              relax.newton_steps, relax.backtracks)
     return step2[:, :1] * e1 + step2[:, 1:] * e2, ok
@@ -214,11 +214,11 @@ def _star_kernel(q, start, star, move, floor_frac, newton_steps, backtracks):
 
 def with_vertices_of(tm: TextureMesh, source: TextureMesh, vertices: np.ndarray) -> TextureMesh:
     """``tm`` with ``vertices`` put back where ``source`` has them."""
-    return _with_points(tm, vertices, source.faces[vertices], source.bary[vertices])
+    return _with_points(tm, vertices, source.host_face[vertices], source.bary[vertices])
 
 
 def _with_points(tm: TextureMesh, vertices, faces, bary) -> TextureMesh:
     """``tm`` with ``vertices`` (an index or mask) on the surface points ``faces, bary``."""
-    new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
+    new_faces, new_bary = tm.host_face.copy(), tm.bary.copy()
     new_faces[vertices], new_bary[vertices] = faces, bary
-    return replace(tm, faces=new_faces, bary=new_bary)
+    return replace(tm, host_face=new_faces, bary=new_bary)

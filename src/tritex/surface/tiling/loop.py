@@ -355,7 +355,7 @@ def _cut(run: _Run, tm: TextureMesh, before=None) -> _Cut:
 
     mesh, timings = run.mesh, run.timings
     t0 = time.perf_counter()
-    insertion = insert_points(mesh, tm.faces, tm.bary)
+    insertion = insert_points(mesh, tm.host_face, tm.bary)
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
     boundary = (left < 0).any(axis=1)
     paths = geodesic_paths(mesh, insertion, tm.edges, boundary, left[:, 0] >= 0, before,

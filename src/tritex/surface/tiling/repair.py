@@ -84,9 +84,9 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
     triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved],
                                             (removed, o.flip_max_corner_deg))
     if len(vertex) or len(flipped):
-        here = {(v, _place(tm.faces[v], tm.bary[v])) for v in vertex.tolist()}
+        here = {(v, _place(tm.host_face[v], tm.bary[v])) for v in vertex.tolist()}
         here |= {("edge", *tm.edges[e].tolist()) for e in flipped.tolist()}
-        new_faces, new_bary = tm.faces.copy(), tm.bary.copy()
+        new_faces, new_bary = tm.host_face.copy(), tm.bary.copy()
         new_faces[vertex], new_bary[vertex] = faces, bary
         return _with(tm, new_faces, new_bary, triangles, tm.on_boundary), visited | here
     refined = refine_thin_parts_near(tm, tm.positions[np.unique(tm.edges[bad_edges])],
@@ -203,7 +203,8 @@ def _node_surface_points(mesh, nodes, node: np.ndarray):
 
 def _with(tm, faces, bary, triangles, on_boundary):
     """``tm`` with new vertices and triangles (what it says of refinements kept)."""
-    return replace(tm, faces=faces, bary=bary, triangles=triangles, on_boundary=on_boundary)
+    return replace(tm, host_face=faces, bary=bary, triangles=triangles,
+                   on_boundary=on_boundary)
 
 
 def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray, limits):
@@ -275,9 +276,9 @@ def _split_boundary_edges(tm: TextureMesh, edges: np.ndarray, faces: np.ndarray,
     first = np.sort(first)
     edges = edges[first]
     mid_vertex = np.full(len(tm.edges), -1, np.int64)
-    mid_vertex[edges] = len(tm.faces) + np.arange(len(edges))
+    mid_vertex[edges] = len(tm.host_face) + np.arange(len(edges))
     return _with(
-        tm, np.r_[tm.faces, faces[first]], np.concatenate([tm.bary, bary[first]]),
+        tm, np.r_[tm.host_face, faces[first]], np.concatenate([tm.bary, bary[first]]),
         split_triangles(tm.triangles, tm.triangle_edges, mid_vertex),
         np.r_[tm.on_boundary, np.ones(len(edges), bool)],
     )
@@ -320,13 +321,13 @@ def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, split_
     bary = np.clip(bary, 0.0, None)
     bary /= bary.sum(axis=1, keepdims=True)
     face = face.astype(np.int64)
-    k = len(tm.faces)
+    k = len(tm.host_face)
     mid_vertex = np.full(len(edges), -1, np.int64)
     mid_vertex[split] = k + np.arange(len(split))
     boundary_edge = np.bincount(tri_edges.ravel(), minlength=len(edges)) == 1
     new_triangles = split_triangles(triangles, tri_edges, mid_vertex)
     return _with(
-        tm, np.r_[tm.faces, face], np.concatenate([tm.bary, bary]),
+        tm, np.r_[tm.host_face, face], np.concatenate([tm.bary, bary]),
         new_triangles, np.r_[tm.on_boundary, boundary_edge[split]],
     ), edges[split]
 
