@@ -22,7 +22,8 @@ REPORT_BLOCKS = {
     "output": {"vertices", "faces", "face_ratio"},
     "coverage": {"faces_without_patch", "patches_without_tile", "crossing_chords"},
     "seams": {"uv_mismatch_px_max", "color_error_mean", "color_error_max"},
-    "distortion": {"conformal_p50", "conformal_p95", "area_ratio_p95", "flipped_faces"},
+    "distortion": {"conformal_p50", "conformal_p95", "area_ratio_p95", "scale_off_1_5x",
+                   "scale_off_2x", "scale_p99", "flipped_faces"},
     "timings_s": {"load", "texture_mesh", "geodesics", "cut", "parameterize", "assign",
                   "tiles", "export", "total"},
 }
@@ -59,6 +60,10 @@ def test_glb_passes_validator_checker_and_reloads(spot_result, tmp_path):
     check = check_glb(path)
     assert check["seam_error_mean"] <= SEAM_MEAN_MAX and check["seam_error_max"] <= SEAM_MAX_MAX
     assert check["flipped_faces"] == 0 and check["degenerate_faces"] == 0
+    scale, ours = outside_check("check_scale.py", path), spot_result.report["distortion"]
+    assert abs(scale["off_1.5x"] - ours["scale_off_1_5x"]) <= 1e-4  # the report's own figures
+    assert abs(scale["off_2x"] - ours["scale_off_2x"]) <= 1e-4
+    assert abs(scale["p99"] - ours["scale_p99"]) <= 2e-3
     loaded = trimesh.load(path, force="mesh", process=False)
     t = spot_result.textured
     assert len(loaded.faces) == len(t.triangles)

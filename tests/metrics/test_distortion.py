@@ -28,3 +28,16 @@ def test_weighted_percentile():
     values = np.array([1.0, 2.0, 3.0])
     assert weighted_percentile(values, np.array([1.0, 1.0, 8.0]), 50) == 3.0
     assert weighted_percentile(values, np.array([8.0, 1.0, 1.0]), 50) == 1.0
+
+
+def test_scale_figures_by_hand():
+    """Three unit squares' halves mapped at scale 1, one at linear scale 3 (area ratio 9) and
+    one at 0.4: the median scale is 1; 2 of 5 equal areas are off by more than 1.5 and 2."""
+    from tritex.metrics.distortion import FaceDistortion, scale_figures
+
+    ratio = np.array([1.0, 1.0, 1.0, 9.0, 0.16])
+    d = FaceDistortion(np.ones(5), ratio, np.zeros(5, bool), np.full(5, 0.5))
+    got = scale_figures(d)
+    assert got["scale_off_1_5x"] == 0.4 and got["scale_off_2x"] == 0.4
+    assert got["scale_p99"] == 3.0  # the worst fifth: 3 x too large
+    assert distortion_summary(d)["scale_p99"] == 3.0

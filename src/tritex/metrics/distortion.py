@@ -120,5 +120,25 @@ def distortion_summary(d: FaceDistortion) -> dict:
         "conformal_p50": weighted_percentile(d.conformal, d.area, 50),
         "conformal_p95": weighted_percentile(d.conformal, d.area, 95),
         "area_ratio_p95": weighted_percentile(np.abs(d.area_ratio), d.area, 95),
+        **scale_figures(d),
         "flipped_faces": int(d.flipped.sum()),
+    }
+
+
+def scale_figures(d: FaceDistortion) -> dict:
+    """How uniform the texture's scale is (shared/DESIGN.md section 5, ``check_scale.py``): per
+    face the linear scale ``sqrt(s1 * s2)`` over its area-weighted median, ``off`` =
+    ``max(r, 1 / r)``; the area fractions with ``off`` over 1.5 and 2, and the p99 of ``off``.
+    Every tile has the same size in the atlas, so this is the checker's figure on the .glb."""
+    ok = d.area > 0
+    s = np.sqrt(np.abs(d.area_ratio[ok]))
+    w = d.area[ok]
+    if not len(w):
+        return {"scale_off_1_5x": 0.0, "scale_off_2x": 0.0, "scale_p99": 1.0}
+    r = s / max(weighted_percentile(s, w, 50), 1e-300)
+    off = np.maximum(r, 1.0 / np.maximum(r, 1e-12))
+    return {
+        "scale_off_1_5x": float(w[off > 1.5].sum() / w.sum()),
+        "scale_off_2x": float(w[off > 2.0].sum() / w.sum()),
+        "scale_p99": weighted_percentile(off, w, 99),
     }

@@ -99,7 +99,7 @@ class Tiling:
         Per-corner tile-space UV (shared/DESIGN.md section 2): patch corner ``j`` (texture
         triangle corner ``j``) at tile corner ``j``; the assignment applies rotations later.
         Shared sides lie on their tile edges at the parameters of :attr:`sides`; with
-        ``uv_method="harmonic"`` a side on the input's boundary may lie anywhere in the tile
+        ``uv.method="harmonic"`` a side on the input's boundary may lie anywhere in the tile
         (``uv_free_side``).
     face_source : (f,) int64
         Input face each output face lies in.
@@ -111,7 +111,7 @@ class Tiling:
         Each texture edge's path (output vertices, from ``edges[i, 0]`` to ``edges[i, 1]``) with
         its tile-edge parameter ``s``, computed once: the patch that runs side ``i`` forwards
         puts a path vertex at ``s`` and the other at ``1 - s``. ``s`` is normalised arc length,
-        or with ``uv_method="harmonic"`` where the MIPS refinement glided it (``uv_mips``),
+        or with ``uv.method="harmonic"`` where the MIPS refinement glided it (``uv_mips``),
         starting near distorted patches from the mean of what the two patches' sliding
         conformal maps put there (``uv_sides``).
     figures : TilingFigures
