@@ -68,7 +68,7 @@ def test_knobs_of_two_stages_that_do_not_fit_are_refused():
 def test_dotted_overrides_reach_the_tile_knobs():
     options = with_overrides(TileOptions(), {"worley.packing": "0.6", "photo.cut_cycles": "3"})
     assert options.worley.packing == 0.6 and options.photo.cut_cycles == 3
-    with pytest.raises(ParameterError, match="WorleyOptions.packing"):
+    with pytest.raises(ParameterError, match="--option worley.packing"):
         with_overrides(TileOptions(), {"worley.packing": "2"})
 
 
