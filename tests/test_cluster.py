@@ -87,7 +87,7 @@ def tritex(*args, **kwargs):
 
 
 def test_a_batch_writes_the_local_bytes_and_goes_on_after_a_failure(scheduler, local_glb,
-                                                                      tmp_path):
+                                                                      tmp_path, capsys):
     import trimesh
 
     src = tmp_path / "in"
@@ -98,11 +98,11 @@ def test_a_batch_writes_the_local_bytes_and_goes_on_after_a_failure(scheduler, l
     more.mkdir()
     (more / "bad.obj").write_text("v 0 0 0\n")
     out = tmp_path / "out"
-    proc = tritex(src / "a.obj", src / "b.ply", more, "-o", out, "--scheduler", scheduler,
-                  *FAST)
-    _, err = proc.communicate(timeout=300)
+    rc = main(["texture", str(src / "a.obj"), str(src / "b.ply"), str(more), "-o", str(out),
+               "--scheduler", scheduler, *FAST])
+    err = capsys.readouterr().err
     lines = err.strip().splitlines()
-    assert proc.returncode == 1, err
+    assert rc == 1, err
     assert "Traceback" not in err
     failed = [line for line in lines if line.startswith("[") and "failed" in line]
     assert len(failed) == 1 and "bad.obj: failed:" in failed[0] and "no triangles" in failed[0]

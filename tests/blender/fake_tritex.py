@@ -21,13 +21,13 @@ def glb_json(path) -> dict:
 
 
 def main(argv):
-    if len(argv) >= 2 and argv[1] == "--help":
-        print(f"usage: tritex {argv[0]} MESH --image-only OUT.png [--uv existing|auto] "
-              "[--size N] [--tiles T] [--seed N]")
-        return 0
     if argv[0] != "bake":
         print(f"tritex: the stand-in has no '{argv[0]}' command", file=sys.stderr)
         return 2
+    if argv[1:] == ["--help"]:
+        print("usage: tritex bake MESH --image-only OUT.png [--uv existing|auto] [--size N] "
+              "[--tiles T] [--seed N]")
+        return 0
     import argparse
 
     parser = argparse.ArgumentParser()

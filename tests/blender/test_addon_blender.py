@@ -92,6 +92,8 @@ def test_cut_adds_a_textured_copy_in_place(bpy, spot):
     tol = 1e-3 * np.linalg.norm(hi - lo)  # the cut keeps every point on the surface
     assert np.allclose(lo, lo2, atol=tol) and np.allclose(hi, hi2, atol=tol)
     assert np.allclose(np.array(copy.matrix_world), np.array(spot.matrix_world), atol=1e-6)
+    assert copy.rotation_mode == spot.rotation_mode
+    assert np.allclose(copy.rotation_euler, spot.rotation_euler, atol=1e-6)
     after = mesh_arrays(spot.data)
     assert all(np.array_equal(a, b) for a, b in zip(source[:2], after[:2], strict=True))
     assert source[2] == after[2]
@@ -160,11 +162,11 @@ def test_bake_attaches_the_image_and_leaves_the_mesh(bpy, spot, prefs, tmp_path)
     assert uv_node.uv_map == spot.data.uv_layers.active.name
 
 
-def test_bake_without_uvs_fails_in_one_sentence(bpy, spot, prefs, tmp_path):
+def test_bake_without_uvs_is_refused_in_one_sentence(bpy, spot, prefs, tmp_path):
     prefs.executable = str(fake_tritex(tmp_path))
     bpy.ops.mesh.primitive_cube_add(calc_uvs=False)
     before = contents(bpy)
-    with pytest.raises(RuntimeError, match=r"^Error: Cube: mesh '.*' has no UV map; unwrap it"):
+    with pytest.raises(RuntimeError, match=r"^Error: Cube: the mesh has no UV map to bake into"):
         bpy.ops.tritex.texture(mode="BAKE")
     assert contents(bpy) == before
 
@@ -174,7 +176,9 @@ def test_bake_with_this_tritex_when_it_bakes(bpy, spot, prefs):
 
     if not load_runner().offers(prefs.executable, "bake"):
         return  # `tritex bake` is not there yet: the add-on offers CUT only (tested above)
-    assert bpy.ops.tritex.texture(mode="BAKE", scale=0.08, size=256) == {"FINISHED"}
+    # one boundary condition: a small tile set, quick to make
+    assert bpy.ops.tritex.texture(mode="BAKE", scale=0.08, conditions=1, size=256) == \
+        {"FINISHED"}
     image = bpy.data.images["spot.tritex"]
     assert tuple(image.size) == (256, 256)
     assert base_color_image(spot.material_slots[0].material) == image

@@ -59,8 +59,8 @@ def test_commands_offered(tmp_path):
     exe = str(tritex_executable())
     assert {"--scale", "--tiles", "--conditions", "--seed", "--tile-size"} <= \
         runner.command_flags(exe, "texture")
-    assert runner.command_flags(exe, "no-such-command") is None
     fake = str(fake_tritex(tmp_path))
+    assert runner.command_flags(fake, "no-such-command") is None
     assert runner.offers(fake, "bake") and {"--size", "--uv"} <= runner.command_flags(fake, "bake")
 
 

@@ -21,6 +21,9 @@ class Job:
 
     def __init__(self, context, obj, mode: str, options: dict, executable: str, folder: str):
         self.name, self.mode = obj.name, mode
+        if mode == "BAKE" and not obj.data.uv_layers:
+            raise runner.RunError("the mesh has no UV map to bake into; unwrap it first "
+                                  "(UV > Unwrap) or make a textured copy instead")
         stem = os.path.join(folder, f"{len(os.listdir(folder))}")
         source = f"{stem}-in.glb"
         self.output = f"{stem}-out.glb" if mode == "CUT" else f"{stem}-baked.png"

@@ -107,6 +107,7 @@ def place_copy(added: Added, source) -> list:
             continue
         obj.data.transform(inverse @ obj.matrix_world)
         obj.parent = None
+        obj.rotation_mode = source.rotation_mode  # glTF import sets quaternions
         obj.matrix_world = source.matrix_world.copy()
         obj.name = obj.data.name = f"{source.name}.tritex"
         out.append(obj)
