@@ -197,3 +197,84 @@ def test_installs_as_an_extension_too(bpy):
     finally:
         bpy.ops.preferences.addon_disable(module=module)
         bpy.ops.preferences.addon_enable(module=ADDON)
+
+
+class _Recorder:
+    """Stands in for the window manager, the workspace and a layout: records the calls."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __getattr__(self, name):
+        return lambda *args, **kwargs: self.calls.append((name, args, kwargs))
+
+
+def modal_run(bpy, **options):
+    """The operator's modal path, driven as Blender's event loop would (headless Blender has
+    no window, so invoke() itself runs synchronously): the operator's own methods on a stand-in
+    instance, a context whose window manager and workspace record what they are asked."""
+    import sys
+    import types
+
+    cls = sys.modules[f"{ADDON}.operators"].TRITEX_OT_texture
+    options = {"mode": "CUT", "tiles": "cells", "conditions": 2, "seed": 0, **options}
+    op = types.SimpleNamespace(**options, reports=[])
+    op.report = lambda kind, message: op.reports.append((next(iter(kind)), message))
+    for name in ("_prepare", "_start_next", "_finish_job", "_fail", "_end", "_show", "_stop",
+                 "modal"):
+        setattr(op, name, getattr(cls, name).__get__(op))
+
+    class Context:
+        window_manager, workspace = _Recorder(), _Recorder()
+
+        def __getattr__(self, name):
+            return getattr(bpy.context, name)
+
+    context = Context()
+    assert op._prepare(context) and op._start_next(context)
+    op._timer = "timer"
+    return op, context
+
+
+def tick(bpy, op, context, event_type="TIMER"):
+    import types
+
+    return op.modal(context, types.SimpleNamespace(type=event_type, value="PRESS"))
+
+
+def test_modal_path_shows_progress_and_finishes(bpy, spot, prefs, tmp_path):
+    import sys
+    import time
+
+    ui = sys.modules[f"{ADDON}.ui"]
+    prefs.executable = str(fake_tritex(tmp_path))  # a quick run: the path is what is tested
+    op, context = modal_run(bpy, mode="BAKE", scale=0.08, size=32)
+    fractions, bar = [], _Recorder()
+    while (result := tick(bpy, op, context)) == {"RUNNING_MODAL"}:
+        fractions.append(ui._PROGRESS["now"][0])
+        ui.draw_status(type("Header", (), {"layout": bar})(), context)
+        time.sleep(0.02)
+    assert result == {"FINISHED"} and tuple(bpy.data.images["spot.tritex"].size) == (32, 32)
+    assert fractions == sorted(fractions) and all(0 <= f < 1 for f in fractions)
+    assert all(name == "progress" and kw["type"] == "BAR" for name, _, kw in bar.calls)
+    texts = [args[0] for name, args, _ in context.workspace.calls]
+    assert texts[0].startswith("tritex: spot (1/1): ") and texts[0].endswith("(Esc to cancel)")
+    assert texts[-1] is None and ui._PROGRESS["now"] is None  # the status bar given back
+    assert context.window_manager.calls == [("event_timer_remove", ("timer",), {})]
+    assert ("INFO", "spot: baked a 32x32 image") in op.reports
+
+
+def test_esc_kills_tritex_and_leaves_the_scene(bpy, spot):
+    import time
+
+    before = contents(bpy)
+    op, context = modal_run(bpy, **FAST)
+    run = op._job.run
+    while run.progress.label == "starting":  # tritex has begun its first stage
+        assert tick(bpy, op, context) == {"RUNNING_MODAL"}
+        time.sleep(0.05)
+    assert tick(bpy, op, context, "ESC") == {"CANCELLED"}
+    assert run.returncode is not None and run.returncode < 0  # killed, not finished
+    assert contents(bpy) == before
+    assert op.reports == [("WARNING", "tritex: cancelled; the running object was left as it "
+                                      "was")]
