@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/bench_texture.py            # the issue-5 cases
     .venv/bin/python benchmarks/bench_texture.py --quick    # bunny only, no xatlas
     .venv/bin/python benchmarks/bench_texture.py --large    # armadillo 100k, 400k, 1.6M faces
+    .venv/bin/python benchmarks/bench_texture.py --scales   # every shared mesh at 4 scales
 
 xatlas is the baseline users run today (``pip install xatlas``; not a tritex dependency). Each
 case runs in its own process so that peak memory is its own. Targets (issue 5): bunny at scale
@@ -11,6 +12,11 @@ The time runs from the call of ``tritex.texture`` on the file to the .glb writte
 load included); the libraries' import is timed apart (``import``), as xatlas's is.
 Issue 9 (``--large``, armadillo Loop-subdivided into a temporary folder, never committed):
 400k faces at scale 0.01 <= 15 s, 1.6M <= 60 s and <= 4 GB, near-linear growth.
+Issue 25 (``--scales [S ...]``, default 0.02 0.03 0.05 0.08): ``tritex texture`` as a user runs
+it (its defaults, a fresh process per case, ``--report``) on every shared mesh up to 100k faces
+at each scale, with its stage times, repair and relaxation rounds, draws and peak memory,
+beside xatlas on the same mesh in the same run; goal: load to .glb written <= 0.1 x xatlas's
+bunny time, spot <= 1 s.
 """
 
 from __future__ import annotations
@@ -24,6 +30,12 @@ from pathlib import Path
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "meshes"
 CASES = [("stanford-bunny", 0.02), ("stanford-bunny", 0.03), ("armadillo", 0.01)]
+SCALES = [0.02, 0.03, 0.05, 0.08]
+MAX_FACES = 100_000
+# Report timings shown by --scales, with their column names.
+STAGES = [("load", "load"), ("texture_mesh", "tmesh"), ("tiles", "tiles"),
+          ("geodesics", "geod"), ("repair", "repair"), ("relax", "relax"), ("tips", "tips"),
+          ("parameterize", "uv"), ("export", "export")]
 
 
 def mesh_path(name: str) -> Path:
@@ -89,6 +101,61 @@ def run_xatlas(name: str) -> dict:
     return {"seconds": time.perf_counter() - t0, "peak_mb": peak_rss_mb()}
 
 
+def run_cli(path: Path, scale: float, folder: Path) -> dict:
+    """``tritex texture`` on ``path`` at ``scale`` in a fresh process, with its defaults: the
+    wall clock of the whole command (interpreter start, imports, load to .glb written) and
+    its report, or an error."""
+    out, report = folder / f"{path.stem}-{scale}.glb", folder / f"{path.stem}-{scale}.json"
+    cmd = [sys.executable, "-m", "tritex.cli", "texture", str(path), "--scale", str(scale),
+           "-o", str(out), "--report", str(report), "-q"]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        return {"error": (proc.stderr.strip().splitlines() or ["failed"])[-1]}
+    return {"wall": wall, "report": json.loads(report.read_text())}
+
+
+def face_count(path: Path) -> int:
+    """Faces of an OBJ file (its ``f`` lines), to pick the meshes up to MAX_FACES."""
+    with open(path, "rb") as fh:
+        return sum(line.startswith(b"f ") for line in fh)
+
+
+def scales_table(scales: list[float]) -> None:
+    """Print issue 25's table: every shared mesh up to MAX_FACES faces at each scale."""
+    import os
+    import tempfile
+
+    meshes = sorted((face_count(p), p) for p in SHARED.glob("*.obj"))
+    meshes = [(n, p) for n, p in meshes if n <= MAX_FACES]
+    print(f"load average at start {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores", flush=True)
+    xatlas = {p.stem: in_subprocess("xatlas", str(p), 0.0) for _, p in meshes}
+    bunny = xatlas.get("stanford-bunny", {}).get("seconds", float("nan"))
+    stage_head = " ".join(f"{label:>6s}" for _, label in STAGES)
+    print(f"{'mesh':14s} {'faces':>6s} {'scale':>5s} | {'wall s':>6s} {'total':>6s} {stage_head} "
+          f"{'rep#':>4s} {'rel#':>4s} {'draws':>5s} {'MB':>5s} | {'xatlas':>6s} {'goal':>5s} ok")
+    with tempfile.TemporaryDirectory() as tmp:
+        for n, path in meshes:
+            goal = 1.0 if path.stem == "spot" else 0.1 * bunny
+            xa = xatlas[path.stem].get("seconds", float("nan"))
+            for scale in scales:
+                run = run_cli(path, scale, Path(tmp))
+                if "error" in run:
+                    print(f"{path.stem:14s} {n:6d} {scale:5.2f} | failed: {run['error']}",
+                          flush=True)
+                    continue
+                r = run["report"]
+                t, cov = r["timings_s"], r["coverage"]
+                stage_cols = " ".join(f"{t.get(key, 0.0):6.2f}" for key, _ in STAGES)
+                print(f"{path.stem:14s} {n:6d} {scale:5.2f} | {run['wall']:6.2f} "
+                      f"{t['total']:6.2f} {stage_cols} {cov['repair_rounds']:4d} "
+                      f"{cov['relax_rounds']:4d} {cov.get('draws', 0):5d} "
+                      f"{r['peak_rss_mb']:5.0f} | {xa:6.2f} {goal:5.2f} "
+                      f"{'yes' if run['wall'] <= goal else 'no'}", flush=True)
+    print(f"load average at end {os.getloadavg()[0]:.2f}")
+
+
 def in_subprocess(kind: str, name: str, scale: float) -> dict:
     """Run one case in a fresh process (its own peak memory); its JSON line, or an error."""
     cmd = [sys.executable, __file__, "--run", kind, name, str(scale)]
@@ -103,8 +170,14 @@ def main():
     ap.add_argument("--quick", action="store_true", help="bunny at 0.02 only, no xatlas")
     ap.add_argument("--large", action="store_true",
                     help="armadillo at 100k, 400k, 1.6M faces, scale 0.01 (xatlas to 400k)")
+    ap.add_argument("--scales", nargs="*", type=float, metavar="S",
+                    help="tritex texture on every shared mesh up to 100k faces at these scales "
+                         f"(given alone: {' '.join(map(str, SCALES))}), beside xatlas")
     ap.add_argument("--run", nargs=3, metavar=("KIND", "MESH", "SCALE"), help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.scales is not None:
+        scales_table(args.scales or SCALES)
+        return
     if args.run:
         kind, name, scale = args.run
         out = run_tritex(name, float(scale), "/tmp/tritex-bench.glb") if kind == "tritex" \

@@ -304,6 +304,8 @@ def _report(mesh, tiled, assignment, seams, stages) -> dict:
             "crossing_chords_found": int(fig.crossing_chords_found),
             "repair_rounds": int(fig.repair_rounds),
             "relax_rounds": int(fig.relax_rounds),
+            # Texture meshes drawn: the failed draws (texture_mesh.failed_draws) and the one kept.
+            "draws": len(tiled.failed) + 1,
         },
         "seams": seams,
         "distortion": dict(fig.distortion),

@@ -100,3 +100,60 @@ def test_two_marked_sides_are_closed_to_three_and_refused_unclosed():
     with pytest.raises(ValueError, match="two sides"):
         split_triangles(faces, face_edges, mid)
 
+
+
+def test_first_occurrence_rows_by_hand():
+    from tritex.mesh.topology import first_occurrence_rows
+
+    a = np.array([[5, -1, 2], [0, 0, 0], [5, -1, 2], [-7, 3, 1], [0, 0, 0]])
+    labels, first = first_occurrence_rows(a)
+    assert labels.tolist() == [0, 1, 0, 2, 1] and first.tolist() == [0, 1, 3]
+    labels, first = first_occurrence_rows(a[:0])
+    assert labels.tolist() == [] and first.tolist() == []
+
+
+def test_first_occurrence_rows_agree_with_unique_rows():
+    from tritex.mesh.topology import first_occurrence_rows
+
+    rng = np.random.default_rng(3)
+    # Few distinct values (many collisions of equal rows) and huge ones (packing overflows).
+    for a in (rng.integers(-3, 3, (5000, 3)), rng.integers(-2**62, 2**62, (3000, 3)),
+              rng.integers(0, 40, (4000, 2))):
+        a = np.r_[a, a[rng.integers(0, len(a), 500)]]
+        labels, first = first_occurrence_rows(a)
+        _, ufirst, inverse = unique_rows(a)
+        order = np.argsort(ufirst)
+        rank = np.zeros_like(order)
+        rank[order] = np.arange(len(order))
+        assert np.array_equal(first, ufirst[order]) and np.array_equal(labels, rank[inverse])
+
+
+def test_oriented_components_agree_with_scipy_and_a_consistent_winding():
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    from tritex.mesh.topology import edge_half_edges, oriented_components
+
+    rng = np.random.default_rng(4)
+    # A strip of quads cut into pieces, shuffled, with a third of its faces turned over.
+    n = 60
+    faces = np.array([f for i in range(n) if i % 7 != 3
+                      for f in ([i, i + 1, n + 1 + i], [i + 1, n + 2 + i, n + 1 + i])])
+    faces = faces[rng.permutation(len(faces))]
+    turned = rng.random(len(faces)) < 0.3
+    faces[turned] = faces[turned][:, ::-1]
+    edges, face_edges = edge_topology(faces)
+    labels, flip, orientable = oriented_components(faces, face_edges, len(edges))
+    half = edge_half_edges(face_edges, len(edges))
+    inner = half[half[:, 1] >= 0] // 3
+    graph = sp.coo_matrix((np.ones(len(inner)), (inner[:, 0], inner[:, 1])),
+                          shape=(len(faces), len(faces)))
+    assert np.array_equal(labels, connected_components(graph, directed=False)[1])
+    assert orientable.all()
+    fixed = faces.copy()
+    fixed[flip] = fixed[flip][:, ::-1]
+    d = fixed[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    assert len(np.unique(d, axis=0)) == len(d)  # every inner edge once each way
+    first = np.zeros(len(faces), bool)  # each component's first face keeps its winding
+    first[np.unique(labels, return_index=True)[1]] = True
+    assert not flip[first].any()

@@ -1,5 +1,5 @@
-"""Read a mesh file (OBJ, STL, OFF, glTF/GLB through trimesh; PLY by tritex.mesh.ply) and
-validate it."""
+"""Read a mesh file (plain OBJ by tritex.mesh.obj, PLY by tritex.mesh.ply; other OBJ, STL, OFF,
+glTF/GLB through trimesh) and validate it."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import MeshError
 from .mesh import Mesh
+from .obj import read_obj
 from .ply import read_ply
 from .repair import mesh_from_arrays
 
@@ -44,8 +45,11 @@ def load_mesh(path) -> Mesh:
         raise MeshError(
             f"{name}: unknown mesh format '{p.suffix}'; give one of {', '.join(FORMATS)}."
         )
+    plain = _read(read_obj, p, name) if p.suffix.lower() == ".obj" else None
     if p.suffix.lower() == ".ply":
         vertices, faces = _read(read_ply, p, name)
+    elif plain is not None:
+        vertices, faces = plain
     else:
         loaded = _read(_load_trimesh, p, name)
         vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=np.float64)

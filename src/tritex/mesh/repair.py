@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from .. import tolerances as tol
+from .._numba import njit
 from ..errors import MeshError
 from .mesh import Mesh
-from .topology import orientation_flips, split_nonmanifold_vertices, unique_rows
+from .topology import first_occurrence_rows, oriented_components, split_nonmanifold_vertices
 
 
 def mesh_from_arrays(vertices, faces, name: str = "<arrays>") -> Mesh:
@@ -58,8 +59,10 @@ def mesh_from_arrays(vertices, faces, name: str = "<arrays>") -> Mesh:
             "vertices; the file is corrupt."
         )
     repairs: dict[str, int] = {}
-    v, f = _weld(v, f, repairs)
-    f = _drop_bad_faces(v, f, repairs)
+    diag = _diagonal(v)
+    welded, f = _weld(v, f, diag, repairs)
+    f = _drop_bad_faces(welded, f, diag if welded is v else _diagonal(welded), repairs)
+    v = welded
     if len(f) == 0:
         raise MeshError(f"{name}: every face is degenerate (zero area); the mesh has no surface.")
     mesh = Mesh(v, f, name)
@@ -71,36 +74,53 @@ def mesh_from_arrays(vertices, faces, name: str = "<arrays>") -> Mesh:
     return mesh.reoriented(_orientation(mesh, repairs), repairs)
 
 
-def _weld(v, f, repairs):
-    diag = float(np.linalg.norm(v.max(0) - v.min(0))) or 1.0
+def _diagonal(v) -> float:
+    """The bounding-box diagonal the tolerances scale by (1 for a single point)."""
+    return float(np.linalg.norm(v.max(0) - v.min(0))) or 1.0
+
+
+def _weld(v, f, diag, repairs):
     q = np.round(v / (tol.MERGE_REL * diag)).astype(np.int64)
-    _, first, inverse = unique_rows(q)
+    label, first = first_occurrence_rows(q)
     merged = len(v) - len(first)
     if merged:
         repairs["merged_vertices"] = merged
         # Keep the first occurrence's coordinates, in first-occurrence order.
-        order = np.argsort(first)
-        rank = np.zeros_like(order)
-        rank[order] = np.arange(len(order))
-        v = v[first[order]]
-        f = rank[inverse.ravel()][f]
+        v = v[first]
+        f = label[f]
     return v, f
 
 
-def _drop_bad_faces(v, f, repairs):
-    repeated = (f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 2] == f[:, 0])
-    p = v[f]
-    area2 = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-    diag = float(np.linalg.norm(v.max(0) - v.min(0))) or 1.0
-    degenerate = repeated | (area2 <= 2 * tol.DEGENERATE_AREA_REL2 * diag * diag)
+def _drop_bad_faces(v, f, diag, repairs):
+    degenerate = njit(_degenerate_kernel)(np.ascontiguousarray(v), np.ascontiguousarray(f),
+                                          2 * tol.DEGENERATE_AREA_REL2 * diag * diag)
     if degenerate.any():
         repairs["degenerate_faces"] = int(degenerate.sum())
     f = f[~degenerate]
-    _, first, _ = unique_rows(np.sort(f, axis=1))
+    _, first = first_occurrence_rows(np.sort(f, axis=1))
     if len(first) < len(f):
         repairs["duplicate_faces"] = len(f) - len(first)
-        f = f[np.sort(first)]
+        f = f[first]
     return f
+
+
+def _degenerate_kernel(v, f, limit):
+    """(m,) bool faces with a repeated vertex or twice their area at most ``limit``, the
+    area as ``np.linalg.norm(np.cross(b - a, c - a))`` gives it, to the bit (the same
+    operations in the same order, without its (m, 3, 3) temporaries)."""
+    out = np.zeros(len(f), np.bool_)
+    for i in range(len(f)):
+        a, b, c = f[i, 0], f[i, 1], f[i, 2]
+        if a == b or b == c or c == a:
+            out[i] = True
+            continue
+        ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
+        wx, wy, wz = v[c, 0] - v[a, 0], v[c, 1] - v[a, 1], v[c, 2] - v[a, 2]
+        x = uy * wz - uz * wy
+        y = uz * wx - ux * wz
+        z = ux * wy - uy * wx
+        out[i] = np.sqrt(x * x + y * y + z * z) <= limit
+    return out
 
 
 def _refuse_nonmanifold_edges(mesh):
@@ -134,8 +154,9 @@ def _drop_unreferenced(v, f, repairs):
 
 def _orientation(mesh, repairs) -> np.ndarray:
     """(m,) bool faces to turn over: consistent winding per component, closed ones outwards."""
-    flip, orientable = orientation_flips(mesh.faces, mesh.face_edges, len(mesh.edges),
-                                          mesh.face_components)
+    labels, flip, orientable = oriented_components(mesh.faces, mesh.face_edges, len(mesh.edges))
+    # cached_property stores in the instance dict, which a frozen dataclass leaves open.
+    mesh.__dict__.setdefault("face_components", labels)
     if not orientable.all():
         comps = np.unique(mesh.face_components[~orientable])
         raise MeshError(

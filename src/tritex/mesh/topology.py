@@ -29,16 +29,9 @@ def _edge_half_edges_kernel(flat, n_edges):
     return out
 
 
-def _edge_incidence(face_edges: np.ndarray, n_edges: int):
-    """(2, k) int64 pairs of faces sharing an edge, and the (k,) edge of each pair."""
-    half = edge_half_edges(face_edges, n_edges)
-    edges = np.flatnonzero(half[:, 1] >= 0)
-    first, second = half[edges, 0], half[edges, 1]
-    return np.stack([first // 3, second // 3]), edges, (first, second)
-
-
 def face_components(faces: np.ndarray, face_edges: np.ndarray, n_edges: int) -> np.ndarray:
-    """(m,) int64 label of the edge-connected component of each face, from 0.
+    """(m,) int64 label of the edge-connected component of each face, from 0, numbered in the
+    order of each component's first face.
 
     Parameters
     ----------
@@ -46,14 +39,62 @@ def face_components(faces: np.ndarray, face_edges: np.ndarray, n_edges: int) -> 
     face_edges : (m, 3) int
         Edge index of each face side.
     n_edges : int
+
+    Faces meet across an edge's first and last half-edge (:func:`edge_half_edges`), as in
+    every other walk over faces here.
     """
-    m = len(faces)
-    if m == 0:
+    if len(faces) == 0:
         return np.zeros(0, np.int64)
-    pairs, _, _ = _edge_incidence(face_edges, n_edges)
-    graph = sp.coo_matrix((np.ones(pairs.shape[1]), (pairs[0], pairs[1])), shape=(m, m))
-    _, labels = connected_components(graph, directed=False)
-    return labels.astype(np.int64)
+    fe = np.ascontiguousarray(face_edges, np.int64)
+    half = edge_half_edges(fe, n_edges)
+    labels, _, _ = njit(_face_walk_kernel)(fe, half, np.zeros(0, np.int64))
+    return labels
+
+
+def _face_walk_kernel(face_edges, half, flat):
+    """Label the faces by component (a depth-first walk from each unlabelled face in order,
+    what scipy's connected_components numbers too) and, where ``flat`` (the corners' vertices)
+    is given, flip each face against its neighbour when the two run along their edge the same
+    way, so each component takes its first face's winding; a component where two neighbours
+    still disagree after that is non-orientable (``bad``, per component)."""
+    m = len(face_edges)
+    label = np.full(m, -1, np.int64)
+    flip = np.zeros(m, np.bool_)
+    bad = np.zeros(m, np.bool_)
+    stack = np.zeros(m, np.int64)
+    c = 0
+    for root in range(m):
+        if label[root] >= 0:
+            continue
+        label[root] = c
+        stack[0] = root
+        top = 1
+        while top > 0:
+            top -= 1
+            f = stack[top]
+            for k in range(3):
+                h = 3 * f + k
+                e = face_edges[f, k]
+                if half[e, 0] == h:
+                    o = half[e, 1]
+                elif half[e, 1] == h:
+                    o = half[e, 0]
+                else:  # a middle sheet of a non-manifold edge
+                    continue
+                if o < 0:
+                    continue
+                g = o // 3
+                # Two faces agree when they run along their shared edge in opposite directions.
+                turn = len(flat) > 0 and flat[h] == flat[o]
+                if label[g] < 0:
+                    label[g] = c
+                    flip[g] = flip[f] ^ turn
+                    stack[top] = g
+                    top += 1
+                elif flip[g] != (flip[f] ^ turn):
+                    bad[c] = True
+        c += 1
+    return label, flip, bad[:c].copy()
 
 
 def boundary_loops(faces: np.ndarray, side_on_boundary: np.ndarray | None = None,
@@ -89,21 +130,29 @@ def boundary_loops(faces: np.ndarray, side_on_boundary: np.ndarray | None = None
     return loops
 
 
-def _several_fans(flat, rows, cols) -> bool:
+def _several_fans(flat, half) -> bool:
     """Whether any vertex's corners (``flat``: the vertex of each) fall in two or more fans,
-    corners ``rows[i]`` and ``cols[i]`` being joined (union-find: a tenth of the time of the
+    the corners of a vertex being joined across each edge through it (the links of
+    :func:`_fan_links`, made here as they are used; union-find: a tenth of the time of the
     sparse components that number the fans when there are)."""
     parent = np.arange(len(flat))
-    for i in range(len(rows)):
-        a, b = rows[i], cols[i]
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        while parent[b] != b:
-            parent[b] = parent[parent[b]]
-            b = parent[b]
-        if a != b:
-            parent[max(a, b)] = min(a, b)
+    for e in range(len(half)):
+        c1, c2 = half[e, 0], half[e, 1]
+        if c2 < 0:
+            continue
+        b1 = c1 - c1 % 3 + (c1 % 3 + 1) % 3
+        b2 = c2 - c2 % 3 + (c2 % 3 + 1) % 3
+        if flat[c1] != flat[c2]:
+            b2, c2 = c2, b2
+        for a, b in ((c1, c2), (b1, b2)):
+            while parent[a] != a:
+                parent[a] = parent[parent[a]]
+                a = parent[a]
+            while parent[b] != b:
+                parent[b] = parent[parent[b]]
+                b = parent[b]
+            if a != b:
+                parent[max(a, b)] = min(a, b)
     first = np.full(flat.max() + 1 if len(flat) else 0, -1)
     for c in range(len(flat)):
         r = c
@@ -130,48 +179,25 @@ def orientation_flips(faces: np.ndarray, face_edges: np.ndarray, n_edges: int,
     orientable : (m,) bool
         False on every face of a non-orientable component (a Moebius strip, a Klein bottle).
     """
-    m = len(faces)
-    pairs, _, (c1, c2) = _edge_incidence(face_edges, n_edges)
-    # Two faces agree when they run along their shared edge in opposite directions.
-    start1 = faces.ravel()[c1]
-    start2 = faces.ravel()[c2]
-    disagree = (start1 == start2).astype(np.int8)
-    graph = sp.csr_matrix(
-        (np.r_[disagree, disagree] + 1, (np.r_[pairs[0], pairs[1]], np.r_[pairs[1], pairs[0]])),
-        shape=(m, m),
-    )
-    flip = _propagate_parity(graph.indptr, graph.indices, graph.data.astype(np.int8) - 1, m)
-    bad = (flip[pairs[0]] ^ flip[pairs[1]]) != disagree.astype(bool)
-    orientable = np.ones(int(labels.max(initial=-1)) + 1, bool)
-    orientable[labels[pairs[0][bad]]] = False
-    return flip, orientable[labels]
+    _, flip, orientable = oriented_components(faces, face_edges, n_edges)
+    return flip, orientable
 
 
-def _propagate_parity(indptr, indices, parity, m):
-    return njit(_propagate_parity_kernel)(indptr, indices, parity, m)
+def oriented_components(faces: np.ndarray, face_edges: np.ndarray, n_edges: int):
+    """:func:`face_components` and :func:`orientation_flips` from one walk over the faces.
 
-
-def _propagate_parity_kernel(indptr, indices, parity, m):
-    flip = np.zeros(m, np.bool_)
-    seen = np.zeros(m, np.bool_)
-    stack = np.zeros(m, np.int64)
-    for root in range(m):
-        if seen[root]:
-            continue
-        seen[root] = True
-        stack[0] = root
-        top = 1
-        while top > 0:
-            top -= 1
-            f = stack[top]
-            for k in range(indptr[f], indptr[f + 1]):
-                g = indices[k]
-                if not seen[g]:
-                    seen[g] = True
-                    flip[g] = flip[f] ^ (parity[k] == 1)
-                    stack[top] = g
-                    top += 1
-    return flip
+    Returns
+    -------
+    labels : (m,) int64
+    flip : (m,) bool
+    orientable : (m,) bool
+    """
+    fe = np.ascontiguousarray(face_edges, np.int64)
+    flat = np.asarray(faces, np.int64).ravel()
+    if len(flat) == 0:
+        return np.zeros(0, np.int64), np.zeros(0, bool), np.zeros(0, bool)
+    labels, flip, bad = njit(_face_walk_kernel)(fe, edge_half_edges(fe, n_edges), flat)
+    return labels, flip, ~bad[labels]
 
 
 def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edges: int):
@@ -187,27 +213,29 @@ def split_nonmanifold_vertices(faces: np.ndarray, face_edges: np.ndarray, n_edge
         Original vertex of each new vertex.
     """
     m = len(faces)
-    flat = faces.ravel()
-    pairs, _, (c1, c2) = _edge_incidence(face_edges, n_edges)
-    # Face side k runs corner k -> corner k+1: both of its corners touch the shared edge.
-    f1, k1 = c1 // 3, c1 % 3
-    f2, k2 = c2 // 3, c2 % 3
-    a1, b1 = 3 * f1 + k1, 3 * f1 + (k1 + 1) % 3
-    a2, b2 = 3 * f2 + k2, 3 * f2 + (k2 + 1) % 3
-    # Match corners by vertex: corner a1 pairs with whichever of a2, b2 holds the same vertex.
-    same = flat[a1] == flat[a2]
-    ia = np.where(same, a2, b2)
-    ib = np.where(same, b2, a2)
-    rows = np.r_[a1, b1]
-    cols = np.r_[ia, ib]
-    if not njit(_several_fans)(flat, rows, cols):  # the usual case: number the used vertices
+    flat = np.asarray(faces, np.int64).ravel()
+    half = edge_half_edges(face_edges, n_edges)
+    if not njit(_several_fans)(flat, half):  # the usual case: number the used vertices
         used = np.zeros(int(flat.max(initial=-1)) + 1, bool)
         used[flat] = True
         return (np.cumsum(used) - 1)[faces].astype(np.int64), np.flatnonzero(used)
+    rows, cols = _fan_links(flat, half)
     graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(3 * m, 3 * m))
     _, fan = connected_components(graph, directed=False)
     uniq, _, inverse = unique_pairs(flat, fan)
     return inverse.reshape(m, 3), uniq[:, 0]
+
+
+def _fan_links(flat, half):
+    """(k,) rows and cols: the corners of one vertex joined across an edge through it."""
+    inner = half[half[:, 1] >= 0]
+    c1, c2 = inner[:, 0], inner[:, 1]
+    # Face side k runs corner k -> corner k+1: both of its corners touch the shared edge.
+    a1, b1 = c1, c1 - c1 % 3 + (c1 % 3 + 1) % 3
+    a2, b2 = c2, c2 - c2 % 3 + (c2 % 3 + 1) % 3
+    # Match corners by vertex: corner a1 pairs with whichever of a2, b2 holds the same vertex.
+    same = flat[a1] == flat[a2]
+    return np.r_[a1, b1], np.r_[np.where(same, a2, b2), np.where(same, b2, a2)]
 
 
 def edge_topology(faces: np.ndarray):
@@ -460,6 +488,64 @@ def unique_rows(a: np.ndarray):
     inverse[order] = group
     first = np.minimum.reduceat(order, np.flatnonzero(new)).astype(np.int64)
     return a[order[new]], first, inverse
+
+
+def first_occurrence_rows(a: np.ndarray):
+    """Equal rows of an integer array numbered in the order of their first occurrence, by a
+    hash table (one pass: what ``unique_rows`` and a sort of its ``first`` give, without the
+    sort of the rows, whose packed keys quantised coordinates overflow).
+
+    Parameters
+    ----------
+    a : (n, c) int
+
+    Returns
+    -------
+    labels : (n,) int64
+        Group of each row, from 0, in the order of the groups' first rows.
+    first : (u,) int64
+        Index of the first row of each group, increasing.
+    """
+    a = np.ascontiguousarray(a, np.int64)
+    if len(a) == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    return njit(_first_occurrence_kernel)(a)
+
+
+def _first_occurrence_kernel(a):
+    n, c = a.shape
+    bits = 1
+    while (1 << bits) < 2 * n:
+        bits += 1
+    mask = (1 << bits) - 1
+    table = np.full(1 << bits, -1, np.int64)  # slot -> group
+    labels = np.zeros(n, np.int64)
+    first = np.zeros(n, np.int64)
+    u = 0
+    for i in range(n):
+        h = np.uint64(0)
+        for j in range(c):  # Fibonacci hashing of the row, column after column
+            h = (h ^ np.uint64(a[i, j])) * np.uint64(0x9E3779B97F4A7C15)
+        slot = np.int64(h >> np.uint64(64 - bits)) & mask
+        while True:
+            g = table[slot]
+            if g < 0:
+                table[slot] = u
+                first[u] = i
+                labels[i] = u
+                u += 1
+                break
+            r = first[g]
+            same = True
+            for j in range(c):
+                if a[r, j] != a[i, j]:
+                    same = False
+                    break
+            if same:
+                labels[i] = g
+                break
+            slot = (slot + 1) & mask
+    return labels, first[:u].copy()
 
 
 def _packed_keys(a: np.ndarray):
