@@ -34,3 +34,8 @@ def test_the_readme_shows_commands():
 def test_documented_command_parses(doc, line):
     args = build_parser().parse_args(shlex.split(line)[1:])
     assert callable(args.run)
+
+
+def test_readme_stays_short():
+    words = len((REPO / "README.md").read_text().split())  # what `wc -w` counts
+    assert words <= 1300, f"README.md has {words} words: trim it to 1,300 or fewer"
