@@ -346,25 +346,27 @@ def _unique_pairs_kernel(hi, start, slot, n):
     pairs = np.zeros((h, 2), np.int64)
     first = np.zeros(h, np.int64)
     inverse = np.zeros(h, np.int64)
+    key = hi[slot]  # gathered once: the sorts below then read it in order
     e = -1
     for v in range(n):
         s, t = start[v], start[v + 1]
         if t - s > 16:
-            part = slot[s:t]
-            slot[s:t] = part[np.argsort(hi[part], kind="mergesort")]
+            order = np.argsort(key[s:t], kind="mergesort")
+            slot[s:t] = slot[s:t][order]
+            key[s:t] = key[s:t][order]
         else:  # insertion sort: a vertex is the lower end of about three edges
             for j in range(s + 1, t):
-                x = slot[j]
+                x, kx = slot[j], key[j]
                 k = j - 1
-                while k >= s and hi[slot[k]] > hi[x]:
-                    slot[k + 1] = slot[k]
+                while k >= s and key[k] > kx:
+                    slot[k + 1], key[k + 1] = slot[k], key[k]
                     k -= 1
-                slot[k + 1] = x
+                slot[k + 1], key[k + 1] = x, kx
         for j in range(s, t):
-            if j == s or hi[slot[j]] != hi[slot[j - 1]]:
+            if j == s or key[j] != key[j - 1]:
                 e += 1
                 pairs[e, 0] = v
-                pairs[e, 1] = hi[slot[j]]
+                pairs[e, 1] = key[j]
                 first[e] = slot[j]  # the sorts are stable: the group's lowest index
             inverse[slot[j]] = e
     return pairs[: e + 1].copy(), first[: e + 1].copy(), inverse
