@@ -1,12 +1,13 @@
 """`tritex bake` beside `tritex texture` on the same meshes, in the same run (issue 26).
 
-    .venv/bin/python benchmarks/bench_bake.py [--size 2048]
+    .venv/bin/python benchmarks/bench_bake.py [--size 2048] [--runs 3]
 
-Per mesh: wall time of `texture` and of `bake` (tiling included) and their ratio, faces in and
-out, the outside seam check (shared/tools/check_glb.py) of the bake, texels unwritten inside a
-chart, the mean render difference bake vs cut result over four views where both cover, and
-the peak memory of a 4096 x 4096 bake (a process of its own). The bunny has no UVs: it is
-unwrapped once with xatlas first (timed apart) and baked into that layout.
+Per mesh: wall time of `texture` and of `bake` (tiling included, each with its save; the best
+of ``--runs`` after a warm-up of both) and their ratio, faces in and out, the outside seam
+check (shared/tools/check_glb.py) of the bake, texels unwritten inside a chart, the mean
+render difference bake vs cut result over four views where both cover, and the peak memory
+of a 4096 x 4096 bake (a process of its own). The bunny has no UVs: it is unwrapped once
+with xatlas first (timed apart) and baked into that layout.
 """
 
 from __future__ import annotations
@@ -67,6 +68,7 @@ def main() -> None:
 
     ap = argparse.ArgumentParser()
     ap.add_argument("--size", type=int, default=2048)
+    ap.add_argument("--runs", type=int, default=3, help="timed runs of each (the best counts)")
     args = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -74,13 +76,16 @@ def main() -> None:
         bunny, unwrap_s = with_uvs(MESHES / "stanford-bunny.obj", tmp)
         for name, path, scale in (("spot", MESHES / "spot.obj", 0.03), ("bunny", bunny, 0.02)):
             tritex.texture(path, scale=scale, seed=0)  # warm: tile-set cache, numba
-            t0 = time.perf_counter()
-            tritex.texture(path, scale=scale, seed=0).save(tmp / f"{name}-cut.glb")
-            texture_s = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            baked = tritex.bake(path, scale=scale, seed=0, size=args.size)
-            baked.save(tmp / f"{name}.glb")
-            bake_s = time.perf_counter() - t0
+            tritex.bake(path, scale=scale, seed=0, size=256)
+            texture_s, bake_s = np.inf, np.inf
+            for _ in range(args.runs):
+                t0 = time.perf_counter()
+                tritex.texture(path, scale=scale, seed=0).save(tmp / f"{name}-cut.glb")
+                texture_s = min(texture_s, time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                baked = tritex.bake(path, scale=scale, seed=0, size=args.size)
+                baked.save(tmp / f"{name}.glb")
+                bake_s = min(bake_s, time.perf_counter() - t0)
             seams = json.loads(subprocess.run([sys.executable, str(CHECK_GLB),
                                                str(tmp / f"{name}.glb")], capture_output=True,
                                               text=True, check=True).stdout)
@@ -93,7 +98,8 @@ def main() -> None:
                 "render_diff": render_difference(baked.textured(), baked.tiled.textured),
                 "peak_mb_4096": peak_mb(path, scale, 4096),
             })
-    print(f"bake at {args.size} px (bunny unwrapped by xatlas first: {unwrap_s:.1f} s)")
+    print(f"bake at {args.size} px (bunny unwrapped by xatlas first: {unwrap_s:.1f} s; best of "
+          f"{args.runs})")
     print("| mesh | texture s | bake s | ratio | faces | seam mean | seam p99 | unwritten "
           "| render diff /255 | peak MB at 4096 |")
     print("|---|---|---|---|---|---|---|---|---|---|")

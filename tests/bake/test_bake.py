@@ -38,8 +38,10 @@ def test_spot_keeps_its_mesh_and_uvs(spot_bake, tmp_path):
     doc, surface = read_gltf(out)
     assert len(surface.triangles) == 5856
     seams = check_glb(out)
-    # Cells finer than the texels; spot's charts abut: 10.4 measured (docs/decisions.md, bake).
-    assert seams["seam_error_mean"] <= 14.0, seams
+    # The figure (<= 1.0 / 8 at 2048): seam erasure makes the two sides read alike;
+    # 0.56 / 2.6 measured here (docs/decisions.md, bake).
+    assert seams["seam_error_mean"] <= 1.0 and seams["seam_error_p99"] <= 8.0, seams
+    assert b["seam_edges"] == seams["seam_edges"] == 288
 
 
 def test_spot_as_obj_keeps_the_file_lines(spot_bake, tmp_path):
@@ -199,6 +201,22 @@ def test_unbakeable_meshes_are_refused(tmp_path, capsys, content, says):
     assert str(src) in err and err.count("\n") == 1 and "Traceback" not in err
     assert says.split()[0] in err or "no surface" in err or "no faces" in err
     assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["bad.obj"]
+
+
+def test_look_reaches_the_tiling(tmp_path):
+    import trimesh
+
+    from tritex.bake import Look
+
+    src = tmp_path / "ball.obj"
+    trimesh.creation.icosphere(subdivisions=1).export(src)
+    r = tritex.bake(src, size=64, seed=2, look=Look(edge_length=0.6, conditions=3, seed=1))
+    assert r.report["bake"]["size"] == 64
+    same = tritex.texture(src, edge_length=0.6, conditions=3, seed=2)  # seed=2 overrides
+    assert np.array_equal(r.tiled.textured.atlas, same.textured.atlas)
+    assert np.array_equal(r.tiled.texture_mesh.positions, same.texture_mesh.positions)
+    with pytest.raises(tritex.ParameterError, match="'look'"):
+        tritex.bake(src, look={"scale": 0.1})
 
 
 @pytest.mark.parametrize("args, says", [

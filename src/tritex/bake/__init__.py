@@ -3,8 +3,9 @@ paint each texel of the user's UVs with the tiled texture at its surface point, 
 its file otherwise untouched."""
 
 from .bake import BakeResult, bake
+from .look import Look
 from .options import BakeOptions
 from .user_mesh import UserMesh, arrays_user_mesh, read_user_mesh
 
-__all__ = ["BakeOptions", "BakeResult", "UserMesh", "arrays_user_mesh", "bake",
+__all__ = ["BakeOptions", "BakeResult", "Look", "UserMesh", "arrays_user_mesh", "bake",
            "read_user_mesh"]

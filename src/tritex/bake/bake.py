@@ -2,6 +2,7 @@
 user's own UV layout (or one made for it), the mesh itself untouched.
 
     result = tritex.bake("spot.obj", "cells", size=1024, seed=0)
+    result = tritex.bake("spot.obj", look=Look(edge_length=0.05, conditions=3))
     result.save("spot-baked.glb")
     result.report["bake"]
 """
@@ -16,6 +17,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..progress import Stages
+from .look import checked_look
 from .options import BakeOptions, check_uv_mode
 
 
@@ -78,9 +80,8 @@ class BakeResult:
         return render_contact_sheet(self.textured(), path, size=size, views=views or FOUR_VIEWS)
 
 
-def bake(mesh, tiles=None, *, uv=None, size=None, padding=None, options=None, scale=None,
-         edge_length=None, patches=None, conditions=None, tile_size=None, seed=None,
-         materials=None, material_map=None, stages=None) -> BakeResult:
+def bake(mesh, tiles=None, *, uv=None, size=None, padding=None, scale=None, seed=None,
+         look=None, options=None, stages=None) -> BakeResult:
     """Texture ``mesh`` as :func:`tritex.texture` does and bake the result into its UVs.
 
     Parameters
@@ -88,13 +89,18 @@ def bake(mesh, tiles=None, *, uv=None, size=None, padding=None, options=None, sc
     mesh : str, os.PathLike or UserMesh
         A .glb, .gltf or .obj file, or a ``UserMesh``
         (``tritex.bake.user_mesh.arrays_user_mesh`` makes one of arrays).
-    tiles, scale, edge_length, patches, conditions, tile_size, seed, materials, material_map :
-        The look, as for :func:`tritex.texture` (None: its defaults).
+    tiles : TileSet, str or os.PathLike, optional
+        As for :func:`tritex.texture` (None: its default).
     uv : {"existing", "auto"}, optional
         Bake into the mesh's UVs (glTF TEXCOORD_0, OBJ ``vt``; the default when it has them)
         or into a layout made by xatlas (the default otherwise).
     size, padding : int, optional
         Override :attr:`BakeOptions.size` and :attr:`BakeOptions.padding`.
+    scale, seed : optional
+        Override :attr:`Look.scale` and :attr:`Look.seed`.
+    look : Look, optional
+        The rest of what :func:`tritex.texture` takes (size controls, conditions, tile size,
+        materials, material map, stage options).
     options : BakeOptions, optional
     stages : Stages, optional
         Progress display and timings.
@@ -113,30 +119,16 @@ def bake(mesh, tiles=None, *, uv=None, size=None, padding=None, options=None, sc
     from ..mesh import mesh_from_arrays
     from ..pipeline import texture
     from .image import bake_image
-    from .user_mesh import UserMesh, read_user_mesh
 
-    options = options or BakeOptions()
-    if not isinstance(options, BakeOptions):
-        raise ParameterError(f"parameter 'options' - value '{options!r}' is not a BakeOptions")
-    changes = {k: v for k, v in (("size", size), ("padding", padding)) if v is not None}
-    options = dataclasses.replace(options, **changes)  # validated again by __post_init__
+    options = _checked_options(options, size=size, padding=padding)
+    look = checked_look(look, scale=scale, seed=seed)
     check_uv_mode(uv)
     stages = stages or Stages(quiet=True)
-    with stages.stage("read", "reading the mesh and its UVs"):
-        user = mesh if isinstance(mesh, UserMesh) else read_user_mesh(mesh)
-    mode = uv or ("existing" if user.uv is not None else "auto")
-    if mode == "existing" and user.uv is None:
-        raise ParameterError(
-            f"parameter 'uv' - value 'existing' but {user.name} has no UVs (no TEXCOORD_0 / vt); "
-            "bake with --uv auto"
-        )
+    user, mode = _read(mesh, uv, stages)
     with stages.stage("validate", "validating a copy to tile"):
         copy = mesh_from_arrays(user.positions, user.triangles, user.name)
-    look = {k: v for k, v in dict(tiles=tiles, scale=scale, edge_length=edge_length,
-                                  patches=patches, conditions=conditions, tile_size=tile_size,
-                                  seed=seed, materials=materials,
-                                  material_map=material_map).items() if v is not None}
-    tiled = texture(mesh=copy, stages=stages, **look)
+    extra = {} if tiles is None else {"tiles": tiles}
+    tiled = texture(mesh=copy, stages=stages, **extra, **look.texture_arguments())
     notes = list(tiled.notes)
     if mode == "auto":
         user, note = _unwrapped(user, tiled, options, stages)
@@ -152,6 +144,31 @@ def bake(mesh, tiles=None, *, uv=None, size=None, padding=None, options=None, sc
                       "timings_s": {k: round(float(stages.timings.get(k, 0.0)), 4)
                                     for k in ("read", "validate", "unwrap", "bake")}}
     return BakeResult(user, baked.image, mode, tiled, report, tuple(notes))
+
+
+def _checked_options(options, **overrides) -> BakeOptions:
+    """``options`` (None: the defaults) with the ``overrides`` that are not None, validated
+    again."""
+    options = options or BakeOptions()
+    if not isinstance(options, BakeOptions):
+        raise ParameterError(f"parameter 'options' - value '{options!r}' is not a BakeOptions")
+    changes = {k: v for k, v in overrides.items() if v is not None}
+    return dataclasses.replace(options, **changes)  # validated again by __post_init__
+
+
+def _read(mesh, uv, stages):
+    """The :class:`UserMesh` and the uv mode it is baked with."""
+    from .user_mesh import UserMesh, read_user_mesh
+
+    with stages.stage("read", "reading the mesh and its UVs"):
+        user = mesh if isinstance(mesh, UserMesh) else read_user_mesh(mesh)
+    mode = uv or ("existing" if user.uv is not None else "auto")
+    if mode == "existing" and user.uv is None:
+        raise ParameterError(
+            f"parameter 'uv' - value 'existing' but {user.name} has no UVs (no TEXCOORD_0 / vt); "
+            "bake with --uv auto"
+        )
+    return user, mode
 
 
 def _unwrapped(user, tiled, options, stages):

@@ -14,8 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._numba import njit
-
 
 @dataclass(frozen=True, eq=False)
 class CutFaces:
@@ -94,45 +92,47 @@ def match_faces(positions: np.ndarray, triangles: np.ndarray, mesh, match_rel: f
     return np.where(ok, faces, -1).astype(np.int64)
 
 
-def locate_texels(cut: CutFaces, point, dpdx, dpdy, source):
-    """Atlas position and footprint of each texel.
+@dataclass(frozen=True, eq=False)
+class UVFrames:
+    """The user's triangles as affine maps from texels to the surface.
 
-    Parameters
+    Attributes
     ----------
-    cut : CutFaces
-    point : (k, 3) float64
-        Texel centres on the user's surface.
-    dpdx, dpdy : (k, 3) float64
-        Surface motion per texel step right and down (the user face's UV map inverted).
-    source : (k,) int64
-        Validated face of each texel's user face (:func:`match_faces`), -1 for none.
-
-    Returns
-    -------
-    centre : (k, 2) float64
-        Atlas pixel position of the texel centre.
-    jacobian : (k, 2, 2) float64
-        Atlas pixels per texel step: column 0 right, column 1 down.
+    origin, e1, e2 : (m, 3) float64
+        Corner 0 and the edges to corners 1 and 2.
+    dpdx, dpdy : (m, 3) float64
+        Surface motion per texel step right and down; zero where the UV triangle is
+        degenerate.
     """
-    forced = np.full(len(point), -1, np.int64)
-    lost = source < 0
-    if lost.any():
-        forced[lost] = _closest_cut_face(cut, point[lost])
-    kernel = njit(_locate_kernel)
-    face, centre, jac = kernel(point, dpdx, dpdy, source, forced, cut.start, cut.members,
-                               cut.origin, cut.e1, cut.e2, cut.gram_inv, cut.atlas)
-    missed = face < 0  # every candidate degenerate: fall back to the nearest face
-    if missed.any():
-        idx = np.flatnonzero(missed)
-        forced2 = _closest_cut_face(cut, point[idx])
-        _, c2, j2 = kernel(point[idx], dpdx[idx], dpdy[idx], np.full(len(idx), -1, np.int64),
-                           forced2, cut.start, cut.members, cut.origin, cut.e1, cut.e2,
-                           cut.gram_inv, cut.atlas)
-        centre[idx], jac[idx] = c2, j2
-    return centre, jac
+
+    origin: np.ndarray
+    e1: np.ndarray
+    e2: np.ndarray
+    dpdx: np.ndarray
+    dpdy: np.ndarray
+
+    def point(self, face, bary):
+        """(k, 3) surface points of texels in ``face`` (k,) at ``bary`` (k, 2)."""
+        return self.origin[face] + self.e1[face] * bary[:, :1] + self.e2[face] * bary[:, 1:]
 
 
-def _closest_cut_face(cut: CutFaces, points: np.ndarray) -> np.ndarray:
+def uv_frames(positions, triangles, uv_px) -> UVFrames:
+    """The :class:`UVFrames` of triangles ``positions[triangles]`` (m, 3, 3) laid out at
+    ``uv_px`` (m, 3, 2) texels."""
+    p = positions[triangles]
+    origin, e1, e2 = p[:, 0], p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    a, b = uv_px[:, 1] - uv_px[:, 0], uv_px[:, 2] - uv_px[:, 0]
+    det = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    inv_det = np.divide(1.0, det, out=np.zeros_like(det), where=np.abs(det) > 1e-12)
+    # (b1, b2) = M^-1 (x - x0) with M = [a b] (columns): M^-1 = [[b_y, -b_x], [-a_y, a_x]] / det.
+    db1 = np.stack([b[:, 1], -b[:, 0]], axis=1) * inv_det[:, None]  # d b1 / d(x, y)
+    db2 = np.stack([-a[:, 1], a[:, 0]], axis=1) * inv_det[:, None]  # d b2 / d(x, y)
+    dpdx = e1 * db1[:, :1] + e2 * db2[:, :1]
+    dpdy = e1 * db1[:, 1:] + e2 * db2[:, 1:]
+    return UVFrames(origin.copy(), e1, e2, dpdx, dpdy)
+
+
+def closest_cut_face(cut: CutFaces, points: np.ndarray) -> np.ndarray:
     """(k,) int64 cut face nearest each point (libigl, exact)."""
     import igl
 
@@ -141,51 +141,37 @@ def _closest_cut_face(cut: CutFaces, points: np.ndarray) -> np.ndarray:
     return np.asarray(face, np.int64).ravel()
 
 
-def _locate_kernel(point, dpdx, dpdy, source, forced, start, members, origin, e1, e2, ginv,
-                   atlas):
-    """Per texel: the candidate output face holding the point best (largest smallest
-    barycentric coordinate), and the affine atlas position and derivatives it gives."""
-    k = point.shape[0]
-    face = np.full(k, -1, np.int64)
-    centre = np.zeros((k, 2))
-    jac = np.zeros((k, 2, 2))
-    for t in range(k):
-        if forced[t] >= 0:
-            lo, hi = 0, 1
-        else:
-            lo, hi = start[source[t]], start[source[t] + 1]
-        best, best_score, s1b, s2b = -1, -np.inf, 0.0, 0.0
-        for c in range(lo, hi):
-            o = forced[t] if forced[t] >= 0 else members[c]
-            if ginv[o, 0, 0] == 0.0 and ginv[o, 1, 1] == 0.0:
-                continue
-            r0 = point[t, 0] - origin[o, 0]
-            r1 = point[t, 1] - origin[o, 1]
-            r2 = point[t, 2] - origin[o, 2]
-            a = r0 * e1[o, 0] + r1 * e1[o, 1] + r2 * e1[o, 2]
-            b = r0 * e2[o, 0] + r1 * e2[o, 1] + r2 * e2[o, 2]
-            s1 = ginv[o, 0, 0] * a + ginv[o, 0, 1] * b
-            s2 = ginv[o, 1, 0] * a + ginv[o, 1, 1] * b
-            score = min(1.0 - s1 - s2, min(s1, s2))
-            if score > best_score:
-                best, best_score, s1b, s2b = o, score, s1, s2
-        if best < 0:
-            continue
-        o = best
-        face[t] = o
-        for d in range(2):
-            a0 = atlas[o, 0, d]
-            a1 = atlas[o, 1, d] - a0
-            a2 = atlas[o, 2, d] - a0
-            centre[t, d] = a0 + a1 * s1b + a2 * s2b
-            for axis in range(2):
-                if axis == 0:
-                    v0, v1, v2 = dpdx[t, 0], dpdx[t, 1], dpdx[t, 2]
-                else:
-                    v0, v1, v2 = dpdy[t, 0], dpdy[t, 1], dpdy[t, 2]
-                a = v0 * e1[o, 0] + v1 * e1[o, 1] + v2 * e1[o, 2]
-                b = v0 * e2[o, 0] + v1 * e2[o, 1] + v2 * e2[o, 2]
-                ds1 = ginv[o, 0, 0] * a + ginv[o, 0, 1] * b
-                ds2 = ginv[o, 1, 0] * a + ginv[o, 1, 1] * b
-                jac[t, d, axis] = a1 * ds1 + a2 * ds2
-    return face, centre, jac
+def locate_in(f, b1, b2, o, frames, cut):
+    """Numba helper: the texel at barycentric ``(b1, b2)`` of user triangle ``f`` projected
+    into cut face ``o`` (the nearest to it, for texels whose triangle has no validated face).
+
+    ``frames`` is ``(origin, e1, e2, dpdx, dpdy)`` of :class:`UVFrames`, ``cut`` is
+    ``(origin, e1, e2, gram_inv, atlas)`` of :class:`CutFaces`. Returns
+    ``(ok, cx, cy, jxx, jxy, jyx, jyy)``: the atlas position and the atlas pixels per texel
+    step (right: ``(jxx, jyx)``, down: ``(jxy, jyy)``); ``ok`` False for a degenerate face.
+    """
+    f_origin, f_e1, f_e2, f_dx, f_dy = frames
+    origin, e1, e2, ginv, atlas = cut
+    if ginv[o, 0, 0] == 0.0 and ginv[o, 1, 1] == 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    r0 = f_origin[f, 0] + f_e1[f, 0] * b1 + f_e2[f, 0] * b2 - origin[o, 0]
+    r1 = f_origin[f, 1] + f_e1[f, 1] * b1 + f_e2[f, 1] * b2 - origin[o, 1]
+    r2 = f_origin[f, 2] + f_e1[f, 2] * b1 + f_e2[f, 2] * b2 - origin[o, 2]
+    a = r0 * e1[o, 0] + r1 * e1[o, 1] + r2 * e1[o, 2]
+    b = r0 * e2[o, 0] + r1 * e2[o, 1] + r2 * e2[o, 2]
+    s1 = ginv[o, 0, 0] * a + ginv[o, 0, 1] * b
+    s2 = ginv[o, 1, 0] * a + ginv[o, 1, 1] * b
+    ds = gradient(f_dx, f, o, e1, e2, ginv) + gradient(f_dy, f, o, e1, e2, ginv)
+    ax1, ax2 = atlas[o, 1, 0] - atlas[o, 0, 0], atlas[o, 2, 0] - atlas[o, 0, 0]
+    ay1, ay2 = atlas[o, 1, 1] - atlas[o, 0, 1], atlas[o, 2, 1] - atlas[o, 0, 1]
+    return (True, atlas[o, 0, 0] + ax1 * s1 + ax2 * s2, atlas[o, 0, 1] + ay1 * s1 + ay2 * s2,
+            ax1 * ds[0] + ax2 * ds[1], ax1 * ds[2] + ax2 * ds[3],
+            ay1 * ds[0] + ay2 * ds[1], ay1 * ds[2] + ay2 * ds[3])
+
+
+def gradient(step, f, o, e1, e2, ginv):
+    """Numba helper: the change of cut face ``o``'s barycentric coordinates 1 and 2 per
+    surface motion ``step[f]`` (3,)."""
+    a = step[f, 0] * e1[o, 0] + step[f, 1] * e1[o, 1] + step[f, 2] * e1[o, 2]
+    b = step[f, 0] * e2[o, 0] + step[f, 1] * e2[o, 1] + step[f, 2] * e2[o, 2]
+    return ginv[o, 0, 0] * a + ginv[o, 0, 1] * b, ginv[o, 1, 0] * a + ginv[o, 1, 1] * b

@@ -54,6 +54,77 @@ def read_obj(path) -> ObjSurface:
         lines = p.read_text(errors="replace").splitlines()
     except OSError as exc:
         raise MeshError(f"{p}: the file could not be read ({exc}); check the path.") from None
+    fast = _triangle_arrays(lines)
+    v, vt, vn, corners, fan = fast if fast is not None else _parsed_lines(p, lines)
+    if not len(fan):
+        raise MeshError(
+            f"{p}: the file contains no faces (empty, or a point cloud); give a surface mesh."
+        )
+    c = np.asarray(corners, np.int64)
+    if (c[:, 0] < 0).any() or (c[:, 0] >= len(v)).any() or (c[:, 1] >= len(vt)).any() \
+            or (c[:, 2] >= len(vn)).any():
+        raise MeshError(f"{p}: a face refers to a vertex that does not exist; the file is "
+                        "corrupt.")
+    # One key per (v, vt, vn), ordered as the rows are: np.unique of rows, without its sort
+    # of row views.
+    nt, nn = len(vt) + 1, len(vn) + 1
+    key = (c[:, 0] * nt + (c[:, 1] + 1)) * nn + (c[:, 2] + 1)
+    first, inverse = np.unique(key, return_index=True, return_inverse=True)[1:]
+    uniq = c[first]
+    tri = inverse.ravel()[np.asarray(fan, np.int64)]
+    pos = np.asarray(v, np.float64)[uniq[:, 0]]
+    uv = None
+    if (uniq[:, 1] >= 0).all() and len(vt):
+        t = np.asarray(vt, np.float64)[uniq[:, 1]]
+        uv = np.stack([t[:, 0], 1.0 - t[:, 1]], axis=1)
+    normals = np.asarray(vn, np.float64)[uniq[:, 2]] if (uniq[:, 2] >= 0).all() and len(vn) \
+        else None
+    n_faces = sum(1 for line in lines if line.startswith("f ") or line.startswith("f\t"))
+    return ObjSurface(lines, pos, uv, normals, tri.astype(np.int64), n_faces, uniq[:, 0])
+
+
+
+def _triangle_arrays(lines):
+    """``(v, vt, vn, corners, fan)`` of a file of plain ``v``/``vt``/``vn`` lines and
+    triangles with positive indices, one layout for all (read with numpy); None for
+    anything else (the line-by-line reader takes it)."""
+    groups = {"v ": [], "vt ": [], "vn ": [], "f ": []}
+    for line in lines:
+        if line[:1] in ("v", "f"):
+            key = line[:3] if line[:3] in groups else line[:2]
+            if key not in groups:
+                return None
+            groups[key].append(line[len(key):])
+    try:
+        arrays = [np.array(" ".join(groups[k]).split(), np.float64) for k in ("v ", "vt ", "vn ")]
+        tokens = " ".join(groups["f "]).split()
+    except ValueError:
+        return None
+    faces = len(groups["f "])
+    if faces == 0 or len(tokens) != 3 * faces or any(
+            a.size != w * len(groups[k]) for a, w, k in zip(arrays, (3, 2, 3), ("v ", "vt ",
+                                                                             "vn "), strict=True)):
+        return None
+    joined = " ".join(tokens)
+    first = tokens[0]
+    if joined.count("/") != first.count("/") * len(tokens) or \
+            joined.count("//") != first.count("//") * len(tokens):
+        return None
+    fields = [k for k, text in enumerate(first.split("/")) if text]
+    try:
+        index = np.array(joined.replace("/", " ").split(), np.int64)
+    except ValueError:
+        return None
+    if index.size != len(tokens) * len(fields) or (index <= 0).any():
+        return None
+    corners = np.full((len(tokens), 3), -1, np.int64)
+    corners[:, fields] = index.reshape(len(tokens), len(fields)) - 1
+    v, vt, vn = (a.reshape(-1, w) for a, w in zip(arrays, (3, 2, 3), strict=True))
+    return v, vt, vn, corners, np.arange(len(tokens), dtype=np.int64).reshape(-1, 3)
+
+
+def _parsed_lines(p, lines):
+    """``(v, vt, vn, corners, fan)`` read line by line (polygons, negative indices)."""
     v, vt, vn, corners, fan = [], [], [], [], []
     for number, line in enumerate(lines, 1):
         parts = line.split()
@@ -76,27 +147,7 @@ def read_obj(path) -> ObjSurface:
             raise MeshError(
                 f"{p}: line {number} ('{line.strip()[:40]}') is not valid OBJ; fix or remove it."
             ) from None
-    if not fan:
-        raise MeshError(
-            f"{p}: the file contains no faces (empty, or a point cloud); give a surface mesh."
-        )
-    c = np.asarray(corners, np.int64)
-    if (c[:, 0] < 0).any() or (c[:, 0] >= len(v)).any() or (c[:, 1] >= len(vt)).any() \
-            or (c[:, 2] >= len(vn)).any():
-        raise MeshError(f"{p}: a face refers to a vertex that does not exist; the file is "
-                        "corrupt.")
-    uniq, inverse = np.unique(c, axis=0, return_inverse=True)
-    tri = inverse.ravel()[np.asarray(fan, np.int64)]
-    pos = np.asarray(v, np.float64)[uniq[:, 0]]
-    uv = None
-    if (uniq[:, 1] >= 0).all() and vt:
-        t = np.asarray(vt, np.float64)[uniq[:, 1]]
-        uv = np.stack([t[:, 0], 1.0 - t[:, 1]], axis=1)
-    normals = np.asarray(vn, np.float64)[uniq[:, 2]] if (uniq[:, 2] >= 0).all() and vn \
-        else None
-    n_faces = sum(1 for line in lines if line.startswith("f ") or line.startswith("f\t"))
-    return ObjSurface(lines, pos, uv, normals, tri.astype(np.int64), n_faces, uniq[:, 0])
-
+    return v, vt, vn, corners, fan
 
 def _corner(token: str, nv: int, nt: int, nn: int) -> tuple[int, int, int]:
     """``v``, ``v/vt``, ``v//vn`` or ``v/vt/vn`` as 0-based indices (-1 for absent)."""

@@ -103,12 +103,15 @@ def _raster_kernel(uv, shell, w, h, rim, owner, bary, dist, flags, shared):
         hix = max(x0, x0 + ax, x0 + bx) + rim
         loy = min(y0, y0 + ay, y0 + by) - rim
         hiy = max(y0, y0 + ay, y0 + by) + rim
+        inv = 1.0 / det
         for j in range(int(np.ceil(loy - 0.5)), int(np.floor(hiy - 0.5)) + 1):
+            row = (j if 0 <= j < h else j % h) * w
+            py = j + 0.5 - y0
             for i in range(int(np.ceil(lox - 0.5)), int(np.floor(hix - 0.5)) + 1):
-                px, py = i + 0.5 - x0, j + 0.5 - y0
-                b1 = (px * by - py * bx) / det
-                b2 = (ax * py - ay * px) / det
-                k = (j % h) * w + (i % w)
+                px = i + 0.5 - x0
+                b1 = (px * by - py * bx) * inv
+                b2 = (ax * py - ay * px) * inv
+                k = row + (i if 0 <= i < w else i % w)
                 if b1 >= 0.0 and b2 >= 0.0 and b1 + b2 <= 1.0:
                     if dist[k] > 0.0:
                         owner[k], bary[k, 0], bary[k, 1], dist[k] = f, b1, b2, 0.0

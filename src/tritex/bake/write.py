@@ -12,8 +12,8 @@ SUFFIXES = (".glb", ".obj", ".png")
 
 def encode_outputs(result, path: Path) -> list[tuple[Path, bytes]]:
     """``(file, bytes)`` for each file that ``result.save(path)`` writes."""
-    from ..export.textured_mesh import png_bytes
     from . import gltf_io, obj_io
+    from .png import png_bytes
 
     suffix = path.suffix.lower()
     if suffix not in SUFFIXES:

@@ -12,7 +12,7 @@ from . import given
 
 def run_bake(args) -> None:
     """Run the subcommand with parsed ``args`` (see ``tritex bake --help``)."""
-    from ..bake import bake
+    from ..bake import Look, bake
     from ..bake.write import encode_outputs, write_all
     from ..materials import MaterialMap
     from ..render.contact_sheet import RenderUnavailable
@@ -29,10 +29,11 @@ def run_bake(args) -> None:
     stages = Stages(quiet=args.quiet)
     placement = None if args.material_map is None else MaterialMap(
         args.material_map, **given(args, "mode", "up"))
-    result = bake(args.mesh, materials=parse_materials(args.materials), material_map=placement,
-                  stages=stages, **given(args, "tiles", "uv", "size", "padding", "scale",
-                                         "edge_length", "patches", "conditions", "tile_size",
-                                         "seed"))
+    look = Look(materials=parse_materials(args.materials), material_map=placement,
+                **given(args, "scale", "edge_length", "patches", "conditions", "tile_size",
+                        "seed"))
+    result = bake(args.mesh, look=look, stages=stages,
+                  **given(args, "tiles", "uv", "size", "padding"))
     for note in result.notes:
         stages.note(note)
     written = []
