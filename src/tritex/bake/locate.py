@@ -139,39 +139,3 @@ def closest_cut_face(cut: CutFaces, points: np.ndarray) -> np.ndarray:
     _, face, _ = igl.point_mesh_squared_distance(np.ascontiguousarray(points), cut.vertices,
                                                  cut.faces)
     return np.asarray(face, np.int64).ravel()
-
-
-def locate_in(f, b1, b2, o, frames, cut):
-    """Numba helper: the texel at barycentric ``(b1, b2)`` of user triangle ``f`` projected
-    into cut face ``o`` (the nearest to it, for texels whose triangle has no validated face).
-
-    ``frames`` is ``(origin, e1, e2, dpdx, dpdy)`` of :class:`UVFrames`, ``cut`` is
-    ``(origin, e1, e2, gram_inv, atlas)`` of :class:`CutFaces`. Returns
-    ``(ok, cx, cy, jxx, jxy, jyx, jyy)``: the atlas position and the atlas pixels per texel
-    step (right: ``(jxx, jyx)``, down: ``(jxy, jyy)``); ``ok`` False for a degenerate face.
-    """
-    f_origin, f_e1, f_e2, f_dx, f_dy = frames
-    origin, e1, e2, ginv, atlas = cut
-    if ginv[o, 0, 0] == 0.0 and ginv[o, 1, 1] == 0.0:
-        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    r0 = f_origin[f, 0] + f_e1[f, 0] * b1 + f_e2[f, 0] * b2 - origin[o, 0]
-    r1 = f_origin[f, 1] + f_e1[f, 1] * b1 + f_e2[f, 1] * b2 - origin[o, 1]
-    r2 = f_origin[f, 2] + f_e1[f, 2] * b1 + f_e2[f, 2] * b2 - origin[o, 2]
-    a = r0 * e1[o, 0] + r1 * e1[o, 1] + r2 * e1[o, 2]
-    b = r0 * e2[o, 0] + r1 * e2[o, 1] + r2 * e2[o, 2]
-    s1 = ginv[o, 0, 0] * a + ginv[o, 0, 1] * b
-    s2 = ginv[o, 1, 0] * a + ginv[o, 1, 1] * b
-    ds = gradient(f_dx, f, o, e1, e2, ginv) + gradient(f_dy, f, o, e1, e2, ginv)
-    ax1, ax2 = atlas[o, 1, 0] - atlas[o, 0, 0], atlas[o, 2, 0] - atlas[o, 0, 0]
-    ay1, ay2 = atlas[o, 1, 1] - atlas[o, 0, 1], atlas[o, 2, 1] - atlas[o, 0, 1]
-    return (True, atlas[o, 0, 0] + ax1 * s1 + ax2 * s2, atlas[o, 0, 1] + ay1 * s1 + ay2 * s2,
-            ax1 * ds[0] + ax2 * ds[1], ax1 * ds[2] + ax2 * ds[3],
-            ay1 * ds[0] + ay2 * ds[1], ay1 * ds[2] + ay2 * ds[3])
-
-
-def gradient(step, f, o, e1, e2, ginv):
-    """Numba helper: the change of cut face ``o``'s barycentric coordinates 1 and 2 per
-    surface motion ``step[f]`` (3,)."""
-    a = step[f, 0] * e1[o, 0] + step[f, 1] * e1[o, 1] + step[f, 2] * e1[o, 2]
-    b = step[f, 0] * e2[o, 0] + step[f, 1] * e2[o, 1] + step[f, 2] * e2[o, 2]
-    return ginv[o, 0, 0] * a + ginv[o, 0, 1] * b, ginv[o, 1, 0] * a + ginv[o, 1, 1] * b

@@ -1,6 +1,6 @@
 """Each user triangle paired with the cut faces it may hold texels of, as affine maps of its
 barycentric coordinates: to the cut face's and to the atlas. A texel is then located with a
-few multiply-adds per candidate instead of a projection in 3D."""
+few multiply-adds per candidate instead of a projection in 3D (:mod:`.paint`)."""
 
 from __future__ import annotations
 
@@ -63,27 +63,3 @@ def face_pairs(cut, frames, source) -> FacePairs:
     jac = np.einsum("pdk,pka->pda", edges, steps)
     start = np.searchsorted(face, np.arange(m + 1)).astype(np.int64)
     return FacePairs(start, s, atlas, jac)
-
-
-def locate_pair(f, b1, b2, hint, pairs):
-    """Numba helper: the pair of user triangle ``f`` whose cut face holds the texel at
-    ``(b1, b2)`` best (largest smallest barycentric coordinate), or -1 when it has none.
-
-    ``pairs`` is ``(start, bary, atlas, jac)`` of :class:`FacePairs`; a pair ``hint`` (the
-    previous texel's, or -1) of the same triangle that holds the point is taken at once.
-    """
-    start, bary = pairs[0], pairs[1]
-    lo, hi = start[f], start[f + 1]
-    if lo <= hint < hi:
-        s1 = bary[hint, 0, 0] + bary[hint, 0, 1] * b1 + bary[hint, 0, 2] * b2
-        s2 = bary[hint, 1, 0] + bary[hint, 1, 1] * b1 + bary[hint, 1, 2] * b2
-        if min(1.0 - s1 - s2, min(s1, s2)) >= 0.0:
-            return hint
-    best, best_score = -1, -np.inf
-    for p in range(lo, hi):
-        s1 = bary[p, 0, 0] + bary[p, 0, 1] * b1 + bary[p, 0, 2] * b2
-        s2 = bary[p, 1, 0] + bary[p, 1, 1] * b1 + bary[p, 1, 2] * b2
-        score = min(1.0 - s1 - s2, min(s1, s2))
-        if score > best_score:
-            best, best_score = p, score
-    return best
