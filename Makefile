@@ -1,5 +1,6 @@
 # `make demo` and `make test` create and reuse the project's own virtual environment.
-PYTHON ?= python3
+# bpy (the Blender add-on's tests) is built for CPython 3.11 only: use it when it is installed.
+PYTHON ?= $(shell command -v python3.11 2>/dev/null || echo python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp

@@ -14,6 +14,16 @@ ADDON = "tritex_blender"
 HERE = Path(__file__).resolve().parent
 
 
+def pytest_collection_modifyitems(config, items):
+    """Blender's module (``bpy``) exists for CPython 3.11 only: say so once, not per test."""
+    import importlib.util
+
+    if importlib.util.find_spec("bpy") is None and any("blender" in i.nodeid for i in items):
+        raise pytest.UsageError(
+            "tests/blender need Blender's bpy module, built for CPython 3.11 only: make the "
+            "environment with it (rm -rf .venv; make PYTHON=python3.11 test)")
+
+
 def tritex_executable() -> Path:
     """The ``tritex`` console script of the environment running the tests."""
     exe = Path(sys.executable).with_name("tritex")
