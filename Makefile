@@ -37,7 +37,7 @@ viewer-page: $(VIEWER_JS)
 system-deps:
 	bash .ci/system-deps
 
-# The suite on up to 4 processes (pytest-xdist): 5 minutes on 2 cores instead of 9.
+# The suite on up to 4 processes (pytest-xdist): on CI's 2 cores it stays well inside its budget.
 test: system-deps $(STAMP) $(NODE_STAMP) $(VIEWER_JS)
 	$(BIN)/python -m pytest -q -n auto --maxprocesses=4
 

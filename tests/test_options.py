@@ -6,7 +6,7 @@ import pytest
 import tritex
 from tests.surface.conftest import make_texture_mesh
 from tritex.cli import main
-from tritex.options import knob_defaults, parsed_options
+from tritex.options import knob_values, parsed_options
 from tritex.options_fields import with_overrides
 from tritex.surface.texture_mesh.options import BoundaryOptions, RemeshOptions
 
@@ -22,7 +22,7 @@ def test_defaults_are_the_values_the_stages_were_tuned_with():
 
 
 def test_every_knob_is_listed_once_by_its_dotted_name():
-    keys = knob_defaults(tritex.Options())
+    keys = knob_values(tritex.Options())
     assert len(keys) > 150
     assert keys["uv.mips.sweep_gain"] == 1e-4
     assert all(k.split(".")[0] in ("texture_mesh", "cut", "uv", "tiling", "tiles") for k in keys)

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .options_fields import knob_defaults, stage, with_overrides
+from .errors import ParameterError
+from .options_fields import knob_values, stage, with_overrides
 from .surface.tiling.options import SurfaceOptions
 from .tiles.options import TileOptions
 
@@ -36,8 +37,6 @@ def parsed_options(pairs, options: Options | None = None) -> Options:
     ParameterError
         A pair without ``=``, a key that names no knob, or a value out of its range.
     """
-    from .errors import ParameterError
-
     overrides = {}
     for pair in pairs or ():
         key, sep, value = pair.partition("=")
@@ -48,4 +47,4 @@ def parsed_options(pairs, options: Options | None = None) -> Options:
     return with_overrides(options or Options(), overrides)
 
 
-__all__ = ["Options", "knob_defaults", "parsed_options"]
+__all__ = ["Options", "knob_values", "parsed_options"]

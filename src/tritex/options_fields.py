@@ -58,13 +58,13 @@ def with_overrides(options, overrides: dict[str, str]):
     return options
 
 
-def knob_defaults(options, prefix: str = "") -> dict[str, object]:
+def knob_values(options, prefix: str = "") -> dict[str, object]:
     """Every knob of ``options`` by dotted name, with its value: ``{"uv.mips.sweeps": 60}``."""
     out = {}
     for f in fields(options):
         value = getattr(options, f.name)
         if is_dataclass(value):
-            out.update(knob_defaults(value, f"{prefix}{f.name}."))
+            out.update(knob_values(value, f"{prefix}{f.name}."))
         else:
             out[f"{prefix}{f.name}"] = value
     return out
@@ -114,4 +114,4 @@ def _parsed(text: str, like, key: str):
                              f"like the default {like!r}") from None
 
 
-__all__ = ["CheckedOptions", "knob", "stage", "with_overrides", "knob_defaults"]
+__all__ = ["CheckedOptions", "knob", "stage", "with_overrides", "knob_values"]

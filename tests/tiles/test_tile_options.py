@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from tritex.errors import ParameterError
-from tritex.options_fields import knob_defaults, with_overrides
+from tritex.options_fields import knob_values, with_overrides
 from tritex.tiles import TileOptions, generate_tileset
 from tritex.tiles.cache import CACHE_ENV, cache_key, cached_tileset
 from tritex.tiles.options import (
@@ -24,7 +24,7 @@ PARAMS = {"preset": "cells", "conditions": 1, "tile_size": 64, "seed": 0}
 
 
 def test_defaults_are_the_values_the_tiles_were_made_with():
-    knobs = knob_defaults(TileOptions())
+    knobs = knob_values(TileOptions())
     assert knobs["band.extra_px"] == 3.0 and knobs["band.corner_px"] == 5.0
     assert knobs["band.max_band"] == 0.15 and knobs["band.taper"] == 0.3
     assert knobs["worley.packing"] == 0.7 and knobs["worley.candidates_per_area"] == 20

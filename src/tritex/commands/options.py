@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from ..options import Options, knob_defaults, parsed_options
+from ..options import Options, knob_values, parsed_options
 
 
 def options_from(args) -> Options:
@@ -16,6 +16,6 @@ def options_from(args) -> Options:
 
 def run_options(args) -> None:
     """Print every knob as ``key = default``, those under ``args.prefix`` when given."""
-    for key, value in knob_defaults(Options()).items():
+    for key, value in knob_values(Options()).items():
         if not args.prefix or key.startswith(args.prefix):
             print(f"{key} = {value!r}")  # noqa: T201 - the command's output

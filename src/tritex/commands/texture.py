@@ -8,6 +8,7 @@ from ..errors import ParameterError, TritexError
 from ..io_atomic import write_json_atomic
 from ..progress import Stages
 from . import given
+from .options import options_from
 
 
 def run_texture(args) -> None:
@@ -18,8 +19,6 @@ def run_texture(args) -> None:
     parallel over ``--jobs`` processes, or one task each on the Dask cluster ``--scheduler``
     names; a mesh that fails is reported and the others go on.
     """
-    from .options import options_from
-
     options_from(args)  # a bad --option is refused before any mesh is read
     meshes = expand_meshes(args.mesh)
     scheduler = getattr(args, "scheduler", None)
@@ -47,7 +46,6 @@ def texture_one(args, mesh, out: Path, render, report, stages) -> dict:
     from ..materials import MaterialMap
     from ..pipeline import texture
     from ..render.contact_sheet import RenderUnavailable
-    from .options import options_from
 
     placement = None if args.material_map is None else MaterialMap(
         args.material_map, **given(args, "mode", "up"))

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ..errors import ParameterError
 from . import given
+from .options import options_from
 
 PHOTO_SUFFIXES = (".png", ".jpg", ".jpeg")
 
@@ -70,8 +71,6 @@ def write_tileset_folder(tileset, args) -> None:
 def tile_set_options(args) -> dict:
     """The tile-set options the user gave, for any of the tile-set makers, with the knobs its
     ``--option tiles.KEY=VALUE`` flags set."""
-    from .options import options_from
-
     return {**given(args, "conditions", "variants", "tile_size", "gutter", "seed"),
             "options": options_from(args).tiles}
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..options_fields import knob_defaults
+from ..options_fields import knob_values
 from .conditions import ConditionSet
 from .options import TileOptions
 from .tileset import TileSet
@@ -77,7 +77,7 @@ def cached_tileset(params: dict, make, options: TileOptions | None = None) -> Ti
 
 def cache_key(params: dict, options: TileOptions | None = None) -> str:
     """The entry name of ``params`` made with ``options`` (default ``TileOptions()``)."""
-    knobs = knob_defaults(TileOptions() if options is None else options)
+    knobs = knob_values(TileOptions() if options is None else options)
     text = json.dumps({"params": params, "options": knobs, "code": _code_digest()},
                       sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:32]

@@ -44,7 +44,7 @@ def alligator_before():
 def test_objective_gradient_matches_finite_differences(alligator_before):
     tm = alligator_before
     s = _Search(tm.mesh, tm.positions, tm.host_face, tm.triangles, tm.on_boundary,
-                (tm.edge_length, DEFAULTS.texture_mesh))
+                tm.edge_length, DEFAULTS.texture_mesh)
     frame = s._frame(np.ones(len(s.x), bool))
     args = s._args(frame)
     rng = np.random.default_rng(0)

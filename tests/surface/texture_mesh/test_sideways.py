@@ -14,7 +14,7 @@ from tritex.surface.texture_mesh.sideways import fix_sideways_triangles
 
 
 def unfixed_texture_mesh(monkeypatch, name):
-    monkeypatch.setattr(remesh, "_without_sideways", lambda draft, scale: draft)
+    monkeypatch.setattr(remesh, "_without_sideways", lambda draft, length, options: draft)
     return tritex.texture_mesh(shared_mesh(name), scale=0.05)
 
 

@@ -6,7 +6,7 @@ import pytest
 from tests.conftest import ALL_MESHES, CLOSED_MESHES, shared_mesh
 from tritex import ParameterError, mesh_from_arrays, texture_mesh
 from tritex.metrics.texture_mesh_quality import facing, triangle_angles_deg
-from tritex.surface.texture_mesh.options import BoundaryOptions, SlideOptions
+from tritex.surface.texture_mesh.options import SlideOptions
 
 ON_SURFACE_TOL = 1e-9  # x diagonal
 
@@ -235,7 +235,7 @@ def test_a_small_wiggly_hole_is_walked_from_the_phase_with_the_longest_short_cho
     loop = min(bunny.boundary_loops, key=len)  # 0.9 L across at scale 0.05, wiggling
     p, normals, length = bunny.vertices[loop], bunny.vertex_normals[loop], 0.05 * bunny.diagonal
     s = np.r_[0.0, np.cumsum(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1))]
-    drawn = _shortest_chord(p, s, _equal_chords(p, s, (length, BoundaryOptions()), 0.25, normals))
+    drawn = _shortest_chord(p, s, _equal_chords(p, s, length, 0.25, normals))
     assert drawn < 0.45 * length  # measured 0.434 L
     got = _shortest_chord(p, s, equal_chord_parameters(p, s, length, 0.25, normals))
     assert got >= 0.5 * length
@@ -247,7 +247,7 @@ def test_a_fold_or_a_sliver_at_a_small_hole_is_redrawn_not_refined(monkeypatch):
     bunny = shared_mesh("stanford-bunny")
     draws = []
     try_length = remesh._try_length
-    monkeypatch.setattr(remesh, "_try_length", lambda *a: draws.append(a[1][0]) or try_length(*a))
+    monkeypatch.setattr(remesh, "_try_length", lambda *a: draws.append(a[1]) or try_length(*a))
     # Seed 4 at 0.03: the first draw folds a triangle over the hole 4 L round, which no flip
     # mends (it was refined twice, to 8786 triangles); seed 33 at 0.05: its first draw had an
     # angle of 2.5 degrees.
@@ -269,6 +269,6 @@ def test_a_sliver_by_a_small_hole_is_collapsed_away(monkeypatch):
 
     bunny = shared_mesh("stanford-bunny")
     assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] >= 15
-    monkeypatch.setattr(remesh, "_without_slivers", lambda draft, scale: draft)
+    monkeypatch.setattr(remesh, "_without_slivers", lambda draft, length, options: draft)
     # An interior vertex 0.12 L from a vertex of the 1.5 L hole: 7.6 degrees after 3 draws.
     assert texture_mesh(bunny, scale=0.05, seed=11).summary()["min_angle_deg"] < 15

@@ -40,7 +40,7 @@ def test_edge_through_the_opposite_corner_is_flipped():
     length = np.ones(len(tm.edges))
     # The triangle on one side is flat: its two other sides add up to edge e.
     length[e] = 2.0
-    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]), (frozenset(), MAX_CORNER))
+    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]), frozenset(), MAX_CORNER)
     assert flipped.tolist() == [e]
     assert np.array_equal(np.delete(triangles, left, 0), np.delete(tm.triangles, left, 0))
     tris = triangles[left].tolist()
@@ -87,13 +87,13 @@ def test_flip_never_brings_back_an_edge_flipped_away():
     e = 10
     length = np.ones(len(tm.edges))
     length[e] = 2.0
-    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]), (frozenset(), MAX_CORNER))
+    triangles, flipped = _flip_non_delaunay(tm, length, np.array([e]), frozenset(), MAX_CORNER)
     new = {tuple(sorted(x)) for t in triangles.tolist() for x in zip(t, t[1:] + t[:1],
                                                                        strict=True)}
     new -= {tuple(x) for x in tm.edges.tolist()}
     (x, y), = new
-    _, again = _flip_non_delaunay(tm, length, np.array([e]),
-                                  (frozenset({("edge", x, y)}), MAX_CORNER))
+    _, again = _flip_non_delaunay(tm, length, np.array([e]), frozenset({("edge", x, y)}),
+                                  MAX_CORNER)
     assert flipped.tolist() == [e] and again.tolist() == []
 
 

@@ -130,7 +130,7 @@ def geodesic_paths(mesh: Mesh, insertion: Insertion, texture_edges: np.ndarray,
     reused = _reusable(before, texture_edges, boundary_edges)
     trace = np.flatnonzero(~boundary_edges & (reused < 0))
     traced, kind, elem, s, err = _trace(refined, ends, trace, len(texture_edges),
-                                        (before is not None, options))
+                                        before is not None, options)
     worst = float(err.max()) if len(err) else 0.0
     if worst > tol.PATH_POINT_OFF_REL * refined.diagonal:
         raise RuntimeError(f"a geodesic path point lies {worst:g} off the refined mesh's edges")
@@ -181,13 +181,14 @@ def _recover_paths(refined: Mesh, traced, ends, trace, n_edges, skip=None):
     return _recover(refined, points, ptr, ends[:, 0], trace if skip is None else trace[~skip])
 
 
-def _trace(refined: Mesh, ends, trace, n_edges: int, round_of):
+def _trace(refined: Mesh, ends, trace, n_edges: int, repair_round: bool,
+           options: GeodesicOptions):
     """Geodesic paths of the texture edges ``trace`` on ``refined``, and their recovery.
 
     A large mesh is traced region by region, a repair round on the faces around its few edges,
     a small mesh with one solver over all of it (:func:`_regions`); a path its region cannot
     hold or that reaches the region's rim is traced again around itself, then over the whole
-    mesh. ``round_of`` is ``(repair_round, GeodesicOptions)``: whether this is a repair round.
+    mesh.
 
     Returns
     -------
@@ -198,7 +199,6 @@ def _trace(refined: Mesh, ends, trace, n_edges: int, round_of):
     """
     import potpourri3d as pp3d
 
-    repair_round, options = round_of
     pairs = ends[trace]
     traced = _traced_in_regions(refined, pairs,
                                 _regions(refined, pairs, repair_round, options), options.workers)

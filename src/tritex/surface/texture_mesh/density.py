@@ -124,16 +124,15 @@ def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None
     keep = np.ones(len(x), bool)
     touched = np.zeros(len(x), bool)
     angle = triangle_angles_deg(x[triangles]).min(axis=1)
-    crowded = _crowded_first(x, triangles, on_b, on_b if ends is None else ends, angle,
-                             (length, options))
-    for b in crowded:
+    for b in _crowded_first(x, triangles, on_b, on_b if ends is None else ends, angle, length,
+                            options):
         if touched[b]:
             continue
         poor = angle[alive_star(start, star, alive, b)].min() < options.relax.poor_angle_deg
         if not poor and room <= 0:
             continue
-        best = _best_collapse(x, triangles, up, on_b, (start, star, alive), angle, b,
-                              (length, options))
+        best = _best_collapse(x, triangles, up, on_b, (start, star, alive), angle, b, length,
+                              options)
         if best is None:
             continue
         room -= not poor
@@ -147,11 +146,10 @@ def collapsed_crowded_vertices(draft: Draft, length: float, room: int, ends=None
         int((~keep).sum())
 
 
-def _crowded_first(x, triangles, on_b, ends, angle, scale):
+def _crowded_first(x, triangles, on_b, ends, angle, length, options):
     """Interior vertices of triangles with a corner among ``ends``, with an edge under
     ``short x L`` or a star triangle under 30 degrees, the most crowded (least of min
-    angle / 60 and shortest edge / L) first; ``scale`` is ``(L, TextureMeshOptions)``."""
-    length, options = scale
+    angle / 60 and shortest edge / L) first."""
     tri_score = np.minimum(angle / 60.0, _edge_lengths(x, triangles).min(axis=1) / length)
     tri_score[(angle >= options.relax.poor_angle_deg)
               & (tri_score >= options.density.short)] = np.inf
@@ -162,13 +160,11 @@ def _crowded_first(x, triangles, on_b, ends, angle, scale):
     return order[np.isfinite(score[order])].tolist()
 
 
-def _best_collapse(x, triangles, up, on_b, stars, angle, b, scale):
+def _best_collapse(x, triangles, up, on_b, stars, angle, b, length, options):
     """The collapse of ``b`` (:func:`~tritex.surface.texture_mesh.sideways.collapse_move`) into the
     neighbour that leaves the largest minimum angle, among those that keep every edge under
     ``long x L``, the minimum angle at least min(what it was, 30 degrees), and raise it
-    or bring the star's farthest edge from L nearer; None if there is none. ``scale`` is
-    ``(L, TextureMeshOptions)``."""
-    length, options = scale
+    or bring the star's farthest edge from L nearer; None if there is none."""
     start, star, alive = stars
     tris = alive_star(start, star, alive, b)
     old_angle = angle[tris].min()

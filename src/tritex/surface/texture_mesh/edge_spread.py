@@ -66,7 +66,7 @@ def evened_edge_lengths(draft: Draft, length: float,
     if edge_cv(x, draft.triangles) <= options.spread.cv:
         return draft
     search = _Search(draft.part, x, draft.host_face, np.asarray(draft.triangles, np.int64),
-                     draft.on_boundary, (length, options))
+                     draft.on_boundary, length, options)
     if not search.run():
         return draft
     f, b, _ = closest_surface_points(draft.part, search.x)
@@ -106,13 +106,12 @@ class _Search:
     """The state of the search, changed in place by :meth:`run`: vertex positions ``x``
     (k, 3), triangles ``triangles`` (t, 3), ``on_b`` (k,), the input face under each vertex
     ``under`` (k,), and for boundary vertices their loop's first segment ``first`` (k,) (-1
-    inside) and arc length ``arc`` (k,) along it; ``scale`` is ``(L, TextureMeshOptions)``."""
+    inside) and arc length ``arc`` (k,) along it."""
 
     _FIELDS = ("x", "triangles", "on_b", "under", "first", "arc")
 
-    def __init__(self, part, x, under, triangles, on_b, scale):
-        length, self.options = scale
-        self.part, self.length = part, length
+    def __init__(self, part, x, under, triangles, on_b, length, options):
+        self.part, self.length, self.options = part, length, options
         self.loops = _Loops(part, self.options.slides)
         self.ideal = part.area / (np.sqrt(3) / 4 * length * length)
         self.x, self.under, self.triangles, self.on_b = x.copy(), under, triangles, on_b.copy()

@@ -72,7 +72,7 @@ def remesh_source(part: Mesh, length: float,
     n_faces = int(o.faces_per_triangle * triangles)
     if part.boundary_loops:
         if len(part.faces) >= max(o.open_min_faces, 2 * n_faces):
-            copy = _open_copy(part, (length, options), n_faces)
+            copy = _open_copy(part, length, n_faces, options)
             if copy is not None:
                 return copy
     elif len(part.faces) >= max(o.min_faces, 2 * n_faces):
@@ -97,12 +97,11 @@ def _closed_copy(part: Mesh, n_faces: int):
     return part.vertices, part.faces
 
 
-def _open_copy(part: Mesh, scale, n_faces: int):
+def _open_copy(part: Mesh, length: float, n_faces: int, options: TextureMeshOptions):
     """``(vertices, faces)``: ``part``, which has boundary loops, decimated by quadric
     collapses to about ``n_faces`` faces in all, but for the faces on parts thinner than
     ``thickness x L`` and within ``open_rim x L`` of a loop, which are kept as they are; None
-    when that would not halve the others or breaks the topology. ``scale`` is
-    ``(L, TextureMeshOptions)``.
+    when that would not halve the others or breaks the topology.
 
     The kept faces are cut off first, so that their rim is a border too: the collapses
     (``preserve_border``) then move no vertex of theirs or of the loops, and the copy shares
@@ -113,7 +112,6 @@ def _open_copy(part: Mesh, scale, n_faces: int):
     import fast_simplification
     from scipy.spatial import cKDTree
 
-    length, options = scale
     rim = cKDTree(part.vertices[np.concatenate(part.boundary_loops)])
     near_rim = np.isfinite(rim.query(part.vertices,
                                      distance_upper_bound=options.proxy.open_rim * length)[0])

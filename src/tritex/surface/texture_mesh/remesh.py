@@ -111,7 +111,7 @@ def remesh_texture_mesh(mesh: Mesh, edge_length: float, seed: int,
         part = _component(mesh, face_ids)
         dense = (lambda h, p=part: (thin_vertices(p, h, options.thin), options.thin.refine)) \
             if refine_thin else None
-        draft, refined = _component_texture_mesh(part, (edge_length, options), rng, comp, dense)
+        draft, refined = _component_texture_mesh(part, edge_length, rng, comp, dense, options)
         if refined is not None:
             refinements.append(refined)
         parts.append((face_ids[draft.host_face], draft.bary, draft.triangles, draft.on_boundary))
@@ -251,7 +251,7 @@ def _rebuilt_components(tm: TextureMesh, dense, places: np.ndarray, rng=None,
         built = None
         if rule is not None:
             try:
-                built = _component_texture_mesh(part, (tm.edge_length, options), rng, comp, rule)
+                built = _component_texture_mesh(part, tm.edge_length, rng, comp, rule, options)
             except MeshError:  # no denser remesh makes it valid: it stays as it is
                 pass
         if built is None:
@@ -300,9 +300,9 @@ def _component(mesh: Mesh, face_ids: np.ndarray) -> Mesh:
     return Mesh(mesh.vertices[used], inverse.reshape(-1, 3), mesh.name)
 
 
-def _component_texture_mesh(part: Mesh, scale, rng, comp: int, dense=None):
-    """``(Draft, ComponentRefinement or None)`` of one component at ``scale``, ``(L,
-    TextureMeshOptions)``;
+def _component_texture_mesh(part: Mesh, edge_length: float, rng, comp: int, dense,
+                            options: TextureMeshOptions):
+    """``(Draft, ComponentRefinement or None)`` of one component;
     ``dense(length)``, given, says which input vertices of a closed ``part`` keep the vertices
     of a finer remesh, and how much finer: ``((n,) bool, factor)``.
 
@@ -313,13 +313,12 @@ def _component_texture_mesh(part: Mesh, scale, rng, comp: int, dense=None):
     once. Redraw before refining: a small hole's folds and slivers depend on the phase of its
     samples
     (docs/decisions.md, holes)."""
-    edge_length, options = scale
     o = options.remesh
     length, first_problem, best, draws, lengths = edge_length, None, None, 0, 0
     while lengths < o.refine_max_tries:
         if draws == 0:
-            first = _first_remesh(part, (length, options), dense)
-        draw, problem = _try_length(part, (length, options), rng, first)
+            first = _first_remesh(part, length, dense, options)
+        draw, problem = _try_length(part, length, rng, first, options)
         draws += 1
         if problem is None:
             least = _least_angle(draw)
@@ -356,45 +355,43 @@ def _least_angle(draft: Draft) -> float:
     return float(triangle_angles_deg(draft.positions[draft.triangles]).min())
 
 
-def _first_remesh(part: Mesh, scale, dense):
+def _first_remesh(part: Mesh, length: float, dense, options: TextureMeshOptions):
     """``(u, triangles, kept)``: the remesh of ``part`` at ``length`` that no draw changes (the
     denser one of :func:`_remesh_denser` with the positions it kept, or the plain one and None),
-    made once for all the draws at that length (it is most of a draw's time); ``scale`` is
-    ``(L, TextureMeshOptions)``."""
-    length, options = scale
+    made once for all the draws at that length (it is most of a draw's time)."""
     fine, factor = (None, 1.0) if dense is None else dense(length)
     if fine is not None and fine.any():
-        return _remesh_denser(part, scale, fine, factor)
+        return _remesh_denser(part, length, fine, factor, options)
     return *_remesh(*remesh_source(part, length, options), length,
                     options.remesh.iterations), None
 
 
-def _try_length(part: Mesh, scale, rng, first):
-    length, options = scale
+def _try_length(part: Mesh, length: float, rng, first, options: TextureMeshOptions):
     u, triangles, kept = first
     if kept is not None:
         if part.boundary_loops:
-            u, triangles = _resampled_keeping_fine(part, (u, triangles), scale, kept, rng)
+            u, triangles = _resampled_keeping_fine(part, u, triangles, length, kept, rng,
+                                                   options)
     else:
         if part.boundary_loops:
             u, triangles = resample_boundary_loops(part, u, triangles, length, rng,
                                                    options.boundary)
             u, triangles = _remesh(u, triangles, length, options.remesh.boundary_iterations)
-        u, triangles = _calibrate_count(part, u, triangles, (length, options.remesh))
+        u, triangles = _calibrate_count(part, u, triangles, length, options.remesh)
     faces, bary, _ = closest_surface_points(part, u)
     on_b = np.zeros(len(u), bool)
     for loop in boundary_loops(triangles):
         on_b[loop] = True
     improved = improve_texture_mesh(Draft(part, faces, bary, triangles, on_b),
                                     options.relax.improve_rounds, options.relax)
-    regular = _regularise(improved, scale)
+    regular = _regularise(improved, length, options)
     if part.boundary_loops:
         regular = rebalanced_density(
             regular, length, lambda d, band: _regularise(
-                d, scale, options.density.regularise_rounds, band),
+                d, length, options, options.density.regularise_rounds, band),
             _hole_vertices(part), options)
-    regular = _without_sideways(regular, scale)
-    regular = _without_slivers(regular, scale)
+    regular = _without_sideways(regular, length, options)
+    regular = _without_slivers(regular, length, options)
     if kept is None:  # a remesh made denser on purpose is not evened out
         regular = evened_edge_lengths(regular, length, options)
     problem = _problem(regular, options.remesh)
@@ -405,7 +402,7 @@ def _try_length(part: Mesh, scale, rng, first):
     return improved, _problem(improved, options.remesh)
 
 
-def _without_sideways(draft: Draft, scale) -> Draft:
+def _without_sideways(draft: Draft, length: float, options: TextureMeshOptions) -> Draft:
     """``draft`` with texture triangles laid sideways across thin limbs collapsed or split away
     (:func:`~tritex.surface.texture_mesh.sideways.fix_sideways_triangles`) and the mesh
     regularised again, when that leaves fewer of them; else as given. More than
@@ -415,21 +412,19 @@ def _without_sideways(draft: Draft, scale) -> Draft:
     def sideways(d):
         return int((facing(d.positions, d.triangles, d.up) <= 0).sum())
 
-    options = scale[1]
     before = sideways(draft)
     if before == 0 or before > options.remesh.sideways_max_fraction * len(draft.triangles):
         return draft
-    fixed = _regularise(fix_sideways_triangles(draft, options.sideways), scale)
+    fixed = _regularise(fix_sideways_triangles(draft, options.sideways), length, options)
     return fixed if sideways(fixed) < before else draft
 
 
-def _without_slivers(draft: Draft, scale) -> Draft:
+def _without_slivers(draft: Draft, length: float, options: TextureMeshOptions) -> Draft:
     """``draft`` with the crowded interior vertices round triangles with an angle under
     ``RemeshOptions.sliver_angle_deg`` collapsed into a neighbour
     (:func:`~tritex.surface.texture_mesh.density.collapsed_crowded_vertices`, which lowers no
     star's least angle), when that raises the least angle; else as given. At a hole about L
     across, an interior vertex left close to a loop vertex makes slivers."""
-    length, options = scale
     sliver = options.remesh.sliver_angle_deg
     angle = triangle_angles_deg(draft.positions[draft.triangles]).min(axis=1)
     if angle.min() >= sliver:
@@ -442,7 +437,8 @@ def _without_slivers(draft: Draft, scale) -> Draft:
     return draft
 
 
-def _regularise(draft: Draft, scale, rounds: int | None = None, band=None) -> Draft:
+def _regularise(draft: Draft, length: float, options: TextureMeshOptions,
+                rounds: int | None = None, band=None) -> Draft:
     """Valence flips, then ``rounds`` rounds of conformal relaxation of the interior vertices
     and slides of the boundary ones; flips and relaxation only within ``band`` (k,) bool, when
     given.
@@ -450,8 +446,9 @@ def _regularise(draft: Draft, scale, rounds: int | None = None, band=None) -> Dr
     Parameters
     ----------
     draft : Draft
-    scale : tuple
-        ``(L, TextureMeshOptions)``: the target edge length and the stage's options.
+    length : float
+        Target edge length ``L``.
+    options : TextureMeshOptions
     rounds : int, optional
         Relaxation and slide rounds (default ``RelaxOptions.rounds``).
     band : (k,) bool, optional
@@ -462,7 +459,6 @@ def _regularise(draft: Draft, scale, rounds: int | None = None, band=None) -> Dr
     Draft
         The vertices moved on the surface, and the triangles after the flips.
     """
-    length, options = scale
     rounds = options.relax.rounds if rounds is None else rounds
     part, on_b = draft.part, draft.on_boundary
     draft = draft.with_triangles(flip_valence(draft.positions, draft.triangles, draft.up, on_b,
@@ -498,7 +494,8 @@ def _remesh(u, triangles, length, iterations, feature=None):
     return np.asarray(u, np.float64), np.asarray(triangles, np.int64)
 
 
-def _remesh_denser(part: Mesh, scale, fine: np.ndarray, factor: float):
+def _remesh_denser(part: Mesh, length: float, fine: np.ndarray, factor: float,
+                   options: TextureMeshOptions):
     """Remesh at ``length`` everywhere but where ``fine`` (n,) bool marks input vertices (thin
     parts: fingers, ears, handles a few L round), which keep the vertices of a remesh at
     ``length / factor`` (fixed as feature vertices), so that texture edges there stay short
@@ -512,17 +509,16 @@ def _remesh_denser(part: Mesh, scale, fine: np.ndarray, factor: float):
     faces to remesh finely (docs/decisions.md, proxy).
 
     Returns ``(u (n', 3) float64, triangles (m', 3) int64, kept (k, 3) float64)``: the mesh and the
-    positions of the fine vertices it kept. ``scale`` is ``(L, TextureMeshOptions)``.
+    positions of the fine vertices it kept.
     """
     from scipy.spatial import cKDTree
 
-    length, options = scale
     o = options.remesh
     u, triangles = split_long_edges(part.vertices, part.faces, o.source_max_edge * length)
     if len(u) > len(fine):  # the midpoints, appended after the input's vertices
         fine = np.r_[fine, fine[cKDTree(part.vertices).query(u[len(fine):])[1]]]
     near = _faces_near(u, triangles, fine, length)
-    fine_u, fine_g = _spliced_remesh(u, triangles, near, (length / factor, o.iterations))
+    fine_u, fine_g = _spliced_remesh(u, triangles, near, length / factor, o.iterations)
     _, nearest = cKDTree(u).query(fine_u)
     keep = fine[nearest]
     if keep.all():  # all of it is thin: the fine remesh is the texture mesh
@@ -551,29 +547,30 @@ def _faces_near(u: np.ndarray, triangles: np.ndarray, marked: np.ndarray,
     return inside
 
 
-def _resampled_keeping_fine(part: Mesh, remeshed, scale, kept: np.ndarray, rng):
-    """The boundary loops of a denser remesh ``(u, triangles)`` resampled at ``scale`` ``(L,
-    TextureMeshOptions)``, and the interior next to them settled again, its vertices at the
-    fine positions ``kept`` (k, 3) staying where they are."""
+def _resampled_keeping_fine(part: Mesh, u, triangles, length: float, kept: np.ndarray, rng,
+                            options: TextureMeshOptions):
+    """The boundary loops of a denser remesh resampled at ``length``, and the interior next to
+    them settled again, its vertices at the fine positions ``kept`` (k, 3) staying where they
+    are."""
     from scipy.spatial import cKDTree
 
-    length, options = scale
-    u, triangles = resample_boundary_loops(part, *remeshed, length, rng, options.boundary)
+    u, triangles = resample_boundary_loops(part, u, triangles, length, rng, options.boundary)
     dist, _ = cKDTree(kept).query(u) if len(kept) else (np.full(len(u), np.inf), None)
     return _remesh(u, triangles, length, options.remesh.boundary_iterations,
                    feature=np.flatnonzero(dist == 0.0))
 
 
-def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray, at):
+def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray,
+                    length: float, iterations: int):
     """The mesh ``vertices`` (n, 3), ``faces`` (m, 3) with its faces ``inside`` (m,) bool
-    remeshed at ``at`` ``(length, iterations)`` and the rest as they are: ``(u (n', 3)
+    remeshed at ``length`` (``iterations`` passes) and the rest as they are: ``(u (n', 3)
     float64, triangles (m', 3) int64)``.
     The remesher keeps the rim of the inside faces where it is (its first vertices, in order),
     so both sides share it exactly."""
     if not inside.any():  # the remesher crashes on an empty mesh
         return vertices, faces
     used, local = np.unique(faces[inside], return_inverse=True)
-    u, triangles = _remesh(vertices[used], local.reshape(-1, 3), *at)
+    u, triangles = _remesh(vertices[used], local.reshape(-1, 3), length, iterations)
     if inside.all():
         return u, triangles
     rim = used[np.unique(np.concatenate(boundary_loops(local.reshape(-1, 3))))]
@@ -585,15 +582,14 @@ def _spliced_remesh(vertices: np.ndarray, faces: np.ndarray, inside: np.ndarray,
     return np.vstack([u, vertices[kept]]), np.vstack([triangles, index[outside]])
 
 
-def _calibrate_count(part: Mesh, u, triangles, at: tuple[float, RemeshOptions]):
+def _calibrate_count(part: Mesh, u, triangles, length: float, o: RemeshOptions):
     """Remesh the coarse result at a corrected length until the triangle count is close to
     ``area / (sqrt(3)/4 L^2)``.
 
     Chords of a detailed surface (armadillo) or across sharp creases (fandisk, a tetrahedron)
     cover less area than the surface, so the remesher's count falls short of the target; the
-    coarse mesh is small, so correcting on it costs little. ``at`` is ``(L, RemeshOptions)``.
+    coarse mesh is small, so correcting on it costs little.
     """
-    length, o = at
     target = part.area / (np.sqrt(3) / 4 * length * length)
     h = length
     for _ in range(o.calibration_rounds):
@@ -754,17 +750,18 @@ def equal_chord_parameters(p: np.ndarray, s: np.ndarray, length: float, phase: f
     """:func:`_equal_chords` from ``phase``, or, where a chord comes out under
     ``hole_edge_min x length`` (a hole about L across that wiggles), from whichever of
     ``hole_phases`` phases spread from it gives the longest shortest chord."""
-    best = _equal_chords(p, s, (length, options), phase, normals)
+    best = _equal_chords(p, s, length, phase, normals, options)
     if _shortest_chord(p, s, best) >= options.hole_edge_min * length:
         return best
     n = options.hole_phases
-    tries = [best] + [_equal_chords(p, s, (length, options), (phase + k / n) % 1.0, normals)
+    tries = [best] + [_equal_chords(p, s, length, (phase + k / n) % 1.0, normals, options)
                       for k in range(1, n)]
     return max(tries, key=lambda t: _shortest_chord(p, s, t))
 
 
-def _equal_chords(p: np.ndarray, s: np.ndarray, at, phase: float,
-                  normals: np.ndarray | None = None):
+def _equal_chords(p: np.ndarray, s: np.ndarray, length: float, phase: float,
+                  normals: np.ndarray | None = None,
+                  options: BoundaryOptions = BoundaryOptions()):
     """Arc-length parameters of points on a closed polyline whose consecutive chords are equal.
 
     The number of points ``n >= 3`` makes the chord close to ``length``; on a wiggly loop the
@@ -778,19 +775,19 @@ def _equal_chords(p: np.ndarray, s: np.ndarray, at, phase: float,
         Loop vertices in order.
     s : (k + 1,) float64
         Cumulative arc length, ``s[0] = 0``, ``s[k]`` the perimeter.
-    at : tuple
-        ``(length, BoundaryOptions)``: the target chord and the bulge and edge bars.
+    length : float
+        Target chord.
     phase : float
         In [0, 1): where the first point sits, as a fraction of the first step.
     normals : (k, 3) float64, optional
         Surface normal at each loop vertex; given, no arc may bulge into the surface by more
         than ``bulge_max`` of its chord (more points are taken where it would).
+    options : BoundaryOptions
 
     Returns
     -------
     (n,) float64 increasing parameters in [0, perimeter).
     """
-    length, options = at
     total = s[-1]
     start = phase * total / max(3, int(round(total / length)))
     n = max(3, int(round(total / length)))

@@ -80,7 +80,7 @@ def relaxed_texture_mesh(tm: TextureMesh, paths: GeodesicPaths,
         return None
     logs = edge_log_vectors(tm, paths)
     if move == "star":
-        step, ok = _star_steps(tm, paths, logs, (move_it, options.texture_mesh.relax))
+        step, ok = _star_steps(tm, paths, logs, move_it, options.texture_mesh.relax)
     else:
         step, ok = _centroid_steps(tm, logs)
     move_it &= ok
@@ -136,11 +136,10 @@ def _centroid_steps(tm, logs):
     return total / np.maximum(count, 1)[:, None], count > 0
 
 
-def _star_steps(tm, paths, logs, moving: tuple[np.ndarray, RelaxOptions]):
-    """(k, 3) step of each ``move`` vertex to the least MIPS energy of its geodesic star, and
-    (k,) bool where it has one (every log vector of the star known); ``moving`` is ``(move,
-    RelaxOptions)``, the vertices and the Newton steps' options."""
-    move, relax = moving
+def _star_steps(tm, paths, logs, move, relax: RelaxOptions):
+    """(k, 3) step of each ``move`` vertex to the least MIPS energy of its geodesic star (Newton
+    steps as ``relax`` sets them), and (k,) bool where it has one (every log vector of the star
+    known)."""
     tri, te, edges = tm.triangles, tm.triangle_edges, tm.edges
     e1, e2 = tangent_frames(tm.mesh.face_normals[tm.host_face])
     q = np.zeros((len(tri), 3, 4))

@@ -81,8 +81,8 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
         return _split_boundary_edges(tm, split, faces[back], bary[back]), visited
     moved = np.isin(tm.edges[bad_edges], vertex).any(axis=1)
     removed = {x for x in visited if x[0] == "edge"}
-    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved],
-                                            (removed, o.flip_max_corner_deg))
+    triangles, flipped = _flip_non_delaunay(tm, paths.length, bad_edges[~moved], removed,
+                                            o.flip_max_corner_deg)
     if len(vertex) or len(flipped):
         here = {(v, _place(tm.host_face[v], tm.bary[v])) for v in vertex.tolist()}
         here |= {("edge", *tm.edges[e].tolist()) for e in flipped.tolist()}
@@ -97,7 +97,7 @@ def repair_texture_mesh(tm: TextureMesh, paths: GeodesicPaths, bad_edges: np.nda
     sides = sides[paths.length[sides] >= o.min_bisect * tm.edge_length]
     if len(sides) == 0:
         return None, visited
-    new_tm, split = _bisect(tm, paths, triangles, (sides, o.off_middle))
+    new_tm, split = _bisect(tm, paths, triangles, sides, o.off_middle)
     return new_tm, visited | {("edge", *e) for e in split.tolist()}
 
 
@@ -207,7 +207,8 @@ def _with(tm, faces, bary, triangles, on_boundary):
                    on_boundary=on_boundary)
 
 
-def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray, limits):
+def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarray,
+                       removed: frozenset, max_corner_deg: float):
     """Flip candidate edges whose opposite intrinsic angles sum past 180 degrees.
 
     Angles come from the geodesic lengths of the triangles' sides (law of cosines), so an edge
@@ -216,10 +217,9 @@ def _flip_non_delaunay(tm: TextureMesh, length: np.ndarray, candidates: np.ndarr
     diagonal must not run through a corner); a triangle takes part in one flip per round; a
     flip that would duplicate an edge
     is skipped, and so is one that would bring back an edge in ``removed`` (``("edge", a, b)``
-    with ``a < b``: flipped away in an earlier round, where flips went round in circles);
-    ``limits`` is ``(removed, max_corner_deg)``. Returns ``(triangles, flipped edges)``.
+    with ``a < b``: flipped away in an earlier round, where flips went round in circles).
+    Returns ``(triangles, flipped edges)``.
     """
-    removed, max_corner_deg = limits
     triangles = tm.triangles.copy()
     left = left_triangles(tm.triangles, tm.triangle_edges, tm.edges)
     angle = _corner_angles(length[tm.triangle_edges])  # (t, 3): angle at corner j
@@ -284,16 +284,15 @@ def _split_boundary_edges(tm: TextureMesh, edges: np.ndarray, faces: np.ndarray,
     )
 
 
-def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, split_at):
-    """Split the given edges at their geodesic midpoints, closing red-green style;
-    ``split_at`` is ``(edges_to_split, off_middle)``, the fractions tried where a midpoint
-    falls on a vertex.
+def _bisect(tm: TextureMesh, paths: GeodesicPaths, triangles: np.ndarray, edges_to_split,
+            off_middle: tuple):
+    """Split the given edges at their geodesic midpoints, closing red-green style; where a
+    midpoint falls on a vertex, at the fractions ``off_middle`` instead.
 
     Returns ``(texture mesh, (s, 2) int64 the edges split, rows sorted)``.
     """
     import igl
 
-    edges_to_split, off_middle = split_at
     # Edges of the (possibly flipped) triangles, and the closure of the marked set.
     directed = triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)

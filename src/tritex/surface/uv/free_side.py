@@ -107,7 +107,7 @@ def free_side_uv(mesh: PatchMesh, uv, free, sides: SideParameters, triangle_edge
     grad = (*conformal_gradients(vertices, sub_faces), corner)
     patch = point_key // nv
     maps = [uv[in_free]] + [
-        _kept_in_tile(grad, fixed_uv, side, (start, patch), options)[corner]
+        _kept_in_tile(grad, fixed_uv, side, start, patch, options)[corner]
         for start in (np.full(len(side), -1), side)
     ]
     best = _best_maps(vertices[sub_faces], maps, face_patch[in_free], len(free))
@@ -141,12 +141,10 @@ def free_side_points(sides: SideParameters, free, triangle_edges, nv):
     return key[order], edge[order]
 
 
-def _kept_in_tile(grad, fixed_uv, side, start, options: UVOptions) -> np.ndarray:
+def _kept_in_tile(grad, fixed_uv, side, edge, patch, options: UVOptions) -> np.ndarray:
     """(n, 2) float64 points of the conformal map, free points (``side >= 0``) starting on the
-    line of tile edge ``edge`` (or free where -1; ``start`` is ``(edge, patch)``): one that
-    leaves the tile is put on the line of the edge it crossed and the map solved again, up to
-    ``options.free_side_solves`` times."""
-    edge, patch = start
+    line of tile edge ``edge`` (or free where -1): one that leaves the tile is put on the line
+    of the edge it crossed and the map solved again, up to ``options.free_side_solves`` times."""
     edge = edge.copy()
     for _ in range(options.free_side_solves):
         points = conformal_points(grad, fixed_uv, edge, patch, options)
